@@ -1,0 +1,7 @@
+"""``python -m bodyschema`` runs the command line."""
+
+import sys
+
+from bodyschema.cli import main
+
+sys.exit(main())

@@ -1,0 +1,215 @@
+"""The ``bodyschema`` command line.
+
+::
+
+    bodyschema list                                   experiments and their parameters
+    bodyschema run EXPERIMENT [--seed N] [--set key=value ...] [--out DIR] [--quick] [--video]
+    bodyschema reproduce [--out DIR] [--quick]        every experiment at paper settings + the report
+    bodyschema report DIR                             report.md and report.html from saved runs
+
+A :class:`~bodyschema.errors.BodySchemaError` (bad config value, unknown name, unreadable file) is
+printed as one line on stderr with exit code 2; anything else is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+from rich.console import Console
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TaskID,
+    TextColumn,
+    TimeElapsedColumn,
+)
+from rich.table import Table
+
+from bodyschema.errors import BodySchemaError
+
+__all__ = ["main", "build_parser"]
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"bodyschema: error: {message} (see `{self.prog} --help`)\n")
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {text!r}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``bodyschema`` command."""
+    from bodyschema import __version__
+
+    p = _Parser(prog="bodyschema", description="Developmental body-schema learning in simulated robots.")
+    p.add_argument("--version", action="version", version=f"bodyschema {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    ls = sub.add_parser("list", help="experiments and their parameters (default, unit, paper value)")
+    ls.add_argument("experiment", nargs="?", help="show only this experiment")
+
+    run = sub.add_parser("run", help="one seeded run of an experiment")
+    run.add_argument("experiment", help="experiment name (see `bodyschema list`)")
+    run.add_argument("--seed", type=_seed, default=0, help="run seed (default 0)")
+    run.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+        help="override a config value by dotted key, e.g. --set tool.length=0.15 (repeatable)",
+    )
+    run.add_argument("--out", default="results", help="results folder (default ./results)")
+    run.add_argument("--quick", action="store_true", help="small preset (for tests and a first look)")
+    run.add_argument("--video", action="store_true", help="also write video.mp4 of the camera stream")
+
+    rep = sub.add_parser("reproduce", help="every experiment at paper settings, then the report")
+    rep.add_argument("--out", default="results", help="results folder (default ./results)")
+    rep.add_argument("--quick", action="store_true", help="small presets")
+    rep.add_argument("--seed", type=_seed, default=0, help="run seed (default 0)")
+
+    rp = sub.add_parser("report", help="report.md and report.html from saved results")
+    rp.add_argument("dir", help="a results folder written by run or reproduce")
+    return p
+
+
+class _ProgressSink:
+    """Draws one rich progress bar per experiment phase."""
+
+    def __init__(self, progress: Progress) -> None:
+        self.progress = progress
+        self.tasks: dict[str, TaskID] = {}
+
+    def on_phase(self, name: str, total: int | None) -> None:
+        self.tasks[name] = self.progress.add_task(name, total=total)
+
+    def on_progress(self, name: str, done: int, total: int | None) -> None:
+        if name not in self.tasks:
+            self.on_phase(name, total)
+        self.progress.update(self.tasks[name], completed=done, total=total)
+
+
+def _progress(console: Console) -> Progress:
+    return Progress(
+        TextColumn("[bold]{task.description:<34}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console,
+        transient=False,
+    )
+
+
+def _comparison_table(result: Any, title: str) -> Table:
+    from bodyschema.report.build import comparison_rows
+    from bodyschema.report.format import fmt, status_text
+
+    t = Table(title=title, show_lines=False)
+    for col in ("quantity", "ours", "paper", "target", ""):
+        t.add_column(col)
+    for row in comparison_rows([result]):
+        ours = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
+        st = status_text(row["status"])
+        style = {"pass": "green", "FAIL": "bold red"}.get(st, "")
+        t.add_row(row["label"], ours, fmt(row["paper"]), row["target"], f"[{style}]{st}[/]" if style else st)
+    return t
+
+
+def _run_one(name: str, seed: int, overrides: Sequence[str], out: str, quick: bool, video: bool,
+             console: Console) -> Any:
+    from bodyschema.experiments import registry
+    from bodyschema.experiments.results import load_run
+    from bodyschema.experiments.runner import build_config, execute
+
+    build_config(name, overrides, quick)  # validate before any work or output
+    with _progress(console) as progress:
+        sink = _ProgressSink(progress)
+        ctx = registry.RunContext(on_progress=sink.on_progress, on_phase=sink.on_phase, video=video)
+        _, folder = execute(name, seed, overrides, quick=quick, out=out, ctx=ctx)
+    saved = load_run(folder, series=False)
+    console.print(_comparison_table(saved, f"{name}, seed {seed}: ours beside the paper"))
+    console.print(
+        f"robot time {saved.sim_time_s:.1f} s in {saved.wall_time_s:.1f} s wall time: "
+        f"[bold]{saved.speedup:.1f}x faster than robot time[/]"
+    )
+    console.print(f"results: {folder}")
+    return saved
+
+
+def _cmd_list(args: argparse.Namespace, console: Console) -> int:
+    from bodyschema.config import describe
+    from bodyschema.experiments import registry
+    from bodyschema.report.format import fmt
+
+    names = [args.experiment] if args.experiment else registry.names()
+    for name in names:
+        spec = registry.get(name)
+        t = Table(title=f"{spec.name}: {spec.title}", title_justify="left")
+        for col in ("key", "default", "unit", "symbol", "paper", "meaning"):
+            t.add_column(col, overflow="fold")
+        for row in describe(spec.config_cls):
+            t.add_row(row["key"], fmt(row["default"]), row["unit"], row["symbol"] or "",
+                      fmt(row["paper"]) if row["paper"] is not None else "", row["doc"])
+        console.print(t)
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace, console: Console) -> int:
+    _run_one(args.experiment, args.seed, args.overrides, args.out, args.quick, args.video, console)
+    return 0
+
+
+def _cmd_reproduce(args: argparse.Namespace, console: Console) -> int:
+    from bodyschema.experiments import registry
+    from bodyschema.report import build_report
+
+    names = registry.names()
+    if not names:
+        raise BodySchemaError("no experiments are registered")
+    for name in names:
+        console.rule(f"[bold]{name}")
+        _run_one(name, args.seed, [], args.out, args.quick, False, console)
+    md, html = build_report(args.out)
+    console.print(f"report: {md} and {html}")
+    return 0
+
+
+def _cmd_report(args: argparse.Namespace, console: Console) -> int:
+    from bodyschema.report import build_report
+
+    md, html = build_report(Path(args.dir))
+    console.print(f"report: {md} and {html}")
+    return 0
+
+
+_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "reproduce": _cmd_reproduce, "report": _cmd_report}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``bodyschema`` command; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    console = Console(highlight=False)
+    try:
+        return _COMMANDS[args.command](args, console)
+    except BodySchemaError as exc:
+        print(f"bodyschema: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("bodyschema: interrupted; finished runs are kept, the unfinished one left no files",
+              file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

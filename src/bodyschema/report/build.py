@@ -1,0 +1,216 @@
+"""Build ``report.md`` and a self-contained ``report.html`` from a results folder.
+
+The report reads only saved runs (``*/seed-*/metrics.json`` and their ``figures/``); it never
+simulates.  For every experiment it shows each compared quantity: our value (the mean over seeds
+when there are several, with the spread), the paper's value, our target and whether it is met, and
+the command that reproduces each run.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import math
+import os
+import statistics
+from collections import defaultdict
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from bodyschema.errors import InputError, UnknownNameError
+from bodyschema.experiments import registry
+from bodyschema.experiments.results import RunResult, atomic_write_text, load_run
+from bodyschema.report.format import fmt, status_text
+
+__all__ = ["build_report", "comparison_rows", "find_runs", "aggregate_value"]
+
+
+def find_runs(root: str | os.PathLike[str]) -> list[RunResult]:
+    """Every complete run below ``root`` (sorted by experiment, then seed, then folder)."""
+    root = Path(root)
+    if not root.exists():
+        raise InputError(f"{root}: no such folder; give the --out folder of a run or reproduce")
+    if not root.is_dir():
+        raise InputError(f"{root}: not a folder; give the --out folder of a run or reproduce")
+    runs: list[tuple[str, int, str, RunResult]] = []
+    for mpath in sorted(root.rglob("metrics.json")):
+        if any(part.startswith(".") for part in mpath.relative_to(root).parts):
+            continue
+        run = load_run(mpath.parent, series=False)
+        run.__dict__["folder"] = mpath.parent
+        runs.append((run.experiment, run.seed, str(mpath.parent), run))
+    runs.sort(key=lambda r: (r[0], r[1], r[2]))
+    return [r[3] for r in runs]
+
+
+def aggregate_value(values: Sequence[Any]) -> tuple[Any, str]:
+    """Combine one metric over seeds: mean and spread for numbers, the common value otherwise."""
+    vals = [v for v in values if v is not None]
+    if not vals:
+        return None, ""
+    if all(isinstance(v, bool) for v in vals):
+        frac = sum(bool(v) for v in vals) / len(vals)
+        return (vals[0] if len(vals) == 1 else frac), (f"{sum(vals)}/{len(vals)} runs" if len(vals) > 1 else "")
+    if all(isinstance(v, int | float) and not isinstance(v, bool) for v in vals):
+        nums = [float(v) for v in vals if math.isfinite(float(v))]
+        if not nums:
+            return None, ""
+        if len(nums) == 1:
+            return vals[0], ""
+        mean = statistics.fmean(nums)
+        sd = statistics.stdev(nums)
+        return mean, f"± {fmt(sd)} sd, n={len(nums)}, range {fmt(min(nums))}–{fmt(max(nums))}"
+    return vals[0], ("" if len(vals) == 1 else f"seed {0} shown of {len(vals)}")
+
+
+def _spec(name: str) -> registry.ExperimentSpec | None:
+    try:
+        return registry.get(name)
+    except UnknownNameError:
+        return None
+
+
+def comparison_rows(runs: Sequence[RunResult]) -> list[dict[str, Any]]:
+    """Rows ``{key, label, ours, spread, paper, target, status, unit}`` for runs of one experiment."""
+    if not runs:
+        return []
+    spec = _spec(runs[0].experiment)
+    comps: list[registry.Comparison] = list(spec.comparisons) if spec else []
+    seen = {c.key for c in comps}
+    for key in runs[0].metrics:  # metrics the spec does not list, shown after
+        if key not in seen:
+            comps.append(registry.Comparison(key=key, label=key, paper=runs[0].paper.get(key)))
+    rows = []
+    for c in comps:
+        values = [registry.lookup_metric(r.metrics, c.key) for r in runs]
+        ours, spread = aggregate_value(values)
+        paper = c.paper if c.paper is not None else registry.lookup_metric(runs[0].paper, c.key)
+        per_seed = [c.passes(v) for v in values]
+        checks = [p for p in per_seed if p is not None]
+        status = None if not checks else all(checks)
+        rows.append(
+            {
+                "key": c.key,
+                "label": c.label,
+                "ours": ours,
+                "spread": spread,
+                "paper": paper,
+                "target": c.target_text(),
+                "status": status,
+                "unit": c.unit,
+            }
+        )
+    return rows
+
+
+def _by_experiment(runs: Sequence[RunResult]) -> dict[str, list[RunResult]]:
+    groups: dict[str, list[RunResult]] = defaultdict(list)
+    for r in runs:
+        groups[r.experiment].append(r)
+    return dict(groups)
+
+
+def _figures(run: RunResult) -> list[Path]:
+    folder = Path(run.__dict__.get("folder", "."))
+    return sorted((folder / "figures").glob("*.png"))
+
+
+def _timing(runs: Sequence[RunResult]) -> str:
+    sim = sum(r.sim_time_s for r in runs)
+    wall = sum(r.wall_time_s for r in runs)
+    ratio = f"{sim / wall:.1f}x faster than robot time" if wall > 0 else ""
+    return f"{len(runs)} run(s); {fmt(sim)} s of robot time in {fmt(wall)} s of wall time ({ratio})"
+
+
+def _md(groups: Mapping[str, list[RunResult]], root: Path) -> str:
+    lines = ["# bodyschema results", ""]
+    lines.append(f"Built by `bodyschema report {root}` from the runs saved under this folder.")
+    lines.append("")
+    for name, runs in groups.items():
+        spec = _spec(name)
+        lines += [f"## {name}" + (f": {spec.title}" if spec else ""), ""]
+        if spec:
+            lines += [spec.summary, ""]
+        lines += [_timing(runs), ""]
+        lines += ["| quantity | ours | paper | target | |", "|---|---|---|---|---|"]
+        for row in comparison_rows(runs):
+            ours = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
+            if row["spread"]:
+                ours += f" ({row['spread']})"
+            lines.append(
+                f"| {row['label']} | {ours} | {fmt(row['paper'])} | {row['target']} "
+                f"| {status_text(row['status'])} |"
+            )
+        lines += ["", "Commands:", ""]
+        lines += [f"- `{r.command}`" for r in runs if r.command]
+        lines.append("")
+        figs = _figures(runs[0])
+        if figs:
+            lines += [f"Figures (seed {runs[0].seed}):", ""]
+            for fig in figs:
+                rel = os.path.relpath(fig, root)
+                lines += [f"![{fig.stem}]({rel})", ""]
+    return "\n".join(lines) + "\n"
+
+
+_CSS = """
+body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}
+th{background:#f3f3f3}.pass{color:#070}.FAIL{color:#b00;font-weight:bold}
+figure{display:inline-block;margin:.5em}img{max-width:520px;border:1px solid #ddd}
+code{background:#f6f6f6;padding:1px 3px}
+"""
+
+
+def _html(groups: Mapping[str, list[RunResult]], root: Path) -> str:
+    e = html.escape
+    out = [
+        "<!doctype html><html><head><meta charset='utf-8'><title>bodyschema results</title>",
+        f"<style>{_CSS}</style></head><body><h1>bodyschema results</h1>",
+        f"<p>Built by <code>bodyschema report {e(str(root))}</code> from the saved runs.</p>",
+    ]
+    for name, runs in groups.items():
+        spec = _spec(name)
+        out.append(f"<h2>{e(name)}{': ' + e(spec.title) if spec else ''}</h2>")
+        if spec:
+            out.append(f"<p>{e(spec.summary)}</p>")
+        out.append(f"<p>{e(_timing(runs))}</p>")
+        out.append("<table><tr><th>quantity</th><th>ours</th><th>paper</th><th>target</th><th></th></tr>")
+        for row in comparison_rows(runs):
+            ours = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
+            if row["spread"]:
+                ours += f" ({row['spread']})"
+            st = status_text(row["status"])
+            out.append(
+                f"<tr><td>{e(row['label'])}</td><td>{e(ours)}</td><td>{e(fmt(row['paper']))}</td>"
+                f"<td>{e(row['target'])}</td><td class='{st}'>{st}</td></tr>"
+            )
+        out.append("</table><p>Commands:</p><ul>")
+        out += [f"<li><code>{e(r.command)}</code></li>" for r in runs if r.command]
+        out.append("</ul>")
+        for fig in _figures(runs[0]):
+            data = base64.b64encode(fig.read_bytes()).decode("ascii")
+            out.append(
+                f"<figure><img alt='{e(fig.stem)}' src='data:image/png;base64,{data}'>"
+                f"<figcaption>{e(fig.stem)} (seed {runs[0].seed})</figcaption></figure>"
+            )
+    out.append("</body></html>")
+    return "\n".join(out)
+
+
+def build_report(root: str | os.PathLike[str]) -> tuple[Path, Path]:
+    """Write ``root/report.md`` and ``root/report.html`` (figures embedded) atomically.
+
+    Raises:
+        InputError: If ``root`` is missing or holds no finished run.
+    """
+    root = Path(root)
+    runs = find_runs(root)
+    if not runs:
+        raise InputError(f"{root}: no finished runs found (no */seed-*/metrics.json below it)")
+    groups = _by_experiment(runs)
+    md_path, html_path = root / "report.md", root / "report.html"
+    atomic_write_text(md_path, _md(groups, root))
+    atomic_write_text(html_path, _html(groups, root))
+    return md_path, html_path
