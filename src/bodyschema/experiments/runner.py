@@ -55,6 +55,7 @@ def execute(
     out: str | Path = "results",
     ctx: registry.RunContext | None = None,
     figures: bool = True,
+    folder: str | Path | None = None,
 ) -> tuple[RunResult, Path]:
     """Run experiment ``name`` with ``seed`` and write ``out/name/seed-N``.
 
@@ -66,6 +67,7 @@ def execute(
         out: Results root.
         ctx: Progress / video context (a silent one by default).
         figures: Draw the figures after saving.
+        folder: Write the run into this folder instead of ``out/name/seed-N`` (sweep cells use it).
 
     Returns:
         The saved result (as read back from disk, without series) and its folder.
@@ -87,7 +89,7 @@ def execute(
     merged: dict[str, Any] = dict(spec.paper)
     merged.update(result.paper)
     result.paper = merged
-    folder = run_dir(out, spec.name, seed)
+    folder = Path(folder) if folder is not None else run_dir(out, spec.name, seed)
     # Remove an older metrics.json first: the folder counts as complete only once all is new.
     old = folder / "metrics.json"
     if old.exists():
