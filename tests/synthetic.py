@@ -44,7 +44,10 @@ def run(cfg: SyntheticConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     frame = np.zeros((16, 16, 3), np.uint8)
     ctx.add_frame(frame)
     return RunResult(
-        experiment=NAME, seed=seed, config={}, series={"x": xs, "nested": {"y": xs * 2}},
+        experiment=NAME,
+        seed=seed,
+        config={},
+        series={"x": xs, "nested": {"y": xs * 2}},
         metrics={"value": value, "passed": bool(value > 0), "per_axis": {"a": 1.0, "b": 2.0}},
         sim_time_s=float(cfg.steps),
     )
@@ -57,16 +60,22 @@ def figures(result: RunResult, folder: Path) -> list[Path]:
 
 
 SPEC = registry.ExperimentSpec(
-    name=NAME, title="A synthetic experiment", paper_file="", summary="Known mean and variance.",
-    config_cls=SyntheticConfig, run=run, figures=figures,
+    name=NAME,
+    title="A synthetic experiment",
+    paper_file="",
+    summary="Known mean and variance.",
+    config_cls=SyntheticConfig,
+    run=run,
+    figures=figures,
     comparisons=(
         registry.Comparison("value", "the value", paper=1.0, target=(">=", -100.0)),
         registry.Comparison("per_axis.a", "axis a", paper=1.0),
     ),
-    paper={"value": 1.0}, quick={"steps": 5},
+    paper={"value": 1.0},
+    quick={"steps": 5},
 )
 
 
 def install() -> None:
-    registry.get  # ensure builtins loaded lazily later doesn't drop ours
+    """Register the synthetic experiment (tests only)."""
     registry.register(SPEC)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from pydantic import Field
+from pydantic import Field, ValidationError
 
 import bodyschema
 from bodyschema.cli import main
@@ -43,7 +43,17 @@ def test_adding_a_stream_does_not_shift_others() -> None:
 
 def test_no_global_numpy_rng_in_package() -> None:
     """No module calls the legacy global NumPy RNG (np.random.seed/rand/normal...)."""
-    banned = {"seed", "rand", "randn", "randint", "uniform", "normal", "choice", "shuffle", "random"}
+    banned = {
+        "seed",
+        "rand",
+        "randn",
+        "randint",
+        "uniform",
+        "normal",
+        "choice",
+        "shuffle",
+        "random",
+    }
     for path in SRC.rglob("*.py"):
         tree = ast.parse(path.read_text())
         for node in ast.walk(tree):
@@ -131,7 +141,7 @@ def test_bad_overrides_give_one_line(override: str, fragment: str) -> None:
 def test_config_is_frozen_and_described() -> None:
     """Configs cannot be mutated in place; describe() lists every leaf with unit and paper value."""
     cfg = _Cfg()
-    with pytest.raises(Exception):
+    with pytest.raises(ValidationError):
         cfg.n = 4  # type: ignore[misc]
     rows = {r["key"]: r for r in describe(_Cfg)}
     assert rows["tool.length"]["unit"] == "m" and rows["n"]["paper"] == 3
@@ -140,17 +150,31 @@ def test_config_is_frozen_and_described() -> None:
 # ---------------------------------------------------------------- results
 def test_results_roundtrip(tmp_path: Path) -> None:
     """save_run then load_run returns the same metrics and nested series."""
-    r = RunResult("x", 1, {"a": 1}, {"m": np.float64(0.5), "flag": np.bool_(True)},
-                  series={"s": np.arange(5.0), "g": {"t": np.ones((2, 3))}, "names": np.array(["a", "b"])},
-                  sim_time_s=2.0, wall_time_s=1.0)
+    r = RunResult(
+        "x",
+        1,
+        {"a": 1},
+        {"m": np.float64(0.5), "flag": np.bool_(True)},
+        series={"s": np.arange(5.0), "g": {"t": np.ones((2, 3))}, "names": np.array(["a", "b"])},
+        sim_time_s=2.0,
+        wall_time_s=1.0,
+    )
     save_run(r, tmp_path / "run")
     back = load_run(tmp_path / "run")
     assert back.metrics == {"m": 0.5, "flag": True}
     assert np.array_equal(back.series["g"]["t"], np.ones((2, 3)))
     assert list(back.series["names"]) == ["a", "b"]
     doc = json.loads((tmp_path / "run" / "metrics.json").read_text())
-    assert set(doc) >= {"experiment", "seed", "package_version", "config", "metrics", "paper",
-                        "sim_time_s", "wall_time_s"}
+    assert set(doc) >= {
+        "experiment",
+        "seed",
+        "package_version",
+        "config",
+        "metrics",
+        "paper",
+        "sim_time_s",
+        "wall_time_s",
+    }
 
 
 def test_atomic_write_leaves_old_file_on_failure(tmp_path: Path) -> None:
@@ -190,8 +214,20 @@ def test_same_seed_same_metrics(tmp_path: Path) -> None:
 
 def test_run_writes_contract_files(tmp_path: Path) -> None:
     """`run` writes metrics.json, series.h5 and figures/*.png; --video writes video.mp4."""
-    code = main(["run", "synthetic", "--seed", "2", "--out", str(tmp_path), "--quick", "--video",
-                 "--set", "noise.mu=3"])
+    code = main(
+        [
+            "run",
+            "synthetic",
+            "--seed",
+            "2",
+            "--out",
+            str(tmp_path),
+            "--quick",
+            "--video",
+            "--set",
+            "noise.mu=3",
+        ]
+    )
     assert code == 0
     d = tmp_path / "synthetic" / "seed-2"
     doc = json.loads((d / "metrics.json").read_text())
@@ -212,8 +248,9 @@ def test_run_writes_contract_files(tmp_path: Path) -> None:
         ["frobnicate"],
     ],
 )
-def test_cli_bad_input_exits_2_with_one_line(argv: list[str], tmp_path: Path,
-                                              capsys: pytest.CaptureFixture[str]) -> None:
+def test_cli_bad_input_exits_2_with_one_line(
+    argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     """Bad CLI input: exit code 2, one line on stderr, no traceback, nothing written."""
     try:
         code = main([*argv, "--out", str(tmp_path)] if argv[0] == "run" else argv)

@@ -12,8 +12,10 @@ from __future__ import annotations
 import os
 import sys
 
-if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY") and sys.platform.startswith(
-    "linux"
+if (
+    "MUJOCO_GL" not in os.environ
+    and not os.environ.get("DISPLAY")
+    and sys.platform.startswith("linux")
 ):
     os.environ["MUJOCO_GL"] = "egl"
     # Mesa's EGL needs PyOpenGL to use the same platform.

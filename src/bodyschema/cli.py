@@ -34,6 +34,7 @@ from bodyschema.errors import BodySchemaError
 
 __all__ = ["main", "build_parser"]
 
+
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line and exit code 2."""
 
@@ -45,7 +46,9 @@ def _seed(text: str) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"seed must be a non-negative integer, got {text!r}"
+        ) from None
     if value < 0:
         raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {text!r}")
     return value
@@ -55,23 +58,35 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``bodyschema`` command."""
     from bodyschema import __version__
 
-    p = _Parser(prog="bodyschema", description="Developmental body-schema learning in simulated robots.")
+    p = _Parser(
+        prog="bodyschema", description="Developmental body-schema learning in simulated robots."
+    )
     p.add_argument("--version", action="version", version=f"bodyschema {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    ls = sub.add_parser("list", help="experiments and their parameters (default, unit, paper value)")
+    ls = sub.add_parser(
+        "list", help="experiments and their parameters (default, unit, paper value)"
+    )
     ls.add_argument("experiment", nargs="?", help="show only this experiment")
 
     run = sub.add_parser("run", help="one seeded run of an experiment")
     run.add_argument("experiment", help="experiment name (see `bodyschema list`)")
     run.add_argument("--seed", type=_seed, default=0, help="run seed (default 0)")
     run.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
         help="override a config value by dotted key, e.g. --set tool.length=0.15 (repeatable)",
     )
     run.add_argument("--out", default="results", help="results folder (default ./results)")
-    run.add_argument("--quick", action="store_true", help="small preset (for tests and a first look)")
-    run.add_argument("--video", action="store_true", help="also write video.mp4 of the camera stream")
+    run.add_argument(
+        "--quick", action="store_true", help="small preset (for tests and a first look)"
+    )
+    run.add_argument(
+        "--video", action="store_true", help="also write video.mp4 of the camera stream"
+    )
 
     rep = sub.add_parser("reproduce", help="every experiment at paper settings, then the report")
     rep.add_argument("--out", default="results", help="results folder (default ./results)")
@@ -118,15 +133,30 @@ def _comparison_table(result: Any, title: str) -> Table:
     for col in ("quantity", "ours", "paper", "target", ""):
         t.add_column(col)
     for row in comparison_rows([result]):
-        ours = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
+        ours = fmt(row["ours"]) + (
+            f" {row['unit']}" if row["unit"] and row["ours"] is not None else ""
+        )
         st = status_text(row["status"])
         style = {"pass": "green", "FAIL": "bold red"}.get(st, "")
-        t.add_row(row["label"], ours, fmt(row["paper"]), row["target"], f"[{style}]{st}[/]" if style else st)
+        t.add_row(
+            row["label"],
+            ours,
+            fmt(row["paper"]),
+            row["target"],
+            f"[{style}]{st}[/]" if style else st,
+        )
     return t
 
 
-def _run_one(name: str, seed: int, overrides: Sequence[str], out: str, quick: bool, video: bool,
-             console: Console) -> Any:
+def _run_one(
+    name: str,
+    seed: int,
+    overrides: Sequence[str],
+    out: str,
+    quick: bool,
+    video: bool,
+    console: Console,
+) -> Any:
     from bodyschema.experiments import registry
     from bodyschema.experiments.results import load_run
     from bodyschema.experiments.runner import build_config, execute
@@ -158,8 +188,14 @@ def _cmd_list(args: argparse.Namespace, console: Console) -> int:
         for col in ("key", "default", "unit", "symbol", "paper", "meaning"):
             t.add_column(col, overflow="fold")
         for row in describe(spec.config_cls):
-            t.add_row(row["key"], fmt(row["default"]), row["unit"], row["symbol"] or "",
-                      fmt(row["paper"]) if row["paper"] is not None else "", row["doc"])
+            t.add_row(
+                row["key"],
+                fmt(row["default"]),
+                row["unit"],
+                row["symbol"] or "",
+                fmt(row["paper"]) if row["paper"] is not None else "",
+                row["doc"],
+            )
         console.print(t)
     return 0
 
@@ -206,8 +242,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"bodyschema: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("bodyschema: interrupted; finished runs are kept, the unfinished one left no files",
-              file=sys.stderr)
+        print(
+            "bodyschema: interrupted; finished runs are kept, the unfinished one left no files",
+            file=sys.stderr,
+        )
         return 130
 
 

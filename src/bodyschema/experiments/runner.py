@@ -112,7 +112,11 @@ def write_video(frames: Sequence[Any], path: Path, fps: float = 20.0) -> Path:
     with atomic_path(path) as tmp:
         tmp_mp4 = tmp.with_suffix(".mp4")
         writer = imageio.get_writer(
-            str(tmp_mp4), fps=fps, codec="libx264", quality=7, macro_block_size=1,
+            str(tmp_mp4),
+            fps=fps,
+            codec="libx264",
+            quality=7,
+            macro_block_size=1,
             ffmpeg_log_level="error",
         )
         try:

@@ -51,7 +51,9 @@ def aggregate_value(values: Sequence[Any]) -> tuple[Any, str]:
         return None, ""
     if all(isinstance(v, bool) for v in vals):
         frac = sum(bool(v) for v in vals) / len(vals)
-        return (vals[0] if len(vals) == 1 else frac), (f"{sum(vals)}/{len(vals)} runs" if len(vals) > 1 else "")
+        return (vals[0] if len(vals) == 1 else frac), (
+            f"{sum(vals)}/{len(vals)} runs" if len(vals) > 1 else ""
+        )
     if all(isinstance(v, int | float) and not isinstance(v, bool) for v in vals):
         nums = [float(v) for v in vals if math.isfinite(float(v))]
         if not nums:
@@ -135,7 +137,9 @@ def _md(groups: Mapping[str, list[RunResult]], root: Path) -> str:
         lines += [_timing(runs), ""]
         lines += ["| quantity | ours | paper | target | |", "|---|---|---|---|---|"]
         for row in comparison_rows(runs):
-            ours = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
+            ours = fmt(row["ours"]) + (
+                f" {row['unit']}" if row["unit"] and row["ours"] is not None else ""
+            )
             if row["spread"]:
                 ours += f" ({row['spread']})"
             lines.append(
@@ -176,9 +180,13 @@ def _html(groups: Mapping[str, list[RunResult]], root: Path) -> str:
         if spec:
             out.append(f"<p>{e(spec.summary)}</p>")
         out.append(f"<p>{e(_timing(runs))}</p>")
-        out.append("<table><tr><th>quantity</th><th>ours</th><th>paper</th><th>target</th><th></th></tr>")
+        out.append(
+            "<table><tr><th>quantity</th><th>ours</th><th>paper</th><th>target</th><th></th></tr>"
+        )
         for row in comparison_rows(runs):
-            ours = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
+            ours = fmt(row["ours"]) + (
+                f" {row['unit']}" if row["unit"] and row["ours"] is not None else ""
+            )
             if row["spread"]:
                 ours += f" ({row['spread']})"
             st = status_text(row["status"])
