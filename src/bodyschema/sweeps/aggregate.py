@@ -1,0 +1,288 @@
+"""Tables of a sweep folder: ``summary.csv`` (one row a cell) and ``aggregate.csv`` (statistics).
+
+Both are rebuilt from what is on disk: every ``DIR/<experiment>/sweep.json`` manifest, and the
+``metrics.json`` of each complete cell.  They never depend on which backend ran the cells or in
+which order, and they hold no wall-clock times, so the same sweep gives the same bytes.
+
+``summary.csv`` columns: ``experiment, cell, seed, status, <varied keys...>, sim_time_s,
+metrics.<dotted metric key>..., error``; ``status`` is ``ok`` (complete), ``failed`` (with its error
+line) or ``missing`` (not run yet, or interrupted).  Numbers are written in Python's shortest
+round-trip form; booleans as ``true``/``false``.
+
+``aggregate.csv`` has one row per parameter combination and scalar metric (long format):
+``experiment, cell, <varied keys...>, metric, n, mean, sd, sem, ci_low, ci_high, ci_half_width``.
+Over the ``n`` complete seeds, ``sd`` is the sample standard deviation (``ddof=1``),
+``sem = sd / sqrt(n)``, and the 95% confidence interval of the mean is
+``mean +- t_{0.975, n-1} * sem`` (Student's t).  A boolean metric is averaged as 0/1 (a rate).
+With ``n = 1`` the spread columns are empty.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from bodyschema.errors import InputError
+from bodyschema.experiments.results import atomic_write_text
+from bodyschema.sweeps.grid import Cell, expand_grid, value_text
+
+__all__ = [
+    "MANIFEST",
+    "SweepRecord",
+    "CellRow",
+    "Stat",
+    "mean_ci",
+    "scalar_metrics",
+    "find_sweeps",
+    "load_sweep",
+    "summary_rows",
+    "aggregate",
+    "write_tables",
+]
+
+MANIFEST = "sweep.json"
+
+
+@dataclass(frozen=True)
+class Stat:
+    """Mean, spread and 95% confidence interval of one metric over seeds."""
+
+    n: int
+    mean: float
+    sd: float
+    sem: float
+    half_width: float
+
+    @property
+    def low(self) -> float:
+        return self.mean - self.half_width
+
+    @property
+    def high(self) -> float:
+        return self.mean + self.half_width
+
+
+def mean_ci(values: Sequence[float], level: float = 0.95) -> Stat | None:
+    """Mean and Student-t confidence interval of ``values`` (non-finite values are dropped).
+
+    Args:
+        values: One number per seed.
+        level: Confidence level of the two-sided interval.
+
+    Returns:
+        ``None`` without finite values; with one value the spread is NaN.
+    """
+    from scipy import stats
+
+    xs = [float(v) for v in values if v is not None and math.isfinite(float(v))]
+    n = len(xs)
+    if n == 0:
+        return None
+    mean = math.fsum(xs) / n
+    if n == 1:
+        return Stat(1, mean, math.nan, math.nan, math.nan)
+    sd = math.sqrt(math.fsum((x - mean) ** 2 for x in xs) / (n - 1))
+    sem = sd / math.sqrt(n)
+    t = float(stats.t.ppf(0.5 + level / 2.0, n - 1))
+    return Stat(n, mean, sd, sem, t * sem)
+
+
+def scalar_metrics(metrics: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Flatten nested metrics to ``{dotted key: number or bool}``; lists and text are left out."""
+    out: dict[str, Any] = {}
+    for k, v in metrics.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            out.update(scalar_metrics(v, key + "."))
+        elif isinstance(v, bool | int | float) or v is None:
+            out[key] = v
+    return out
+
+
+@dataclass
+class SweepRecord:
+    """A sweep as recorded on disk: its manifest and the grid it describes."""
+
+    root: Path
+    experiment: str
+    vary: list[tuple[str, list[Any]]]
+    seeds: list[int]
+    quick: bool
+    sets: list[str]
+    command: str
+    failures: dict[tuple[str, int], str] = field(default_factory=dict)
+    backend: str = ""
+
+    @property
+    def keys(self) -> list[str]:
+        return [k for k, _ in self.vary]
+
+    def cells(self) -> tuple[Cell, ...]:
+        return expand_grid(self.experiment, self.vary, self.seeds)
+
+
+@dataclass
+class CellRow:
+    """One cell of a recorded sweep, with its metrics when complete."""
+
+    cell: Cell
+    status: str
+    metrics: dict[str, Any]
+    sim_time_s: float | None = None
+    error: str = ""
+    paper: dict[str, Any] = field(default_factory=dict)
+
+
+def load_sweep(manifest: str | Path) -> SweepRecord:
+    """Read a ``sweep.json`` manifest.
+
+    Raises:
+        InputError: If it cannot be read or lacks the sweep's keys.
+    """
+    path = Path(manifest)
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        failures = {(f["cell"], int(f["seed"])): f["error"] for f in doc.get("failures", [])}
+        return SweepRecord(
+            root=path.parent.parent,
+            experiment=doc["experiment"],
+            vary=[(k, list(v)) for k, v in doc["vary"]],
+            seeds=[int(s) for s in doc["seeds"]],
+            quick=bool(doc.get("quick", False)),
+            sets=list(doc.get("sets", [])),
+            command=doc.get("command", ""),
+            failures=failures,
+            backend=doc.get("backend", ""),
+        )
+    except (OSError, json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
+        raise InputError(f"{path}: not a readable sweep manifest ({exc})") from None
+
+
+def find_sweeps(root: str | Path) -> list[SweepRecord]:
+    """Every sweep recorded in ``root`` (``root/<experiment>/sweep.json``), by experiment name."""
+    root = Path(root)
+    return [load_sweep(p) for p in sorted(root.glob(f"*/{MANIFEST}"))]
+
+
+def _read_metrics(folder: Path) -> dict[str, Any] | None:
+    path = folder / "metrics.json"
+    if not path.is_file():
+        return None
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise InputError(f"{path}: cannot be read as JSON ({exc})") from None
+
+
+def summary_rows(record: SweepRecord) -> list[CellRow]:
+    """The state of every cell of ``record`` as found on disk, in grid order."""
+    rows = []
+    for cell in record.cells():
+        doc = _read_metrics(cell.folder(record.root))
+        if doc is not None:
+            rows.append(
+                CellRow(
+                    cell, "ok", scalar_metrics(doc.get("metrics", {})),
+                    doc.get("sim_time_s"), paper=doc.get("paper", {}) or {},
+                )
+            )
+        elif (cell.label, cell.seed) in record.failures:
+            rows.append(CellRow(cell, "failed", {}, error=record.failures[(cell.label, cell.seed)]))
+        else:
+            rows.append(CellRow(cell, "missing", {}))
+    return rows
+
+
+def _combos(rows: Sequence[CellRow]) -> dict[str, list[CellRow]]:
+    groups: dict[str, list[CellRow]] = {}
+    for r in rows:
+        groups.setdefault(r.cell.label, []).append(r)
+    return groups
+
+
+def aggregate(rows: Sequence[CellRow]) -> list[tuple[Cell, str, Stat]]:
+    """``(first cell of the combination, metric, Stat)`` per parameter combination and metric."""
+    out: list[tuple[Cell, str, Stat]] = []
+    for members in _combos(rows).values():
+        ok = [r for r in members if r.status == "ok"]
+        keys: list[str] = []
+        for r in ok:
+            keys += [k for k in r.metrics if k not in keys]
+        for key in keys:
+            vals = [r.metrics.get(key) for r in ok]
+            nums = [float(v) for v in vals if isinstance(v, bool | int | float)]
+            st = mean_ci(nums)
+            if st is not None:
+                out.append((members[0].cell, key, st))
+    return out
+
+
+def _num(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return "" if math.isnan(v) else repr(v)
+    return str(v)
+
+
+def _csv(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    w.writerows(rows)
+    return buf.getvalue()
+
+
+def write_tables(root: str | Path) -> tuple[Path, Path]:
+    """Write ``root/summary.csv`` and ``root/aggregate.csv`` over every sweep recorded in ``root``.
+
+    Raises:
+        InputError: If ``root`` holds no sweep manifest.
+    """
+    root = Path(root)
+    records = find_sweeps(root)
+    if not records:
+        raise InputError(f"{root}: no sweep found (no */{MANIFEST}); run `bodyschema sweep` first")
+    param_keys: list[str] = []
+    for rec in records:
+        param_keys += [k for k in rec.keys if k not in param_keys]
+    all_rows = [(rec, summary_rows(rec)) for rec in records]
+    metric_keys = sorted({k for _, rows in all_rows for r in rows for k in r.metrics})
+    head = ["experiment", "cell", "seed", "status", *param_keys, "sim_time_s"]
+    head += [f"metrics.{k}" for k in metric_keys] + ["error"]
+    body = []
+    for _rec, rows in all_rows:
+        for r in rows:
+            params = dict(r.cell.params)
+            body.append(
+                [r.cell.experiment, r.cell.label, str(r.cell.seed), r.status]
+                + [value_text(params[k]) if k in params else "" for k in param_keys]
+                + [_num(r.sim_time_s)]
+                + [_num(r.metrics.get(k)) for k in metric_keys]
+                + [r.error]
+            )
+    summary = root / "summary.csv"
+    atomic_write_text(summary, _csv(head, body))
+    ahead = ["experiment", "cell", *param_keys, "metric", "n", "mean", "sd", "sem",
+             "ci_low", "ci_high", "ci_half_width"]
+    abody = []
+    for _rec, rows in all_rows:
+        for cell, key, st in aggregate(rows):
+            params = dict(cell.params)
+            abody.append(
+                [cell.experiment, cell.label]
+                + [value_text(params[k]) if k in params else "" for k in param_keys]
+                + [key, str(st.n), _num(st.mean), _num(st.sd), _num(st.sem), _num(st.low),
+                   _num(st.high), _num(st.half_width)]
+            )
+    agg = root / "aggregate.csv"
+    atomic_write_text(agg, _csv(ahead, abody))
+    return summary, agg

@@ -1,0 +1,179 @@
+"""What runs in a sweep worker: one cell, written atomically as a whole folder.
+
+:func:`run_cell` is the only function a backend ships to its workers (a process of the local pool or
+a Ray task), so both backends run exactly the same code and give the same files.  A cell is run by
+:func:`bodyschema.experiments.runner.execute` into a hidden staging folder beside its final one
+(``.seed-N.partial``), which is renamed onto ``seed-N`` only once the run, its ``metrics.json`` and its
+figures are written.  A cell folder therefore either is complete or does not exist; a worker killed
+half-way leaves only the hidden staging folder, which the next attempt removes first.
+
+Numerical libraries are limited to one thread inside the worker: the parallelism is across cells, and
+a fixed thread count keeps floating-point reductions identical whichever backend runs the cell.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import shutil
+import signal
+import sys
+import threading
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+__all__ = ["CellTask", "CellOutcome", "run_cell", "staging_folder", "error_line", "spec_blob"]
+
+
+@dataclass(frozen=True)
+class CellTask:
+    """Everything a worker needs to run one cell (plain, picklable data).
+
+    Attributes:
+        index: Position of the cell in the sweep's grid.
+        experiment: Registered experiment name.
+        seed: Run seed.
+        overrides: ``--set`` strings (fixed ones, then the cell's varied values).
+        quick: Apply the quick preset first.
+        folder: The cell's final run folder.
+        spec: The pickled :class:`~bodyschema.experiments.registry.ExperimentSpec`, so that an
+            experiment registered only in the driver (a plug-in, a test) is known in the worker.
+        sys_path: The driver's ``sys.path``, appended in the worker so ``spec`` can be unpickled.
+    """
+
+    index: int
+    experiment: str
+    seed: int
+    overrides: tuple[str, ...]
+    quick: bool
+    folder: str
+    spec: bytes | None = None
+    sys_path: tuple[str, ...] = ()
+
+
+@dataclass
+class CellOutcome:
+    """What a worker reports back about one cell.
+
+    Attributes:
+        index: Position of the cell in the grid.
+        ok: Whether the run finished and its folder is complete.
+        error: One line ``ExceptionType: message (file:line)`` when it failed.
+        traceback: The full traceback when it failed.
+        wall_time_s: Time the cell took in the worker, in seconds.
+        pid: Process id of the worker that ran it.
+    """
+
+    index: int
+    ok: bool
+    error: str = ""
+    traceback: str = ""
+    wall_time_s: float = 0.0
+    pid: int = field(default_factory=os.getpid)
+
+
+def staging_folder(folder: str | os.PathLike[str]) -> Path:
+    """The hidden folder a cell is written into before it is renamed onto ``folder``."""
+    f = Path(folder)
+    return f.parent / f".{f.name}.partial"
+
+
+def spec_blob(spec: Any) -> bytes | None:
+    """``spec`` pickled by reference, or ``None`` if it cannot be (the worker then uses its registry)."""
+    try:
+        return pickle.dumps(spec)
+    except Exception:  # lambdas or local functions in the spec: rely on the worker's registry
+        return None
+
+
+def error_line(exc: BaseException) -> str:
+    """``"Type: first line of message (file:line)"`` for the innermost frame of ``exc``."""
+    msg = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+    where = ""
+    tb = traceback.extract_tb(exc.__traceback__)
+    if tb:
+        last = tb[-1]
+        where = f" ({Path(last.filename).name}:{last.lineno})"
+    return f"{type(exc).__name__}: {msg}{where}" if msg else f"{type(exc).__name__}{where}"
+
+
+def _limit_threads() -> Any:
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - threadpoolctl comes with scikit-learn
+        return None
+    return threadpool_limits(limits=1)
+
+
+def _ensure_registered(task: CellTask) -> None:
+    from bodyschema.experiments import registry
+
+    for p in task.sys_path:
+        if p not in sys.path:
+            sys.path.append(p)
+    if task.spec is not None:
+        try:
+            spec = pickle.loads(task.spec)
+        except Exception:
+            spec = None
+        if spec is not None and spec.name == task.experiment:
+            registry.names()  # load the built-in experiments first, then keep the driver's spec
+            registry.register(spec)
+            return
+    registry.get(task.experiment)
+
+
+def run_cell(task: CellTask) -> CellOutcome:
+    """Run one cell into its staging folder and rename it into place.
+
+    Never raises for a failing experiment: the error comes back in the outcome, so one failing
+    cell does not stop the others.
+    """
+    t0 = time.perf_counter()
+    final = Path(task.folder)
+    stage = staging_folder(final)
+    try:
+        _ensure_registered(task)
+        from bodyschema.experiments.runner import execute
+
+        shutil.rmtree(stage, ignore_errors=True)
+        limits = _limit_threads()
+        try:
+            execute(
+                task.experiment, task.seed, list(task.overrides), quick=task.quick, folder=stage
+            )
+        finally:
+            if limits is not None:
+                limits.restore_original_limits()
+        if final.exists():  # an incomplete folder from an older run: replace it
+            shutil.rmtree(final)
+        os.replace(stage, final)
+    except Exception as exc:
+        shutil.rmtree(stage, ignore_errors=True)
+        return CellOutcome(
+            task.index, False, error_line(exc), traceback.format_exc(), time.perf_counter() - t0
+        )
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        raise
+    return CellOutcome(task.index, True, wall_time_s=time.perf_counter() - t0)
+
+
+def _watch_parent(parent_pid: int, period_s: float = 0.2) -> None:
+    while True:
+        if os.getppid() != parent_pid:
+            os._exit(1)  # the driver died: stop, leaving only a hidden staging folder
+        time.sleep(period_s)
+
+
+def init_local_worker(parent_pid: int) -> None:
+    """Initializer of a local-pool worker.
+
+    The worker ignores Ctrl-C (the driver stops the pool and removes unfinished staging folders) and
+    exits when the driver process dies (e.g. SIGKILL), so no orphan keeps writing.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True).start()
