@@ -5,6 +5,8 @@
     bodyschema list                                   experiments and their parameters
     bodyschema run EXPERIMENT [--seed N] [--set key=value ...] [--out DIR] [--quick] [--video]
     bodyschema reproduce [--out DIR] [--quick]        every experiment at paper settings + the report
+    bodyschema reproduce --seeds N [--workers N]      ... over seeds 0..N-1, means with 95% CIs
+    bodyschema sweep EXPERIMENT --vary key=v1,v2 [--seeds 0:10] [--backend local|ray] [--out DIR]
     bodyschema report DIR                             report.md and report.html from saved runs
 
 A :class:`~bodyschema.errors.BodySchemaError` (bad config value, unknown name, unreadable file) is
@@ -92,6 +94,17 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", default="results", help="results folder (default ./results)")
     rep.add_argument("--quick", action="store_true", help="small presets")
     rep.add_argument("--seed", type=_seed, default=0, help="run seed (default 0)")
+    rep.add_argument(
+        "--seeds", type=_seed, default=None, metavar="N",
+        help="run every experiment over seeds 0..N-1 (local process pool) and report means with 95%% CIs",
+    )
+    rep.add_argument(
+        "--workers", type=_seed, default=None, help="with --seeds: runs at a time (default: CPUs)"
+    )
+
+    from bodyschema.sweeps.cli import add_sweep_parser
+
+    add_sweep_parser(sub)
 
     rp = sub.add_parser("report", help="report.md and report.html from saved results")
     rp.add_argument("dir", help="a results folder written by run or reproduce")
@@ -209,6 +222,13 @@ def _cmd_reproduce(args: argparse.Namespace, console: Console) -> int:
     from bodyschema.experiments import registry
     from bodyschema.report import build_report
 
+    if args.seeds is not None:
+        from bodyschema.sweeps.cli import reproduce_over_seeds
+
+        if args.seeds < 1:
+            raise BodySchemaError(f"--seeds {args.seeds}: give at least 1 seed")
+        return reproduce_over_seeds(args.out, args.seeds, args.quick, console, workers=args.workers or None)
+
     names = registry.names()
     if not names:
         raise BodySchemaError("no experiments are registered")
@@ -228,7 +248,19 @@ def _cmd_report(args: argparse.Namespace, console: Console) -> int:
     return 0
 
 
-_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "reproduce": _cmd_reproduce, "report": _cmd_report}
+def _cmd_sweep(args: argparse.Namespace, console: Console) -> int:
+    from bodyschema.sweeps.cli import cmd_sweep
+
+    return cmd_sweep(args, console)
+
+
+_COMMANDS = {
+    "list": _cmd_list,
+    "run": _cmd_run,
+    "reproduce": _cmd_reproduce,
+    "report": _cmd_report,
+    "sweep": _cmd_sweep,
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
