@@ -1,0 +1,186 @@
+"""Report sections of the sweeps in a folder: means with 95% confidence intervals beside the paper.
+
+:func:`sweep_sections` is called by :func:`bodyschema.report.build_report` for every
+``<experiment>/sweep.json`` in the folder: one section per sweep, one table per parameter
+combination (a single table for a seeds-only sweep such as ``reproduce --seeds N``) whose "ours"
+column is ``mean [95% CI low, high] (n)`` over the complete seeds, then the figure of each varied
+parameter and the failed cells with their error lines.  The rows, paper values, targets and pass
+marks come from :func:`bodyschema.report.build.comparison_rows`, so they read like the single-run
+report.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from bodyschema.experiments import registry
+from bodyschema.experiments.results import RunResult, load_run
+from bodyschema.sweeps.aggregate import SweepRecord, find_sweeps, mean_ci, summary_rows
+from bodyschema.sweeps.figures import figure_path
+from bodyschema.sweeps.grid import value_text
+
+__all__ = ["SweepSection", "sweep_sections", "ci_text"]
+
+
+@dataclass(frozen=True)
+class SweepSection:
+    """The Markdown and HTML of one sweep's part of the report."""
+
+    experiment: str
+    md: str
+    html: str
+
+
+def ci_text(values: list[Any]) -> str:
+    """``"[low, high] 95% CI, n=N"`` of numbers / booleans over seeds (``""`` if not numeric)."""
+    from bodyschema.report.format import fmt
+
+    nums = [float(v) for v in values if isinstance(v, bool | int | float)]
+    st = mean_ci(nums)
+    if st is None or st.n < 2:
+        return f"n={st.n}" if st is not None else ""
+    return f"[{fmt(st.low)}, {fmt(st.high)}] 95% CI, n={st.n}"
+
+
+def _spec(name: str) -> registry.ExperimentSpec | None:
+    try:
+        return registry.get(name)
+    except Exception:
+        return None
+
+
+def _tables(record: SweepRecord) -> list[tuple[str, list[dict[str, Any]], list[RunResult]]]:
+    from bodyschema.report.build import comparison_rows
+
+    groups: dict[str, list[RunResult]] = {}
+    titles: dict[str, str] = {}
+    for row in summary_rows(record):
+        label = row.cell.label
+        titles[label] = ", ".join(f"{k} = {value_text(v)}" for k, v in row.cell.params)
+        groups.setdefault(label, [])
+        if row.status == "ok":
+            groups[label].append(load_run(row.cell.folder(record.root), series=False))
+    out = []
+    for label, runs in groups.items():
+        rows = comparison_rows(runs) if runs else []
+        for r in rows:
+            values = [registry.lookup_metric(run.metrics, r["key"]) for run in runs]
+            r["ci"] = ci_text(values)
+        out.append((titles[label], rows, runs))
+    return out
+
+
+def _ours(row: dict[str, Any]) -> str:
+    from bodyschema.report.format import fmt
+
+    text = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
+    return f"{text} {row['ci']}" if row.get("ci") else text
+
+
+def _header(record: SweepRecord, runs: int) -> list[str]:
+    rows = summary_rows(record)
+    done = sum(r.status == "ok" for r in rows)
+    failed = sum(r.status == "failed" for r in rows)
+    missing = len(rows) - done - failed
+    seeds = f"{len(record.seeds)} seed(s) ({', '.join(str(s) for s in record.seeds[:10])}"
+    seeds += ", …)" if len(record.seeds) > 10 else ")"
+    varied = "; ".join(f"{k} in {{{', '.join(value_text(v) for v in vs)}}}" for k, vs in record.vary)
+    lines = [
+        f"Sweep: {varied or 'seeds only'}; {seeds}"
+        + ("; quick preset" if record.quick else "")
+        + (f"; fixed: {', '.join(record.sets)}" if record.sets else "")
+        + ".",
+        f"{len(rows)} cell(s): {done} complete, {failed} failed, {missing} not run. "
+        "Ours is the mean over the complete seeds with its 95% confidence interval (Student t).",
+    ]
+    if record.command:
+        lines.append(f"Command: `{record.command}`")
+    return lines
+
+
+def _md(record: SweepRecord, root: Path) -> str:
+    from bodyschema.report.format import fmt, status_text
+
+    spec = _spec(record.experiment)
+    lines = [f"## {record.experiment}" + (f": {spec.title}" if spec else ""), ""]
+    if spec:
+        lines += [spec.summary, ""]
+    tables = _tables(record)
+    for line in _header(record, sum(len(t[2]) for t in tables)):
+        lines += [line, ""]
+    for title, rows, _runs in tables:
+        if title:
+            lines += [f"### {title}", ""]
+        if not rows:
+            lines += ["No complete run.", ""]
+            continue
+        lines += ["| quantity | ours | paper | target | |", "|---|---|---|---|---|"]
+        for r in rows:
+            lines.append(
+                f"| {r['label']} | {_ours(r)} | {fmt(r['paper'])} | {r['target']} "
+                f"| {status_text(r['status'])} |"
+            )
+        lines.append("")
+    for key, _ in record.vary:
+        fig = figure_path(record.root, record.experiment, key)
+        if fig.is_file():
+            lines += [f"![{record.experiment} against {key}]({os.path.relpath(fig, root)})", ""]
+    if record.failures:
+        lines += ["Failed cells:", ""]
+        for (label, seed), err in record.failures.items():
+            lines.append(f"- `{label or record.experiment}` seed {seed}: {err}")
+        lines.append("")
+    return "\n".join(lines) + "\n"
+
+
+def _html(record: SweepRecord) -> str:
+    from bodyschema.report.format import fmt, status_text
+
+    e = html.escape
+    spec = _spec(record.experiment)
+    out = [f"<h2>{e(record.experiment)}{': ' + e(spec.title) if spec else ''}</h2>"]
+    if spec:
+        out.append(f"<p>{e(spec.summary)}</p>")
+    tables = _tables(record)
+    out += [f"<p>{e(line)}</p>" for line in _header(record, sum(len(t[2]) for t in tables))]
+    for title, rows, _runs in tables:
+        if title:
+            out.append(f"<h3>{e(title)}</h3>")
+        if not rows:
+            out.append("<p>No complete run.</p>")
+            continue
+        out.append("<table><tr><th>quantity</th><th>ours</th><th>paper</th><th>target</th><th></th></tr>")
+        for r in rows:
+            st = status_text(r["status"])
+            out.append(
+                f"<tr><td>{e(r['label'])}</td><td>{e(_ours(r))}</td><td>{e(fmt(r['paper']))}</td>"
+                f"<td>{e(r['target'])}</td><td class='{st}'>{st}</td></tr>"
+            )
+        out.append("</table>")
+    for key, _ in record.vary:
+        fig = figure_path(record.root, record.experiment, key)
+        if fig.is_file():
+            data = base64.b64encode(fig.read_bytes()).decode("ascii")
+            out.append(
+                f"<figure><img alt='{e(fig.stem)}' src='data:image/png;base64,{data}'>"
+                f"<figcaption>{e(record.experiment)} against {e(key)}</figcaption></figure>"
+            )
+    if record.failures:
+        out.append("<p>Failed cells:</p><ul>")
+        out += [
+            f"<li><code>{e(label or record.experiment)}</code> seed {seed}: {e(err)}</li>"
+            for (label, seed), err in record.failures.items()
+        ]
+        out.append("</ul>")
+    return "\n".join(out)
+
+
+def sweep_sections(root: str | os.PathLike[str]) -> list[SweepSection]:
+    """One report section per sweep recorded in ``root`` (none when ``root`` holds no sweep)."""
+    root = Path(root)
+    return [SweepSection(rec.experiment, _md(rec, root), _html(rec)) for rec in find_sweeps(root)]
