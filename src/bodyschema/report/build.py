@@ -3,7 +3,8 @@
 The report reads only saved runs (``*/seed-*/metrics.json`` and their ``figures/``); it never
 simulates.  For every experiment it shows each compared quantity: our value (the mean over seeds
 when there are several, with the spread), the paper's value, our target and whether it is met, and
-the command that reproduces each run.
+the command that reproduces each run.  Experiments swept in the folder (``<experiment>/sweep.json``)
+are shown per parameter value as means with 95% confidence intervals, with the sweep's figures.
 """
 
 from __future__ import annotations
@@ -218,7 +219,19 @@ def build_report(root: str | os.PathLike[str]) -> tuple[Path, Path]:
     if not runs:
         raise InputError(f"{root}: no finished runs found (no */seed-*/metrics.json below it)")
     groups = _by_experiment(runs)
+    # A sweep folder (`bodyschema sweep`, `reproduce --seeds N`): its experiments are shown per
+    # parameter value, as means with 95% confidence intervals (bodyschema.sweeps.report).
+    from bodyschema.sweeps.report import sweep_sections
+
+    sweeps = sweep_sections(root)
+    swept = {s.experiment for s in sweeps}
+    groups = {name: group for name, group in groups.items() if name not in swept}
+    md_text = _md(groups, root) + "".join("\n" + s.md for s in sweeps)
+    html_text = _html(groups, root)
+    if sweeps:
+        tail = "</body></html>"
+        html_text = html_text[: -len(tail)] + "\n".join(s.html for s in sweeps) + "\n" + tail
     md_path, html_path = root / "report.md", root / "report.html"
-    atomic_write_text(md_path, _md(groups, root))
-    atomic_write_text(html_path, _html(groups, root))
+    atomic_write_text(md_path, md_text)
+    atomic_write_text(html_path, html_text)
     return md_path, html_path
