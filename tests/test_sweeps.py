@@ -1,0 +1,310 @@
+"""Tests of sweeps: grid, validation, resume, failure isolation, statistics, backends, kill and rerun."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import stats
+
+import sweep_slow
+from bodyschema.cli import main
+from bodyschema.errors import ConfigError, InputError
+from bodyschema.experiments import registry
+from bodyschema.sweeps import mean_ci, parse_seeds, plan_sweep, run_sweep
+from bodyschema.sweeps.grid import Cell, cell_label
+
+TESTS = Path(__file__).parent
+sweep_slow.install()
+
+
+def _csv(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _leftovers(root: Path) -> list[Path]:
+    """Hidden staging folders and temporary files below ``root``."""
+    return [p for p in root.rglob("*") if p.name.endswith(".partial") or p.name.endswith(".tmp")]
+
+
+# ---------------------------------------------------------------- grid
+def test_grid_is_the_product_of_values_times_seeds(tmp_path: Path) -> None:
+    """Two varied keys x seeds give every combination once, last key fastest, seeds innermost."""
+    plan = plan_sweep("synthetic", ["noise.mu=0,1", "steps=5,6,7"], "0:3", quick=True, out=tmp_path)
+    assert len(plan.cells) == 2 * 3 * 3
+    assert len(set(plan.cells)) == len(plan.cells)
+    first = plan.cells[:4]
+    assert [c.seed for c in first] == [0, 1, 2, 0]
+    assert first[0].params == (("noise.mu", 0.0), ("steps", 5))
+    assert first[3].params == (("noise.mu", 0.0), ("steps", 6))
+    assert isinstance(first[0].params[0][1], float)  # stored as the config holds it
+    assert plan.cells[0].folder(tmp_path) == tmp_path / "synthetic" / "noise.mu=0.0,steps=5" / "seed-0"
+    assert plan.overrides(plan.cells[0]) == ["noise.mu=0.0", "steps=5"]
+    seeds_only = plan_sweep("synthetic", [], 3, out=tmp_path)
+    assert [c.folder(tmp_path) for c in seeds_only.cells] == [
+        tmp_path / "synthetic" / f"seed-{s}" for s in range(3)
+    ]
+
+
+def test_folder_names_are_one_safe_component() -> None:
+    """A value with '/', spaces or commas is percent-encoded into a single path component."""
+    label = cell_label([("a.b", "x/y z"), ("c", 0.5), ("d", True)])
+    assert label == "a.b=x%2Fy%20z,c=0.5,d=true"
+    assert "/" not in label and Cell("e", (("a", "1,2"),), 0).label == "a=1%2C2"
+
+
+@pytest.mark.parametrize(
+    "text, seeds", [("0:4", (0, 1, 2, 3)), ("3", (0, 1, 2)), ("2,5,9", (2, 5, 9)), ("4:6", (4, 5))]
+)
+def test_parse_seeds(text: str, seeds: tuple[int, ...]) -> None:
+    """--seeds takes A:B (half-open), a count, or a list."""
+    assert parse_seeds(text) == seeds
+
+
+@pytest.mark.parametrize("text", ["5:5", "a:b", "-1:2", "1,1"])
+def test_bad_seeds_are_input_errors(text: str) -> None:
+    """An empty, malformed, negative or repeated seed list is refused with one line."""
+    with pytest.raises(InputError):
+        parse_seeds(text)
+
+
+def test_vary_is_validated_before_anything_runs(tmp_path: Path) -> None:
+    """Unknown keys (with did-you-mean), bad values and repeated values are refused up front."""
+    with pytest.raises(ConfigError, match="did you mean 'noise.noise_std'"):
+        plan_sweep("synthetic", ["noise.noise_sd=1,2"], out=tmp_path)
+    with pytest.raises(ConfigError, match="noise.noise_std"):
+        plan_sweep("synthetic", ["noise.noise_std=0.1,-1"], out=tmp_path)
+    with pytest.raises(InputError, match="repeated"):
+        plan_sweep("synthetic", ["noise.mu=1,1.0"], out=tmp_path)
+    with pytest.raises(InputError, match="both --set and --vary"):
+        plan_sweep("synthetic", ["steps=1,2"], sets=["steps=3"], out=tmp_path)
+    assert not any(tmp_path.iterdir())
+
+
+def test_cli_unknown_key_is_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`sweep` with an unknown --vary key exits 2 with one line naming the closest key, writing nothing."""
+    out = tmp_path / "sw"
+    code = main(["sweep", "synthetic", "--vary", "noise.noise_sd=1,2", "--out", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "noise.noise_sd" in err and "did you mean 'noise.noise_std'" in err
+    assert not out.exists()
+
+
+def test_ray_missing_says_how_to_install(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Without Ray importable, --backend ray exits 2 with one line naming the pip extra."""
+    monkeypatch.setitem(sys.modules, "ray", None)
+    code = main(["sweep", "synthetic", "--seeds", "1", "--backend", "ray", "--out", str(tmp_path / "s")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "pip install 'bodyschema[ray]'" in err
+
+
+# ---------------------------------------------------------------- statistics
+def test_mean_ci_matches_student_t_and_covers_at_95_percent() -> None:
+    """The half-width is t_{0.975,n-1} sd/sqrt(n); over 4000 samples of n=8 it covers the mean ~95%."""
+    rng = np.random.default_rng(12345)
+    x = rng.normal(2.0, 0.7, size=8)
+    st = mean_ci(x.tolist())
+    assert st is not None and st.n == 8
+    assert st.mean == pytest.approx(x.mean(), abs=1e-12)
+    assert st.sd == pytest.approx(x.std(ddof=1), abs=1e-12)
+    assert st.half_width == pytest.approx(stats.t.ppf(0.975, 7) * x.std(ddof=1) / math.sqrt(8), rel=1e-12)
+    covered = 0
+    for sample in rng.normal(2.0, 0.7, size=(4000, 8)):
+        s = mean_ci(sample.tolist())
+        covered += s.low <= 2.0 <= s.high
+    assert 0.935 <= covered / 4000 <= 0.965
+    one = mean_ci([3.0])
+    assert one is not None and one.n == 1 and math.isnan(one.half_width)
+    assert mean_ci([]) is None
+
+
+@pytest.fixture(scope="module")
+def ci_sweep(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """30 seeds of the synthetic experiment (value = 1 + 0.5 N(0,1)) at two noise levels."""
+    out = tmp_path_factory.mktemp("ci")
+    plan = plan_sweep("synthetic", ["noise.noise_std=0.5,0.25"], "0:30", quick=True, out=out)
+    outcome = run_sweep(plan, workers=2, progress=False)
+    assert not outcome.failures and len(outcome.ran) == 60
+    return out
+
+
+def test_aggregate_ci_is_right_on_known_variance(ci_sweep: Path) -> None:
+    """aggregate.csv's mean/sd/CI equal an independent computation from summary.csv and cover mu=1."""
+    summary = _csv(ci_sweep / "summary.csv")
+    agg = {(r["noise.noise_std"], r["metric"]): r for r in _csv(ci_sweep / "aggregate.csv")}
+    for sd_true in ("0.5", "0.25"):
+        values = np.array([float(r["metrics.value"]) for r in summary if r["noise.noise_std"] == sd_true])
+        assert len(values) == 30
+        row = agg[(sd_true, "value")]
+        n, mean, sd = int(row["n"]), float(row["mean"]), float(row["sd"])
+        half = stats.t.ppf(0.975, n - 1) * values.std(ddof=1) / math.sqrt(n)
+        assert n == 30
+        assert mean == pytest.approx(values.mean(), rel=1e-12)
+        assert sd == pytest.approx(values.std(ddof=1), rel=1e-12)
+        assert float(row["ci_half_width"]) == pytest.approx(half, rel=1e-12)
+        assert float(row["ci_low"]) == pytest.approx(mean - half, rel=1e-12)
+        assert float(row["ci_low"]) <= 1.0 <= float(row["ci_high"])
+        # the sample sd is near the known one (chi-square 99.9% band for n=30)
+        lo, hi = (stats.chi2.ppf(q, n - 1) / (n - 1) for q in (0.0005, 0.9995))
+        assert math.sqrt(lo) * float(sd_true) <= sd <= math.sqrt(hi) * float(sd_true)
+    assert (ci_sweep / "figures" / "synthetic-noise.noise_std.png").stat().st_size > 1000
+
+
+def test_report_on_sweep_shows_ci_beside_paper(ci_sweep: Path) -> None:
+    """`bodyschema report` on a sweep folder shows mean [95% CI] per value beside the paper's value."""
+    assert main(["report", str(ci_sweep)]) == 0
+    md = (ci_sweep / "report.md").read_text()
+    html = (ci_sweep / "report.html").read_text()
+    assert "### noise.noise_std = 0.5" in md and "### noise.noise_std = 0.25" in md
+    agg = {(r["noise.noise_std"], r["metric"]): r for r in _csv(ci_sweep / "aggregate.csv")}
+    row = agg[("0.5", "value")]
+    from bodyschema.report.format import fmt
+
+    lo, hi = fmt(float(row["ci_low"])), fmt(float(row["ci_high"]))
+    expected = f"{fmt(float(row['mean']))} [{lo}, {hi}] 95% CI, n=30"
+    line = next(ln for ln in md.splitlines() if ln.startswith("| the value | ") and expected in ln)
+    assert "| 1 |" in line  # the paper's value beside ours
+    assert "figures/synthetic-noise.noise_std.png" in md and "data:image/png;base64," in html
+
+
+# ---------------------------------------------------------------- resume and failures
+def test_resume_recomputes_only_missing_or_partial_cells(tmp_path: Path) -> None:
+    """A rerun skips complete cells (untouched), redoes a deleted one and a half-written one."""
+    plan = plan_sweep("synthetic", ["noise.mu=0,1"], "0:3", quick=True, out=tmp_path)
+    first = run_sweep(plan, workers=2, progress=False)
+    assert len(first.ran) == 6 and not first.skipped
+    before = {c: c.folder(tmp_path).joinpath("metrics.json").stat().st_mtime_ns for c in plan.cells}
+    deleted, partial = plan.cells[1], plan.cells[4]
+    import shutil
+
+    shutil.rmtree(deleted.folder(tmp_path))
+    (partial.folder(tmp_path) / "metrics.json").unlink()  # as if killed before metrics.json
+    stage = partial.folder(tmp_path).parent / f".{partial.folder(tmp_path).name}.partial"
+    stage.mkdir()
+    (stage / "series.h5").write_bytes(b"half")
+    summary_before = (tmp_path / "summary.csv").read_bytes()
+    second = run_sweep(plan, workers=2, progress=False)
+    assert set(second.ran) == {deleted, partial}
+    assert set(second.skipped) == set(plan.cells) - {deleted, partial}
+    for c in second.skipped:
+        assert c.folder(tmp_path).joinpath("metrics.json").stat().st_mtime_ns == before[c]
+    assert (tmp_path / "summary.csv").read_bytes() == summary_before  # same seeds, same numbers
+    assert not _leftovers(tmp_path)
+    third = run_sweep(plan, workers=1, progress=False)
+    assert not third.ran and len(third.skipped) == 6
+
+
+def test_failing_cells_are_isolated_and_listed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Cells with fail=true fail, the others complete, and the failures are listed with their error."""
+    code = main(["sweep", "synthetic", "--vary", "fail=false,true", "--seeds", "0:2", "--quick",
+                 "--workers", "2", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code == 1
+    rows = _csv(tmp_path / "summary.csv")
+    assert [r["status"] for r in rows] == ["ok", "ok", "failed", "failed"]
+    assert all("RuntimeError: synthetic failure requested by config" in r["error"] for r in rows[2:])
+    assert "2 cell(s) failed" in out and out.count("RuntimeError: synthetic failure") == 2
+    ok = tmp_path / "synthetic" / "fail=false"
+    assert all((ok / f"seed-{s}" / "metrics.json").is_file() for s in (0, 1))
+    assert not (tmp_path / "synthetic" / "fail=true").exists() or not any(
+        (tmp_path / "synthetic" / "fail=true").rglob("metrics.json")
+    )
+    manifest = json.loads((tmp_path / "synthetic" / "sweep.json").read_text())
+    assert len(manifest["failures"]) == 2 and "Traceback" in manifest["failures"][0]["traceback"]
+    assert not _leftovers(tmp_path)
+
+
+def test_cells_are_ordinary_runs(tmp_path: Path) -> None:
+    """A cell folder holds what `run` writes, and its metrics equal a plain run with the same --set."""
+    from bodyschema.experiments.runner import execute
+
+    plan = plan_sweep("synthetic", ["noise.mu=2.5"], "4", quick=True, out=tmp_path / "sw")
+    run_sweep(plan, workers=1, progress=False)
+    cell = plan.cells[3]
+    folder = cell.folder(tmp_path / "sw")
+    assert {p.name for p in folder.iterdir()} == {"metrics.json", "series.h5", "figures"}
+    assert (folder / "figures" / "series.png").is_file()
+    _, plain = execute("synthetic", 3, ["noise.mu=2.5"], quick=True, out=tmp_path / "run")
+    a = json.loads((folder / "metrics.json").read_text())
+    b = json.loads((plain / "metrics.json").read_text())
+    assert a["metrics"] == b["metrics"] and a["config"] == b["config"] and a["command"] == b["command"]
+
+
+def test_reproduce_with_seeds_reports_cis(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`reproduce --seeds 3` runs each experiment over seeds 0..2 and reports means with 95% CIs."""
+    monkeypatch.setattr(registry, "names", lambda: ["synthetic"])
+    assert main(["reproduce", "--seeds", "3", "--quick", "--workers", "2", "--out", str(tmp_path)]) == 0
+    assert all((tmp_path / "synthetic" / f"seed-{s}" / "metrics.json").is_file() for s in range(3))
+    md = (tmp_path / "report.md").read_text()
+    assert "95% CI, n=3" in md and "Sweep: seeds only" in md
+
+
+# ---------------------------------------------------------------- backends
+def test_local_and_ray_give_identical_summary(tmp_path: Path) -> None:
+    """A 2-parameter x 3-seed sweep gives byte-identical summary.csv and aggregate.csv on both backends."""
+    pytest.importorskip("ray")
+    vary = ["noise.mu=0,1", "noise.noise_std=0.1,0.3"]
+    local = plan_sweep("synthetic", vary, "0:3", quick=True, out=tmp_path / "local")
+    ray = plan_sweep("synthetic", vary, "0:3", quick=True, out=tmp_path / "ray")
+    a = run_sweep(local, backend="local", workers=2, progress=False)
+    b = run_sweep(ray, backend="ray", workers=2, progress=False)
+    assert len(a.ran) == len(b.ran) == 12 and not a.failures and not b.failures
+    for table in ("summary.csv", "aggregate.csv"):
+        assert (tmp_path / "local" / table).read_bytes() == (tmp_path / "ray" / table).read_bytes()
+    assert len(_csv(tmp_path / "ray" / "summary.csv")) == 12
+
+
+# ---------------------------------------------------------------- a killed driver
+def test_killed_driver_then_rerun_completes_without_redoing(tmp_path: Path) -> None:
+    """SIGKILL the driver mid-sweep: finished cells stay, workers stop, the rerun only does the rest."""
+    out = tmp_path / "sw"
+    argv = ["sweep", sweep_slow.NAME, "--vary", "scale=1,2", "--seeds", "0:4", "--set", "sleep_s=0.4",
+            "--workers", "1", "--out", str(out)]
+    script = tmp_path / "driver.py"
+    script.write_text(
+        "import sys\n"
+        f"sys.path.insert(0, {str(TESTS)!r})\n"
+        "import sweep_slow\nsweep_slow.install()\n"
+        "from bodyschema.cli import main\n"
+        f"if __name__ == '__main__':\n    sys.exit(main({argv!r}))\n"
+    )
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 40
+        while len(list(out.rglob("metrics.json"))) < 2:
+            assert proc.poll() is None, "the sweep ended before it could be killed"
+            assert time.monotonic() < deadline, "the sweep made no progress"
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    time.sleep(1.0)  # the orphaned worker notices its driver is gone within 0.2 s
+    done = {p.parent: p.stat().st_mtime_ns for p in out.rglob("metrics.json")}
+    time.sleep(0.8)
+    assert {p.parent: p.stat().st_mtime_ns for p in out.rglob("metrics.json")} == done, "a worker kept going"
+    assert 2 <= len(done) < 8
+    plan = plan_sweep(sweep_slow.NAME, ["scale=1,2"], "0:4", sets=["sleep_s=0.4"], out=out)
+    outcome = run_sweep(plan, workers=2, progress=False)
+    assert {c.folder(out) for c in outcome.skipped} == set(done)
+    assert len(outcome.ran) == 8 - len(done) and not outcome.failures
+    assert {p.parent: p.stat().st_mtime_ns for p in out.rglob("metrics.json") if p.parent in done} == done
+    assert [r["status"] for r in _csv(out / "summary.csv")] == ["ok"] * 8
+    assert not _leftovers(out)
