@@ -12,7 +12,7 @@ instead.  Each measurement starts a new pool, so the times include the workers' 
 
     python benchmarks/bench_sweep.py                       # bench-physics, 8 cells, workers 1 and 2
     python benchmarks/bench_sweep.py --experiment tool-use --quick --cells 4
-    python benchmarks/bench_sweep.py --json results/bench_sweep.json
+    python benchmarks/bench_sweep.py --repeat 3 --json results/bench_sweep.json
 
 On a shared machine the numbers depend on what else runs: the script prints the load average
 before and after.
@@ -130,15 +130,32 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--workers", default="1,2", help="worker counts to compare (default 1,2)")
     p.add_argument("--quick", action="store_true", help="the experiment's quick preset")
     p.add_argument("--set", dest="sets", action="append", default=[], help="config override")
+    p.add_argument("--repeat", type=int, default=1,
+                   help="measure each worker count this many times, interleaved; report the median")
     p.add_argument("--json", help="also write the measurements to this JSON file")
     args = p.parse_args(argv)
     registry.register(SPEC)
+    # The driver's own imports (tables, figures) are paid once, not by the first measurement.
+    import scipy.stats  # noqa: F401
+
+    import bodyschema.plots  # noqa: F401
+    import bodyschema.sweeps.figures  # noqa: F401
+
     counts = [int(w) for w in args.workers.split(",")]
     load0 = os.getloadavg()
-    rows = [measure(args.experiment, args.cells, w, args.quick, args.sets) for w in counts]
+    raw: dict[int, list[dict]] = {w: [] for w in counts}
+    for _ in range(max(1, args.repeat)):  # interleaved, so a change in the machine's load hits both
+        for w in counts:
+            raw[w].append(measure(args.experiment, args.cells, w, args.quick, args.sets))
+    rows = []
+    for w in counts:
+        runs = sorted(raw[w], key=lambda r: r["wall_s"])
+        row = dict(runs[len(runs) // 2])
+        row["wall_s_all"] = [r["wall_s"] for r in raw[w]]
+        rows.append(row)
     load1 = os.getloadavg()
-    print(f"{args.experiment}: {args.cells} cells, cpu_count {os.cpu_count()}, "
-          f"load average before {load0[0]:.2f}, after {load1[0]:.2f}")
+    print(f"{args.experiment}: {args.cells} cells, median of {max(1, args.repeat)}, "
+          f"cpu_count {os.cpu_count()}, load average before {load0[0]:.2f}, after {load1[0]:.2f}")
     print(f"{'workers':>7} {'wall s':>8} {'cells/s':>8} {'s/cell':>8} {'speed-up':>8} {'efficiency':>10}")
     for r in rows:
         speedup = rows[0]["wall_s"] / r["wall_s"]
