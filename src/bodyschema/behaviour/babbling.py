@@ -1,0 +1,241 @@
+"""Joint babbling and stick swinging (paper section 5, second and third experiments).
+
+* **Joint babbling** (Figs. 13-14): "the robot moved individually its joints for 25 [sec]". The
+  episode is a chain of one-period sine oscillations, each of ONE joint about the start posture
+  (shoulder, elbow, shoulder, ...), with amplitudes drawn from the generator passed in; the other
+  joint holds still. Every oscillation starts and ends at the centre, so the command is continuous.
+  :func:`babbling_pairs` turns the record into the learning samples the paper feeds every 500 ms:
+  the perceived movement ``dtheta`` and the seen displacement ``dr_s`` of the stick tip.
+* **Stick swinging** ("we make the robot hold and swing a stick. When the robot accidentally hits
+  the target with the tip of the stick, it obtains concurrent tactile and visual information"): the
+  shoulder swings sinusoidally about a centre posture while the elbow drifts slowly at random, until
+  the palm switches report a number of hits (:func:`swing_until_hits`).
+
+All randomness comes from the ``np.random.Generator`` given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from typing import Any
+
+import numpy as np
+
+from bodyschema.behaviour.recording import StepCallback, run_commands
+from bodyschema.errors import ConfigError
+from bodyschema.perception.markers import MarkerTracker
+
+__all__ = [
+    "joint_babbling",
+    "babbling_pairs",
+    "swing_commands",
+    "swing_until_hits",
+]
+
+
+def _check_limits(limits: np.ndarray) -> np.ndarray:
+    lim = np.asarray(limits, dtype=float)
+    if lim.shape != (2, 2) or not np.all(lim[:, 0] < lim[:, 1]):
+        raise ConfigError(f"joint limits {lim.tolist()}: expected [[lo1, hi1], [lo2, hi2]] rad, lo < hi")
+    return lim
+
+
+def joint_babbling(
+    theta0: Sequence[float],
+    limits: np.ndarray,
+    rng: np.random.Generator,
+    *,
+    duration_s: float = 25.0,
+    control_dt: float = 0.05,
+    amplitude_rad: float = 0.35,
+    period_s: float = 2.5,
+    margin_rad: float = 0.02,
+) -> np.ndarray:
+    """Commands of one joint-babbling episode: individual sine oscillations of each joint in turn.
+
+    Args:
+        theta0: Centre posture (the current command), shape (2,), rad.
+        limits: Joint limits, shape (2, 2), rad.
+        rng: Draws each oscillation's amplitude (``U(0.5, 1) * amplitude_rad``) and sign.
+        duration_s: Episode length, s (paper: 25 s).
+        control_dt: Control period, s.
+        amplitude_rad: Largest oscillation amplitude, rad (paper silent; 0.35 rad moves a 0.22 m
+            tip by about 8 cm).
+        period_s: Period of one oscillation, s (paper silent).
+        margin_rad: Distance kept from the joint limits, rad (amplitudes shrink to fit).
+
+    Returns:
+        Commands from ``t = control_dt`` on, shape (round(duration_s / control_dt), 2), rad.
+    """
+    lim = _check_limits(limits)
+    if amplitude_rad <= 0 or period_s <= 0 or duration_s <= 0 or control_dt <= 0:
+        raise ConfigError(
+            f"babbling amplitude={amplitude_rad}, period={period_s}, duration={duration_s}, "
+            f"dt={control_dt}: all must be > 0"
+        )
+    n = int(round(duration_s / control_dt))
+    t = np.arange(1, n + 1) * control_dt
+    seg = np.floor(t / period_s).astype(int)
+    n_seg = int(seg.max()) + 1
+    amps = amplitude_rad * rng.uniform(0.5, 1.0, n_seg) * rng.choice([-1.0, 1.0], n_seg)
+    centre = np.clip(np.asarray(theta0, dtype=float), lim[:, 0], lim[:, 1])
+    out = np.repeat(centre[None, :], n, axis=0)
+    joint = seg % 2
+    wave = np.sin(2 * np.pi * (t - seg * period_s) / period_s)
+    for j in range(2):
+        lo, hi = lim[j, 0] + margin_rad, lim[j, 1] - margin_rad
+        room = max(0.0, min(centre[j] - lo, hi - centre[j]))  # amplitude that fits both ways
+        a = np.clip(amps[seg], -room, room)
+        out[:, j] = np.where(joint == j, centre[j] + a * wave, centre[j])
+    return out
+
+
+def babbling_pairs(
+    record: dict[str, Any], *, every_s: float = 0.5, point: str = "stick_tip"
+) -> dict[str, np.ndarray]:
+    """Learning samples of a babbling record at a fixed interval (paper: every 500 ms).
+
+    Args:
+        record: A record of :func:`~bodyschema.behaviour.recording.run_commands`.
+        every_s: Sampling interval, s.
+        point: Which seen marker moves (``"stick_tip"`` or ``"hand"``).
+
+    Returns:
+        ``{"t": (N,), "theta": (N, 2) rad at the start of each interval, "theta_mid": (N, 2) rad
+        at its middle, "dtheta": (N, 2) rad (commanded, the efference copy), "dr": (N, 2) m seen
+        displacement}``; intervals with an unseen marker are dropped. Over a 500 ms interval the
+        posture changes by up to ~0.3 rad, so ``J_h`` is best evaluated at ``theta_mid`` when
+        forming ``J_h^-1 dr`` (measured: 1.3% vs 5% error in the least-squares ``J_c`` of one
+        25 s episode).
+    """
+    t = np.asarray(record["t"], dtype=float)
+    if len(t) < 2:
+        empty = {k: np.zeros((0, 2)) for k in ("theta", "theta_mid", "dtheta", "dr")}
+        return empty | {"t": np.zeros(0)}
+    dt = float(np.median(np.diff(t)))
+    k = max(1, int(round(every_s / dt)))
+    # sample at the steps whose vision exists, stepping k control periods
+    pos = np.asarray(record["vision"][point], dtype=float)
+    th = np.asarray(record["theta_cmd"], dtype=float)
+    idx = np.arange(k - 1, len(t), k)
+    a, b = idx[:-1], idx[1:]
+    dr = pos[b] - pos[a]
+    ok = np.all(np.isfinite(dr), axis=1)
+    return {
+        "t": t[a][ok],
+        "theta": th[a][ok],
+        "theta_mid": (0.5 * (th[a] + th[b]))[ok],
+        "dtheta": (th[b] - th[a])[ok],
+        "dr": dr[ok],
+    }
+
+
+def swing_commands(
+    theta_center: Sequence[float],
+    limits: np.ndarray,
+    rng: np.random.Generator,
+    *,
+    control_dt: float = 0.05,
+    amplitude_rad: float = 0.45,
+    period_s: float = 2.0,
+    elbow_jitter_rad: float = 0.15,
+) -> Iterator[np.ndarray]:
+    """An endless stream of swing commands: the shoulder swings, the elbow drifts at random.
+
+    Each swing (one period) draws a new shoulder amplitude ``U(0.6, 1) * amplitude_rad`` and a new
+    elbow offset ``U(-1, 1) * elbow_jitter_rad``, blended smoothly from the previous one.
+
+    Args:
+        theta_center: Centre posture, shape (2,), rad.
+        limits: Joint limits, shape (2, 2), rad.
+        rng: Random generator.
+        control_dt: Control period, s.
+        amplitude_rad: Largest shoulder amplitude, rad.
+        period_s: Swing period, s.
+        elbow_jitter_rad: Largest elbow offset from the centre, rad.
+
+    Yields:
+        Commands, shape (2,), rad, within the limits.
+    """
+    lim = _check_limits(limits)
+    c = np.asarray(theta_center, dtype=float)
+    k = 0
+    amp_prev, amp = 0.0, amplitude_rad * rng.uniform(0.6, 1.0)
+    el_prev, el = 0.0, elbow_jitter_rad * rng.uniform(-1.0, 1.0)
+    steps = max(2, int(round(period_s / control_dt)))
+    while True:
+        i = k % steps
+        if i == 0 and k > 0:
+            amp_prev, amp = amp, amplitude_rad * rng.uniform(0.6, 1.0)
+            el_prev, el = el, elbow_jitter_rad * rng.uniform(-1.0, 1.0)
+        w = 0.5 - 0.5 * np.cos(np.pi * (i + 1) / steps)  # smooth blend within the swing
+        a = (1 - w) * amp_prev + w * amp
+        e = (1 - w) * el_prev + w * el
+        tt = (k + 1) * control_dt
+        q = np.array([c[0] + a * np.sin(2 * np.pi * tt / period_s), c[1] + e])
+        yield np.clip(q, lim[:, 0], lim[:, 1])
+        k += 1
+
+
+def swing_until_hits(
+    arm: Any,
+    tracker: MarkerTracker | None,
+    rng: np.random.Generator,
+    *,
+    theta_center: Sequence[float] | None = None,
+    n_hits: int = 1,
+    max_time_s: float = 60.0,
+    after_hit_s: float = 1.5,
+    control_dt: float = 0.05,
+    on_step: StepCallback | None = None,
+    **swing_kwargs: Any,
+) -> dict[str, Any]:
+    """Swing the (stick-holding) arm until the palm switches report ``n_hits`` hits.
+
+    A hit is a rising edge of either switch (any contact that presses a pad: the robot does not
+    know which point touched). The run goes on ``after_hit_s`` after the last hit, or stops at
+    ``max_time_s``.
+
+    Args:
+        arm: The embodiment.
+        tracker: Marker tracker (vision recorded when given).
+        rng: Random generator for the swings.
+        theta_center: Centre posture, rad (default: the current command).
+        n_hits: Hits to collect.
+        max_time_s: Longest swing, s of robot time.
+        after_hit_s: Recording time after the last hit, s.
+        control_dt: Control period, s.
+        on_step: Extra per-step callback.
+        **swing_kwargs: Passed to :func:`swing_commands`.
+
+    Returns:
+        The record of :func:`~bodyschema.behaviour.recording.run_commands` plus ``hit_indices``
+        (steps of the rising edges, (H,) int) and ``hit_switch`` (which switch rose, (H,) int).
+    """
+    centre = arm.joint_angles() if theta_center is None else np.asarray(theta_center, float)
+    cmds = swing_commands(centre, arm.joint_limits, rng, control_dt=control_dt, **swing_kwargs)
+    n_max = int(round(max_time_s / control_dt))
+    state: dict[str, Any] = {"prev": np.zeros(2, bool), "hits": [], "which": [], "stop_at": None}
+
+    def _cb(k: int, sample: dict[str, Any], frame: np.ndarray | None) -> bool:
+        sw = np.asarray(sample["switches"], bool)
+        rise = sw & ~state["prev"]
+        state["prev"] = sw
+        if rise.any() and state["stop_at"] is None:
+            state["hits"].append(k)
+            state["which"].append(int(np.argmax(rise)))
+            if len(state["hits"]) >= n_hits:
+                state["stop_at"] = k + int(round(after_hit_s / control_dt))
+        stop = bool(on_step(k, sample, frame)) if on_step is not None else False
+        return stop or (state["stop_at"] is not None and k >= state["stop_at"])
+
+    def _limited() -> Iterator[np.ndarray]:
+        for i, q in enumerate(cmds):
+            if i >= n_max:
+                return
+            yield q
+
+    rec = run_commands(arm, _limited(), tracker=tracker, control_dt=control_dt, on_step=_cb)
+    rec["hit_indices"] = np.asarray(state["hits"], dtype=int)
+    rec["hit_switch"] = np.asarray(state["which"], dtype=int)
+    return rec

@@ -1,0 +1,278 @@
+"""Colour-marker tracking and camera-to-body calibration (OpenCV, no simulator).
+
+The tool-use robot tracks three coloured markers with one overhead camera: on the hand, on the tip
+of the stick and on the target (paper section 6: "we simplified this problem by attaching colored
+markers"). Each marker is found by an HSV threshold; its position in the image is the centroid
+(image moments) of the largest connected blob of its colour, and a marker with no blob of at least
+``min_area_px`` pixels is reported as not visible (NaN).
+
+Image positions become body-frame positions (metres on the table plane, x parallel to the torso, y
+forward) through a planar homography computed ONCE from calibration images (paper section 4.1: "we
+pre-calculate the transformation from camera-centered coordinates to body-centered coordinates ...
+using a set of perspective images collected with the camera before performing the actual
+experiments"): a calibration marker is shown at a grid of known positions on the marker plane and
+:func:`calibrate` fits ``cv2.findHomography`` from its pixel centroids to those positions.
+
+Everything here takes arrays, so it runs unchanged on a real camera's frames.
+
+Example:
+    >>> import numpy as np
+    >>> frame = np.zeros((240, 320, 3), np.uint8)
+    >>> frame[100:110, 50:60] = (255, 0, 0)          # a red 10x10 blob
+    >>> find_marker(frame, MARKERS["hand"]).round(1).tolist()
+    [54.5, 104.5]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import cv2
+import numpy as np
+
+from bodyschema.errors import InputError, SensorError
+
+__all__ = [
+    "MarkerSpec",
+    "MARKERS",
+    "MARKER_RGB",
+    "find_marker",
+    "Calibration",
+    "calibrate",
+    "MarkerTracker",
+]
+
+# Rendered colours of the markers, RGB in [0, 1]; the MJCF uses exactly these (emissive material).
+MARKER_RGB: dict[str, tuple[float, float, float]] = {
+    "hand": (1.0, 0.0, 0.0),  # red
+    "stick_tip": (0.0, 0.25, 1.0),  # blue
+    "target": (0.0, 0.85, 0.0),  # green
+    "calibration": (1.0, 0.0, 1.0),  # magenta
+}
+
+
+@dataclass(frozen=True)
+class MarkerSpec:
+    """HSV bands (OpenCV scale: H in [0, 180), S and V in [0, 255]) of one marker colour.
+
+    Attributes:
+        name: Marker name.
+        bands: One or more ``((h_lo, s_lo, v_lo), (h_hi, s_hi, v_hi))`` inclusive bands; red needs
+            two because its hue wraps around 0.
+        min_area_px: Smallest blob (pixels) accepted as the marker.
+    """
+
+    name: str
+    bands: tuple[tuple[tuple[int, int, int], tuple[int, int, int]], ...]
+    min_area_px: int = 4
+
+
+def _spec_for(name: str, rgb: tuple[float, float, float], half_width: int = 12) -> MarkerSpec:
+    px = np.uint8([[[round(255 * c) for c in rgb]]])
+    h = int(cv2.cvtColor(px, cv2.COLOR_RGB2HSV)[0, 0, 0])
+    lo, hi = h - half_width, h + half_width
+    s_lo, v_lo = 120, 90  # grey table, arm and stick have saturation well below 120
+    bands: list[tuple[tuple[int, int, int], tuple[int, int, int]]] = []
+    if lo < 0:  # hue wraps around 0 (red)
+        bands.append(((lo + 180, s_lo, v_lo), (179, 255, 255)))
+        lo = 0
+    if hi > 179:
+        bands.append(((0, s_lo, v_lo), (hi - 180, 255, 255)))
+        hi = 179
+    bands.append(((lo, s_lo, v_lo), (hi, 255, 255)))
+    return MarkerSpec(name=name, bands=tuple(bands))
+
+
+MARKERS: dict[str, MarkerSpec] = {n: _spec_for(n, c) for n, c in MARKER_RGB.items()}
+
+
+def _check_frame(frame: np.ndarray) -> np.ndarray:
+    img = np.asarray(frame)
+    if img.ndim != 3 or img.shape[2] != 3 or img.dtype != np.uint8:
+        raise InputError(
+            f"camera frame has shape {img.shape} and dtype {img.dtype}; expected (H, W, 3) uint8 RGB"
+        )
+    return img
+
+
+def _mask(hsv: np.ndarray, spec: MarkerSpec) -> np.ndarray:
+    mask = cv2.inRange(hsv, np.array(spec.bands[0][0], np.uint8), np.array(spec.bands[0][1], np.uint8))
+    for lo, hi in spec.bands[1:]:
+        mask = cv2.bitwise_or(mask, cv2.inRange(hsv, np.array(lo, np.uint8), np.array(hi, np.uint8)))
+    return mask
+
+
+def find_marker(frame: np.ndarray, spec: MarkerSpec, *, hsv: np.ndarray | None = None) -> np.ndarray:
+    """Pixel centroid of a marker in an RGB frame.
+
+    The centroid is the first image moment of the largest 8-connected blob of the marker's colour
+    (the blob search runs only inside the bounding box of the colour's pixels, which keeps it cheap
+    on small markers).
+
+    Args:
+        frame: RGB image, shape (H, W, 3), uint8.
+        spec: The marker's colour bands.
+        hsv: The frame already converted to HSV (saves a conversion when tracking several markers).
+
+    Returns:
+        ``(u, v)`` in pixels (column, row; pixel centres at integers), shape (2,), or ``[nan, nan]``
+        when no blob of at least ``spec.min_area_px`` pixels has the marker's colour.
+    """
+    img = _check_frame(frame)
+    if hsv is None:
+        hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
+    mask = _mask(hsv, spec)
+    pts = cv2.findNonZero(mask)
+    if pts is None or len(pts) < spec.min_area_px:
+        return np.full(2, np.nan)
+    x, y, w, h = cv2.boundingRect(pts)
+    roi = mask[y : y + h, x : x + w]
+    n, _, stats, centroids = cv2.connectedComponentsWithStats(roi, connectivity=8)
+    if n <= 1:
+        return np.full(2, np.nan)
+    areas = stats[1:, cv2.CC_STAT_AREA]
+    best = int(np.argmax(areas))
+    if areas[best] < spec.min_area_px:
+        return np.full(2, np.nan)
+    return np.asarray(centroids[1 + best], dtype=float) + (x, y)
+
+
+@dataclass
+class Calibration:
+    """A pixel -> body-frame homography of the marker plane.
+
+    Attributes:
+        homography: 3x3 matrix mapping homogeneous pixels ``(u, v, 1)`` to body ``(x, y, 1)``.
+        rms_error_m: Root-mean-square residual on the calibration points, m.
+        max_error_m: Largest residual on the calibration points, m.
+        n_points: Number of calibration points used.
+    """
+
+    homography: np.ndarray
+    rms_error_m: float = float("nan")
+    max_error_m: float = float("nan")
+    n_points: int = 0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def to_body(self, pixels: np.ndarray) -> np.ndarray:
+        """Map pixel coordinates to body-frame positions.
+
+        Args:
+            pixels: ``(u, v)`` pixels, shape (2,) or (N, 2); NaN rows stay NaN.
+
+        Returns:
+            Body-frame ``(x, y)`` in metres, same shape as ``pixels``.
+        """
+        p = np.asarray(pixels, dtype=float)
+        flat = p.reshape(-1, 2)
+        hom = np.c_[flat, np.ones(len(flat))] @ self.homography.T
+        out = hom[:, :2] / hom[:, 2:3]
+        return out.reshape(p.shape)
+
+    def to_pixels(self, body_xy: np.ndarray) -> np.ndarray:
+        """Map body-frame positions (m), shape (2,) or (N, 2), to pixels (inverse homography)."""
+        p = np.asarray(body_xy, dtype=float)
+        flat = p.reshape(-1, 2)
+        hom = np.c_[flat, np.ones(len(flat))] @ np.linalg.inv(self.homography).T
+        return (hom[:, :2] / hom[:, 2:3]).reshape(p.shape)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (for saving with a run)."""
+        return {
+            "homography": self.homography.tolist(),
+            "rms_error_m": self.rms_error_m,
+            "max_error_m": self.max_error_m,
+            "n_points": self.n_points,
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> Calibration:
+        """Inverse of :meth:`to_dict`."""
+        return cls(
+            homography=np.asarray(data["homography"], dtype=float).reshape(3, 3),
+            rms_error_m=float(data.get("rms_error_m", np.nan)),
+            max_error_m=float(data.get("max_error_m", np.nan)),
+            n_points=int(data.get("n_points", 0)),
+        )
+
+
+def calibrate(
+    frames: Iterable[np.ndarray],
+    body_xy: Sequence[Sequence[float]] | np.ndarray,
+    spec: MarkerSpec | None = None,
+) -> Calibration:
+    """Fit the camera-to-body homography from calibration images.
+
+    Args:
+        frames: One RGB frame (H, W, 3) uint8 per calibration position, each showing the calibration
+            marker.
+        body_xy: Known body-frame positions of the calibration marker, shape (N, 2), m.
+        spec: Colour of the calibration marker (default ``MARKERS["calibration"]``).
+
+    Returns:
+        The calibration with its residuals on the calibration points.
+
+    Raises:
+        SensorError: If fewer than 4 calibration markers were seen or the fit is degenerate.
+        InputError: If the number of frames and positions differ.
+    """
+    spec = spec or MARKERS["calibration"]
+    xy = np.asarray(body_xy, dtype=float).reshape(-1, 2)
+    pix = np.array([find_marker(f, spec) for f in frames], dtype=float).reshape(-1, 2)
+    if len(pix) != len(xy):
+        raise InputError(f"{len(pix)} calibration frames but {len(xy)} positions; give one each")
+    seen = np.all(np.isfinite(pix), axis=1)
+    if seen.sum() < 4:
+        raise SensorError(
+            f"calibration marker seen in {int(seen.sum())} of {len(pix)} frames; need >= 4 "
+            "(is the calibration grid inside the camera's view?)"
+        )
+    hmat, _ = cv2.findHomography(pix[seen], xy[seen], method=0)
+    if hmat is None or not np.all(np.isfinite(hmat)):
+        raise SensorError("calibration homography is degenerate (calibration points collinear?)")
+    cal = Calibration(homography=np.asarray(hmat, dtype=float), n_points=int(seen.sum()))
+    res = np.linalg.norm(cal.to_body(pix[seen]) - xy[seen], axis=1)
+    cal.rms_error_m = float(np.sqrt(np.mean(res**2)))
+    cal.max_error_m = float(res.max())
+    return cal
+
+
+class MarkerTracker:
+    """Finds named markers in frames and maps them to body-frame positions.
+
+    Args:
+        calibration: The camera-to-body calibration.
+        names: Markers to track (default hand, stick tip and target).
+        specs: Colour bands by name (default :data:`MARKERS`).
+    """
+
+    def __init__(
+        self,
+        calibration: Calibration,
+        names: Sequence[str] = ("hand", "stick_tip", "target"),
+        specs: Mapping[str, MarkerSpec] | None = None,
+    ) -> None:
+        specs = dict(specs or MARKERS)
+        unknown = [n for n in names if n not in specs]
+        if unknown:
+            raise InputError(f"no colour spec for marker(s) {unknown}; known: {sorted(specs)}")
+        self.calibration = calibration
+        self.names = tuple(names)
+        self.specs = {n: specs[n] for n in self.names}
+
+    def pixels(self, frame: np.ndarray) -> dict[str, np.ndarray]:
+        """Pixel centroid of each tracked marker, ``{name: (2,)}``; NaN when not visible."""
+        img = _check_frame(frame)
+        hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
+        return {n: find_marker(img, s, hsv=hsv) for n, s in self.specs.items()}
+
+    def positions(self, frame: np.ndarray) -> dict[str, np.ndarray]:
+        """Body-frame position of each tracked marker, ``{name: (2,)}`` in m; NaN when not visible."""
+        return {n: self.calibration.to_body(p) for n, p in self.pixels(frame).items()}
+
+    def positions_array(self, frame: np.ndarray) -> np.ndarray:
+        """Positions in ``names`` order, shape (len(names), 2), m; NaN rows for unseen markers."""
+        pos = self.positions(frame)
+        return np.stack([pos[n] for n in self.names])

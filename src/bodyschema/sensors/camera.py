@@ -1,0 +1,95 @@
+"""A fixed MuJoCo camera that returns RGB frames, as a CCD camera would.
+
+One :class:`mujoco.Renderer` is created per camera and reused for every frame (creating one per frame
+costs an OpenGL context each time); call :meth:`Camera.close` (or use the camera as a context
+manager) to free it. Create cameras inside the process that renders (spawned sweep workers make
+their own). Models that are rendered must switch shadows and multisampling off
+(``<quality shadowsize="0" offsamples="0"/>``): CPU rendering is otherwise 30-50x slower.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from bodyschema._mujoco import mujoco
+from bodyschema.errors import ConfigError, SensorError
+
+__all__ = ["Camera"]
+
+
+class Camera:
+    """Renders one named fixed camera of a model.
+
+    Args:
+        model: The compiled model.
+        camera: Name of a ``<camera>`` in the model.
+        width: Image width in pixels.
+        height: Image height in pixels.
+
+    Raises:
+        ConfigError: If the camera does not exist or the size exceeds the model's offscreen buffer.
+    """
+
+    def __init__(self, model: Any, camera: str, width: int, height: int) -> None:
+        cam_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
+        if cam_id < 0:
+            names = [model.camera(i).name for i in range(model.ncam)]
+            raise ConfigError(f"camera {camera!r} is not in the model; cameras: {names}")
+        if width > model.vis.global_.offwidth or height > model.vis.global_.offheight:
+            raise ConfigError(
+                f"camera size {width}x{height} exceeds the model's offscreen buffer "
+                f"{model.vis.global_.offwidth}x{model.vis.global_.offheight}; raise "
+                "<visual><global offwidth offheight> in the MJCF"
+            )
+        self.model = model
+        self.camera = camera
+        self.width = int(width)
+        self.height = int(height)
+        self._renderer: Any = None
+        self.frames_rendered = 0
+
+    def _ensure(self) -> Any:
+        if self._renderer is None:
+            try:
+                self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+            except Exception as exc:  # no OpenGL backend available
+                raise SensorError(
+                    f"cannot create the renderer for camera {self.camera!r}: {exc}; set MUJOCO_GL "
+                    "to egl or osmesa on a machine without a display"
+                ) from exc
+        return self._renderer
+
+    def frame(self, data: Any) -> np.ndarray:
+        """Render the camera's view of ``data``.
+
+        Args:
+            data: The ``MjData`` to render (kinematics must be current, e.g. after ``mj_step``).
+
+        Returns:
+            The image, shape (height, width, 3), uint8, top row first (a fresh array).
+        """
+        renderer = self._ensure()
+        renderer.update_scene(data, camera=self.camera)
+        img = renderer.render()
+        self.frames_rendered += 1
+        return np.array(img, dtype=np.uint8, copy=True)
+
+    def close(self) -> None:
+        """Free the renderer's OpenGL context (idempotent)."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def __enter__(self) -> Camera:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:  # best effort; close() is the contract
+        try:
+            self.close()
+        except Exception:
+            pass
