@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import signal
 import subprocess
 import sys
@@ -269,12 +270,11 @@ def test_local_and_ray_give_identical_summary(tmp_path: Path) -> None:
     assert len(_csv(tmp_path / "ray" / "summary.csv")) == 12
 
 
-# ---------------------------------------------------------------- a killed driver
-def test_killed_driver_then_rerun_completes_without_redoing(tmp_path: Path) -> None:
-    """SIGKILL the driver mid-sweep: finished cells stay, workers stop, the rerun only does the rest."""
-    out = tmp_path / "sw"
+# ---------------------------------------------------------------- interrupted drivers
+def _start_driver(tmp_path: Path, out: Path, workers: int) -> subprocess.Popen[str]:
+    """Start `bodyschema sweep` of the slow experiment (2 values x 4 seeds) in its own session."""
     argv = ["sweep", sweep_slow.NAME, "--vary", "scale=1,2", "--seeds", "0:4", "--set", "sleep_s=0.4",
-            "--workers", "1", "--out", str(out)]
+            "--workers", str(workers), "--out", str(out)]
     script = tmp_path / "driver.py"
     script.write_text(
         "import sys\n"
@@ -283,14 +283,43 @@ def test_killed_driver_then_rerun_completes_without_redoing(tmp_path: Path) -> N
         "from bodyschema.cli import main\n"
         f"if __name__ == '__main__':\n    sys.exit(main({argv!r}))\n"
     )
-    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
+    return subprocess.Popen([sys.executable, str(script)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, start_new_session=True, text=True)
+
+
+def _wait_for_cells(proc: subprocess.Popen[str], out: Path, n: int) -> None:
+    deadline = time.monotonic() + 40
+    while len(list(out.rglob("metrics.json"))) < n:
+        assert proc.poll() is None, "the sweep ended before it could be interrupted"
+        assert time.monotonic() < deadline, "the sweep made no progress"
+        time.sleep(0.05)
+
+
+def test_ctrl_c_keeps_complete_cells_and_leaves_no_partial_files(tmp_path: Path) -> None:
+    """Ctrl-C (SIGINT to the terminal's process group) exits 130, keeps finished cells, no half files."""
+    out = tmp_path / "sw"
+    proc = _start_driver(tmp_path, out, workers=2)
     try:
-        deadline = time.monotonic() + 40
-        while len(list(out.rglob("metrics.json"))) < 2:
-            assert proc.poll() is None, "the sweep ended before it could be killed"
-            assert time.monotonic() < deadline, "the sweep made no progress"
-            time.sleep(0.05)
+        _wait_for_cells(proc, out, 2)
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130 and "interrupted" in err
+    assert not _leftovers(out)
+    rows = _csv(out / "summary.csv")
+    done = {(r["cell"], r["seed"]) for r in rows if r["status"] == "ok"}
+    assert 2 <= len(done) < 8
+    assert json.loads((out / sweep_slow.NAME / "sweep.json").read_text())["state"] == "interrupted"
+
+
+def test_killed_driver_then_rerun_completes_without_redoing(tmp_path: Path) -> None:
+    """SIGKILL the driver mid-sweep: finished cells stay, workers stop, the rerun only does the rest."""
+    out = tmp_path / "sw"
+    proc = _start_driver(tmp_path, out, workers=1)
+    try:
+        _wait_for_cells(proc, out, 2)
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=10)
     finally:
