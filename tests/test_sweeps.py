@@ -18,9 +18,9 @@ from scipy import stats
 
 import sweep_slow
 from bodyschema.cli import main
-from bodyschema.errors import ConfigError, InputError
+from bodyschema.errors import ConfigError, InputError, UnknownNameError
 from bodyschema.experiments import registry
-from bodyschema.sweeps import mean_ci, parse_seeds, plan_sweep, run_sweep
+from bodyschema.sweeps import PRESETS, Preset, get_preset, mean_ci, parse_seeds, plan_sweep, run_sweep
 from bodyschema.sweeps.grid import Cell, cell_label
 
 TESTS = Path(__file__).parent
@@ -337,3 +337,19 @@ def test_killed_driver_then_rerun_completes_without_redoing(tmp_path: Path) -> N
     assert {p.parent: p.stat().st_mtime_ns for p in out.rglob("metrics.json") if p.parent in done} == done
     assert [r["status"] for r in _csv(out / "summary.csv")] == ["ok"] * 8
     assert not _leftovers(out)
+
+
+# ---------------------------------------------------------------- presets
+@pytest.mark.parametrize("preset", PRESETS, ids=lambda p: f"{p.experiment}-{p.name}")
+def test_paper_presets_validate_against_their_experiment(preset: Preset, tmp_path: Path) -> None:
+    """Each paper preset names keys and values its experiment's config accepts."""
+    if preset.experiment not in registry.names():
+        pytest.skip(f"{preset.experiment} is not registered")
+    plan = plan_sweep(preset.experiment, list(preset.vary), "0:2", quick=True, out=tmp_path)
+    assert len(plan.cells) == 2 * len(plan.vary[0][1])
+
+
+def test_unknown_preset_suggests_the_closest() -> None:
+    """A misspelt preset name is refused with the closest one and the experiment's list."""
+    with pytest.raises(UnknownNameError, match="did you mean 'delay'"):
+        get_preset("tool-use", "dealy")

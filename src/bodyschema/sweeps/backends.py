@@ -173,7 +173,8 @@ class RayBackend(Backend):
         workers: Cells at a time; also ``num_cpus`` of the local Ray started when ``address`` is
             ``None``.
         address: Address of an existing Ray cluster (``"auto"``, ``"ray://host:10001"``, ...);
-            bodyschema must be installed on its nodes.
+            bodyschema must be installed on its nodes, and the sweep folder must be on a file
+            system every node sees (cells are written by the workers).
     """
 
     name = "ray"
@@ -190,13 +191,20 @@ class RayBackend(Backend):
         if ray.is_initialized():
             self._started = False
         elif self.address is None:
-            ray.init(
-                num_cpus=self.workers,
-                include_dashboard=False,
-                log_to_driver=False,
-                logging_level=logging.ERROR,
-                configure_logging=True,
-            )
+            try:
+                ray.init(
+                    num_cpus=self.workers,
+                    include_dashboard=False,
+                    log_to_driver=False,
+                    logging_level=logging.ERROR,
+                    configure_logging=True,
+                )
+            except (RuntimeError, ConnectionError, OSError) as exc:
+                first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+                raise InputError(
+                    f"--backend ray: a local Ray could not be started ({first}); "
+                    "try --backend local, or start Ray yourself and pass --address"
+                ) from None
             self._started = True
         else:
             try:
