@@ -42,7 +42,7 @@ class Preset:
 
 PRESETS: tuple[Preset, ...] = (
     Preset(
-        "tool-use", "delay", ("timing.visuotactile_delay_s=0.0,0.1,0.2,0.4,0.8",),
+        "tool-use", "delay", ("timing.visuotactile_delay_s=0.0,0.1,0.25,0.5,1.0",),
         "incorporation rate against the delay between seen and felt contact (s)",
     ),
     Preset(
