@@ -22,13 +22,22 @@ What we choose where the paper is silent:
     * A touch is an event: each switch is latched from its first closure in a stream (:func:`latch`),
       the "step waveforms activated at time 0" of Fig. 12, so a brief accidental hit and a sustained
       press give the same ramp ``p``.  Streams are cut by the caller so that they hold one contact.
-    * ``p`` is integrated in seconds of closed switch (``sum y dt``), coded on ``[0, p_max]``;
-      ``d`` is coded on ``[0, d_max]``; both by 20 Gaussian kernels of width 4 spacings, thresholded
-      at half height to +-1 states (:class:`~bodyschema.models.coding.GaussianCode`).
-    * Learning uses every sample whose delayed visual value exists (``t - delay >= t[0]`` and finite
-      vision).  Each :meth:`VisuotactileMemory.learn_episode` stores the episode and presents all
-      stored episodes ``NNNConfig.epochs`` times (interleaved, so the last episode does not
-      overwrite the first).  The GNN learns each episode's contact steps (direction delayed too).
+    * ``p`` is integrated in seconds of closed switch (``sum y dt``).  ``d`` and ``p`` are each coded
+      by 20 Gaussian kernels of width 4 spacings, thresholded at half height to +-1 states
+      (:class:`~bodyschema.models.coding.GaussianCode`), on the range of the learned data unless
+      ``MemoryConfig.d_range`` / ``p_max`` fix it: the last 1.5 s of a hand approach spans a few
+      centimetres, which a fixed 0-30 cm code would resolve with one or two kernels.
+    * The NNN learns the samples after the touch onset (``p > 0``) whose delayed visual value exists
+      (``t - delay >= t[0]``, finite vision): before the onset ``p = 0`` carries no information and
+      its many conflicting ``d`` values would only blur the memory.  Each
+      :meth:`VisuotactileMemory.learn_episode` stores the episode; before the next recall
+      (:meth:`VisuotactileMemory.consolidate`) the NNN learns all stored episodes from zero weights,
+      interleaved, ``NNNConfig.epochs`` times, so the last episode does not overwrite the first.
+      The GNN learns each episode's contact steps with the direction delayed too.
+    * ``fit_window_s`` (the final 0.6 s of the recall window) is used for the lag fit below, and the
+      tolerances were set on synthetic streams (tests): at zero delay the best lag came out within
+      -0.1..+0.2 s for approach profiles from concave to convex, and at 0.5 s delay within
+      -0.6..-0.3 s, so ``lag_tol_s = 0.25`` separates them; delays of 0.25 s and less are accepted.
     * A recalled ``d`` exists only after the touch onset (``p > 0``); it is shifted back by the
       delay onto the visual time axis, so the recall window is ``[t_on - delay, t_on]``.
     * Rationalization of candidate ``c`` with observed ``d_c`` (:meth:`rationalize`) requires all of
