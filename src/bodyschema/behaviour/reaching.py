@@ -52,6 +52,8 @@ __all__ = [
     "approach_direction",
     "approach_start",
     "start_posture",
+    "arm_clearance",
+    "find_start",
     "PathPlan",
     "simulate_path",
     "plan_paths",
@@ -198,6 +200,57 @@ def start_posture(
         for cand in (th, th + np.array([2 * np.pi, 0.0]), th - np.array([2 * np.pi, 0.0])):
             if np.all(cand >= lim[:, 0]) and np.all(cand <= lim[:, 1]):
                 return cand
+    return None
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-12), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + t * ab)))
+
+
+def arm_clearance(theta: Sequence[float], l1: float, l_eff: float, point: Sequence[float]) -> float:
+    """Distance from ``point`` to the arm's centre lines (upper arm, and forearm out to ``l_eff``), m.
+
+    Args:
+        theta: Joint angles, shape (2,), rad.
+        l1: Upper-arm length, m.
+        l_eff: Length along the forearm to the effector (``l2``, or ``l2 + stick``), m.
+        point: A table point, shape (2,), m.
+    """
+    th = np.asarray(theta, dtype=float)
+    p = np.asarray(point, dtype=float)
+    elbow = l1 * np.array([np.cos(th[0]), np.sin(th[0])])
+    tip = elbow + l_eff * np.array([np.cos(th[0] + th[1]), np.sin(th[0] + th[1])])
+    return min(_segment_distance(p, np.zeros(2), elbow), _segment_distance(p, elbow, tip))
+
+
+def find_start(
+    l1: float,
+    l_eff: float,
+    target_xy: Sequence[float],
+    phi_deg: float,
+    limits: np.ndarray,
+    *,
+    distance: float = 0.06,
+    clearance: float = 0.04,
+    offsets_deg: Sequence[float] = (25.0, -25.0, 45.0, -45.0, 0.0),
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """A start point and posture for a reach along ``phi`` with the arm clear of the target.
+
+    Tries :func:`approach_start` with each offset in turn and keeps the first whose posture is
+    within the joint limits and whose links (out to the effector) pass at least ``clearance`` from
+    the target's centre. Uses the hand's a-priori kinematics (with ``l_eff = l2 + stick`` for an
+    experimenter placing the arm; the robot itself never needs the stick's length).
+
+    Returns:
+        ``(start_xy (2,) m, theta (2,) rad)``, or ``None`` if no offset works.
+    """
+    for off in offsets_deg:
+        start = approach_start(target_xy, phi_deg, distance, off)
+        th = start_posture(l1, l_eff, start, limits)
+        if th is not None and arm_clearance(th, l1, l_eff, target_xy) >= clearance:
+            return start, th
     return None
 
 

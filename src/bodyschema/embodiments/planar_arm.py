@@ -74,7 +74,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import model_validator
+from pydantic import ValidationInfo, field_validator
 
 from bodyschema._mujoco import load_model, mujoco
 from bodyschema.config import Config, apply_overrides, param
@@ -145,7 +145,11 @@ def _rgba(name: str) -> str:
 class PlanarArmConfig(Config):
     """Parameters of the planar-arm robot. The paper gives no dimensions: defaults are a small
     table-top robot (links of 10 cm, hobby-servo travel), chosen so that targets at 0.1-0.2 m are
-    reachable by hand and targets out to ~0.3 m only with the stick."""
+    reachable by hand and targets out to ~0.3 m only with the stick.
+
+    Build it through :func:`bodyschema.config.apply_overrides` or ``PlanarArm(**overrides)`` to get
+    a :class:`~bodyschema.errors.ConfigError` for a bad value (direct construction raises pydantic's
+    ``ValidationError``, a ``ValueError``)."""
 
     l1: float = param(0.10, unit="m", symbol="l_1", doc="upper-arm length (paper silent)", gt=0)
     l2: float = param(
@@ -160,6 +164,12 @@ class PlanarArmConfig(Config):
     )
     stick_radius: float = param(0.004, unit="m", doc="stick radius", gt=0, le=0.02)
     stick_density: float = param(400.0, unit="kg/m^3", doc="stick density (light wood)", gt=0)
+    shoulder_servo_deg: tuple[float, float] = param(
+        (-45.0, 225.0), unit="deg", doc="shoulder servo travel; the joint limits must lie inside it"
+    )
+    elbow_servo_deg: tuple[float, float] = param(
+        (-160.0, 160.0), unit="deg", doc="elbow servo travel; the joint limits must lie inside it"
+    )
     shoulder_limits_deg: tuple[float, float] = param(
         (-30.0, 210.0), unit="deg", doc="shoulder joint limits (a 240 deg servo sweep in front of the torso)"
     )
@@ -168,12 +178,6 @@ class PlanarArmConfig(Config):
         unit="deg",
         doc="elbow joint limits: one elbow posture (bent to the left) and no straight-arm singularity "
         "beyond 0 deg",
-    )
-    shoulder_servo_deg: tuple[float, float] = param(
-        (-45.0, 225.0), unit="deg", doc="shoulder servo travel; the joint limits must lie inside it"
-    )
-    elbow_servo_deg: tuple[float, float] = param(
-        (-160.0, 160.0), unit="deg", doc="elbow servo travel; the joint limits must lie inside it"
     )
     kp: float = param(2.0, unit="N m/rad", doc="servo position gain (follows within ~30 ms)", gt=0)
     kv: float = param(0.06, unit="N m s/rad", doc="servo velocity gain (near critical damping)", ge=0)
@@ -201,9 +205,14 @@ class PlanarArmConfig(Config):
     friction: float = param(0.3, doc="sliding friction of fingertip, stick and target", ge=0)
     hand_radius: float = param(0.010, unit="m", doc="fingertip cylinder radius", gt=0)
     target_radius: float = param(0.018, unit="m", doc="target cylinder radius", gt=0)
-    target_xy: tuple[float, float] = param((0.02, 0.17), unit="m", doc="initial target position on the table")
+    target_xy: tuple[float, float] = param(
+        (0.0, 0.12),
+        unit="m",
+        doc="initial target position on the table (the hand reaches it from "
+        "all four of the paper's approach directions)",
+    )
     initial_angles_deg: tuple[float, float] = param(
-        (60.0, 100.0), unit="deg", doc="rest posture (theta1, theta2)"
+        (-20.0, 130.0), unit="deg", doc="rest posture (theta1, theta2): hand at (0.06, 0.06) m"
     )
     cam_width: int = param(320, unit="px", doc="camera image width", ge=32, le=2048)
     cam_height: int = param(240, unit="px", doc="camera image height", ge=24, le=2048)
@@ -213,32 +222,36 @@ class PlanarArmConfig(Config):
         0.72, unit="m", doc="table width seen across the image (sets the field of view)", gt=0.1
     )
 
-    @model_validator(mode="after")
-    def _check_limits(self) -> PlanarArmConfig:
-        for joint, lim, servo in (
-            ("shoulder", self.shoulder_limits_deg, self.shoulder_servo_deg),
-            ("elbow", self.elbow_limits_deg, self.elbow_servo_deg),
-        ):
-            if not lim[0] < lim[1]:
-                raise ValueError(f"{joint}_limits_deg={list(lim)}: lower must be below upper")
-            if not servo[0] < servo[1]:
-                raise ValueError(f"{joint}_servo_deg={list(servo)}: lower must be below upper")
-            if lim[0] < servo[0] or lim[1] > servo[1]:
-                raise ValueError(
-                    f"{joint}_limits_deg={list(lim)} lies outside the servo travel "
-                    f"{list(servo)}; narrow the limits or widen {joint}_servo_deg"
-                )
-        lo, hi = self.initial_angles_deg
-        if not (
-            self.shoulder_limits_deg[0] <= lo <= self.shoulder_limits_deg[1]
-            and self.elbow_limits_deg[0] <= hi <= self.elbow_limits_deg[1]
-        ):
+    @field_validator("shoulder_limits_deg", "elbow_limits_deg")
+    @classmethod
+    def _limits_inside_servo(cls, lim: tuple[float, float], info: ValidationInfo) -> tuple[float, float]:
+        joint = str(info.field_name).split("_")[0]
+        servo = info.data.get(f"{joint}_servo_deg")
+        if not lim[0] < lim[1]:
+            raise ValueError("the lower limit must be below the upper one")
+        if servo is not None and (lim[0] < servo[0] or lim[1] > servo[1]):
             raise ValueError(
-                f"initial_angles_deg={list(self.initial_angles_deg)} is outside the joint limits"
+                f"the joint limits lie outside the {joint} servo travel {list(servo)} deg; narrow "
+                f"them or widen {joint}_servo_deg"
             )
-        if self.hand_radius <= self.stick_radius:
-            raise ValueError("hand_radius must exceed stick_radius")
-        return self
+        return lim
+
+    @field_validator("initial_angles_deg")
+    @classmethod
+    def _rest_inside_limits(cls, q: tuple[float, float], info: ValidationInfo) -> tuple[float, float]:
+        for j, name in enumerate(("shoulder_limits_deg", "elbow_limits_deg")):
+            lim = info.data.get(name)
+            if lim is not None and not lim[0] <= q[j] <= lim[1]:
+                raise ValueError(f"angle {j + 1} is outside {name}={list(lim)}")
+        return q
+
+    @field_validator("hand_radius")
+    @classmethod
+    def _hand_wider_than_stick(cls, r: float, info: ValidationInfo) -> float:
+        stick = info.data.get("stick_radius")
+        if stick is not None and r <= stick:
+            raise ValueError(f"the fingertip must be wider than the stick (stick_radius={stick})")
+        return r
 
 
 @dataclass(frozen=True)
