@@ -22,10 +22,15 @@ MAX_PANELS = 6
 
 
 def figure_metrics(experiment: str, rows: Sequence[CellRow]) -> list[str]:
-    """Metrics drawn: the spec's compared quantities that are numbers, else every scalar metric."""
+    """Metrics drawn: the spec's compared quantities that are numbers, else every scalar metric.
+
+    A metric is drawn only if some complete cell holds a number (or boolean) for it.
+    """
     present: list[str] = []
     for r in rows:
-        present += [k for k in r.metrics if k not in present]
+        present += [
+            k for k, v in r.metrics.items() if isinstance(v, bool | int | float) and k not in present
+        ]
     try:
         spec = registry.get(experiment)
         compared = [c.key for c in spec.comparisons if c.key in present]
@@ -123,6 +128,7 @@ def sweep_figures(record: SweepRecord) -> list[Path]:
         for j in range(len(metrics), nrows * ncols):
             axes[j // ncols, j % ncols].set_visible(False)
         n = len(record.seeds)
-        fig.suptitle(f"{record.experiment}: mean over {n} seed(s), 95% CI (Student t)", fontsize=10)
+        title = f"{record.experiment}: mean over the complete seeds (of {n}), 95% CI (Student t)"
+        fig.suptitle(title, fontsize=10)
         paths.append(save_figure(fig, figure_path(record.root, record.experiment, key)))
     return paths
