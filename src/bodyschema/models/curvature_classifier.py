@@ -1,0 +1,86 @@
+"""Curvature classification of tactile patterns (paper 001, section 5).
+
+A fully connected network of 256, 8, 5 and 10 units trained by back-propagation: scikit-learn's
+:class:`~sklearn.neural_network.MLPClassifier` with hidden layers (8, 5), after standardising each
+site.  Ten classes split 10-30 mm evenly (2 mm per class).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from sklearn.neural_network import MLPClassifier
+from sklearn.pipeline import make_pipeline
+from sklearn.preprocessing import StandardScaler
+
+from bodyschema.errors import InputError
+
+__all__ = ["CurvatureClassifier", "radius_class", "class_edges"]
+
+
+def class_edges(r_min: float = 0.010, r_max: float = 0.030, n_classes: int = 10) -> np.ndarray:
+    """Class boundaries, shape (n_classes + 1,), m."""
+    return np.linspace(r_min, r_max, n_classes + 1)
+
+
+def radius_class(radius: float | np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Class index of each radius (m).
+
+    Raises:
+        InputError: For a radius outside the classes' range.
+    """
+    r = np.asarray(radius, dtype=float)
+    if np.any((r < edges[0]) | (r > edges[-1])):
+        raise InputError(f"radius outside the classified range {edges[0] * 1e3:.1f}-{edges[-1] * 1e3:.1f} mm")
+    return np.clip(np.searchsorted(edges, r, side="right") - 1, 0, len(edges) - 2)
+
+
+class CurvatureClassifier:
+    """A 256-8-5-10 back-propagation network on tactile patterns.
+
+    Args:
+        hidden: Hidden layer sizes (paper: 8 and 5).
+        seed: Seed of the network's initial weights.
+        l2: L2 penalty (scikit-learn ``alpha``).
+        max_iter: Training iterations.
+    """
+
+    def __init__(
+        self, hidden: tuple[int, ...] = (8, 5), seed: int = 0, l2: float = 1e-3, max_iter: int = 3000
+    ):
+        self.hidden = tuple(hidden)
+        self.pipeline = make_pipeline(
+            StandardScaler(),
+            MLPClassifier(
+                hidden_layer_sizes=self.hidden,
+                solver="lbfgs",
+                alpha=l2,
+                max_iter=max_iter,
+                random_state=int(seed),
+            ),
+        )
+        self.fitted = False
+
+    @staticmethod
+    def _x(patterns: np.ndarray) -> np.ndarray:
+        x = np.asarray(patterns, dtype=float)
+        if x.ndim == 3:
+            x = x.reshape(len(x), -1)
+        if x.ndim != 2 or not np.all(np.isfinite(x)):
+            raise InputError(f"patterns must be finite, shape (B, 16, 16) or (B, 256); got {x.shape}")
+        return x
+
+    def fit(self, patterns: np.ndarray, labels: np.ndarray) -> CurvatureClassifier:
+        """Train on patterns (B, 16, 16) with class labels (B,)."""
+        self.pipeline.fit(self._x(patterns), np.asarray(labels))
+        self.fitted = True
+        return self
+
+    def predict(self, patterns: np.ndarray) -> np.ndarray:
+        """Class labels of patterns (B, 16, 16), shape (B,)."""
+        if not self.fitted:
+            raise InputError("the curvature classifier is not trained; call fit() first")
+        return self.pipeline.predict(self._x(patterns))
+
+    def accuracy(self, patterns: np.ndarray, labels: np.ndarray) -> float:
+        """Fraction of patterns classified correctly."""
+        return float(np.mean(self.predict(patterns) == np.asarray(labels)))

@@ -1,0 +1,176 @@
+"""Feature maps, motor maps and the cutaneo-motor coordination of paper 001, eqs. (3)-(6).
+
+Three pathways (paper Fig. 5): the centroid shift across the finger x^c drives the feature map F^x and
+through the motor map M^alpha the output unit u_alpha; the shift along the finger y^c drives F^y and
+u_theta; the log intensity ratio p drives F^p and u_z.
+
+* Eq. (3): unit k of a map has a Gaussian tuning ``U_k = A exp(-(f - f_k)^2 / (2 sigma^2))``.
+* Eq. (4) (with the index the print dropped): ``f_k = k (f_sup - f_inf) / N + f_inf``, k = 1..N.
+* Eq. (5): ``U_out = (1 / A_out) sum_k w_k U_k``; ``A_out`` normalises by the summed activation of a
+  map whose input sits mid-range, ``sqrt(2 pi) sigma / spacing``.  The direction is the sign of
+  ``U_out`` when ``|U_out| > tau``, otherwise "undetermined" (0).
+* Eq. (6): error correction ``w_k += epsilon (S(delta q) - U_out) U_k`` with the encoder's sign S.
+
+Features enter in each map's own units (``unit``): sigma = 1 and A = 1 as in the paper then mean one
+unit of the feature.  A feature beyond the sensitivity range is clipped to the border unit's centre,
+so a large change still drives the map's edge instead of silencing it.  Pure NumPy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bodyschema.errors import ConfigError, InputError
+
+__all__ = ["GaussianFeatureMap", "MotorMap", "CutaneoMotorCoordination", "DOFS"]
+
+DOFS: tuple[str, ...] = ("alpha", "theta", "z")  # output units, fed by F^x, F^y, F^p
+
+
+@dataclass
+class GaussianFeatureMap:
+    """A 1-D map of N Gaussian units, eqs. (3)-(4).
+
+    Args:
+        n_units: N.
+        f_inf: Lower end of the sensitivity range, in map units.
+        f_sup: Upper end of the sensitivity range, in map units.
+        sigma: Tuning width, map units.
+        amplitude: A.
+        unit: Size of one map unit in the feature's own SI unit (e.g. 1e-4 m for 0.1 mm).
+    """
+
+    n_units: int = 100
+    f_inf: float = -40.0
+    f_sup: float = 40.0
+    sigma: float = 1.0
+    amplitude: float = 1.0
+    unit: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.n_units < 2 or not self.f_sup > self.f_inf or self.sigma <= 0 or self.unit <= 0:
+            raise ConfigError(
+                f"feature map needs n_units >= 2, f_sup > f_inf, sigma > 0, unit > 0; got "
+                f"n={self.n_units}, range=({self.f_inf}, {self.f_sup}), sigma={self.sigma}, unit={self.unit}"
+            )
+        k = np.arange(1, self.n_units + 1)
+        self.centres = k * (self.f_sup - self.f_inf) / self.n_units + self.f_inf
+
+    @property
+    def spacing(self) -> float:
+        """Distance between adjacent unit centres, map units."""
+        return (self.f_sup - self.f_inf) / self.n_units
+
+    def activation(self, feature: float | np.ndarray) -> np.ndarray:
+        """Unit activations for a feature value (SI units), shape (N,) or (B, N) for a batch."""
+        f = np.asarray(feature, dtype=float) / self.unit
+        if not np.all(np.isfinite(f)):
+            raise InputError("feature value is NaN or inf; a pattern without contact has no features")
+        # a feature beyond the sensitivity range excites the border units (the map saturates)
+        f = np.clip(f, self.centres[0], self.centres[-1])
+        d = f[..., None] - self.centres
+        return self.amplitude * np.exp(-(d**2) / (2.0 * self.sigma**2))
+
+
+@dataclass
+class MotorMap:
+    """Weights linking a feature map to one output unit, eqs. (5)-(6).
+
+    Args:
+        fmap: The feature map.
+        weights: Initial weights, shape (N,).
+        tau: Threshold on |U_out| below which the direction is undetermined.
+    """
+
+    fmap: GaussianFeatureMap
+    weights: np.ndarray
+    tau: float = 0.5
+
+    def __post_init__(self) -> None:
+        self.weights = np.asarray(self.weights, dtype=float).copy()
+        if self.weights.shape != (self.fmap.n_units,):
+            raise ConfigError(f"motor map weights shape {self.weights.shape} != ({self.fmap.n_units},)")
+        self.norm = float(np.sqrt(2.0 * np.pi) * self.fmap.sigma * self.fmap.amplitude / self.fmap.spacing)
+
+    def output(self, feature: float | np.ndarray) -> np.ndarray:
+        """U_out of eq. (5) for one feature value or a batch, shape () or (B,)."""
+        return self.fmap.activation(feature) @ self.weights / self.norm
+
+    def direction(self, feature: float | np.ndarray) -> np.ndarray:
+        """+1, -1, or 0 (undetermined) per eq. (5) and the threshold tau."""
+        u = self.output(feature)
+        return np.where(np.abs(u) > self.tau, np.sign(u), 0.0)
+
+    def learn(self, feature: float, teacher: float, epsilon: float) -> float:
+        """One error-correction step, eq. (6); returns the output before the step."""
+        act = self.fmap.activation(feature)
+        u = float(act @ self.weights / self.norm)
+        self.weights += epsilon * (float(teacher) - u) * act
+        return u
+
+
+class CutaneoMotorCoordination:
+    """The three pathways F^x -> u_alpha, F^y -> u_theta, F^p -> u_z.
+
+    Args:
+        maps: Feature maps for (x^c, y^c, p), in that order.
+        rng: Generator for the random initial weights.
+        init_scale: Half range of the uniform random initial weights.
+        tau: Output threshold.
+        epsilon: Learning rate of eq. (6).
+    """
+
+    def __init__(
+        self,
+        maps: tuple[GaussianFeatureMap, GaussianFeatureMap, GaussianFeatureMap],
+        rng: np.random.Generator,
+        init_scale: float = 0.5,
+        tau: float = 0.5,
+        epsilon: float = 0.05,
+    ) -> None:
+        if not 0 < epsilon <= 1:
+            raise ConfigError(f"epsilon={epsilon}: expected 0 < epsilon <= 1 (paper 0.05)")
+        self.epsilon = epsilon
+        self.motor = tuple(
+            MotorMap(fm, rng.uniform(-init_scale, init_scale, fm.n_units), tau=tau) for fm in maps
+        )
+
+    def weights(self) -> np.ndarray:
+        """Motor-map weights, shape (3, N): rows alpha, theta, z."""
+        return np.stack([m.weights for m in self.motor])
+
+    def outputs(self, change: np.ndarray) -> np.ndarray:
+        """Output units (u_alpha, u_theta, u_z) for feature changes (dx, dy, dp), shape (..., 3)."""
+        c = np.asarray(change, dtype=float)
+        return np.stack([m.output(c[..., k]) for k, m in enumerate(self.motor)], axis=-1)
+
+    def directions(self, change: np.ndarray) -> np.ndarray:
+        """Estimated movement directions (alpha, theta, z): +1, -1 or 0 (undetermined)."""
+        c = np.asarray(change, dtype=float)
+        return np.stack([m.direction(c[..., k]) for k, m in enumerate(self.motor)], axis=-1)
+
+    def learn(self, change: np.ndarray, teacher: np.ndarray) -> np.ndarray:
+        """Eq. (6) on all three pathways; ``teacher`` is S(delta alpha, delta theta, delta z)."""
+        c = np.asarray(change, dtype=float)
+        s = np.asarray(teacher, dtype=float)
+        return np.array([m.learn(float(c[k]), float(s[k]), self.epsilon) for k, m in enumerate(self.motor)])
+
+    def score(self, change: np.ndarray, teacher: np.ndarray) -> dict[str, np.ndarray]:
+        """Fractions correct / uncertain / wrong per degree of freedom on a batch.
+
+        Args:
+            change: Feature changes, shape (B, 3).
+            teacher: True signs, shape (B, 3).
+
+        Returns:
+            ``{"correct", "uncertain", "wrong"}`` each of shape (3,) in DOFS order.
+        """
+        d = self.directions(change)
+        s = np.asarray(teacher, dtype=float)
+        return {
+            "correct": np.mean(d == s, axis=0),
+            "uncertain": np.mean(d == 0, axis=0),
+            "wrong": np.mean((d != 0) & (d != s), axis=0),
+        }

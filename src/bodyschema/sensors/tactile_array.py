@@ -1,0 +1,318 @@
+"""The ARTS space-variant piezoresistive tactile array (paper 001, Fig. 8).
+
+16 x 16 sensing sites (the crossings of two sets of conductive strips) over 2.92 x 3.07 cm, dense in a
+central "tactile fovea" and sparser towards the periphery; 50 Hz frames; usable from about 0.1 to
+20 N.  The array turns a penetration-depth field of the pad into a frame in four stages:
+
+1. **Elastic foundation** (Winkler): the elastomer pressure at each pad point is proportional to the
+   local penetration, ``p = k_w * delta`` (Pa), with foundation modulus ``k_w`` (Pa/m).  Its integral
+   over the pad is the normal force the pad carries (:meth:`TactileArray.total_force`), which the
+   experiment compares with the wrist force/torque sensor.
+2. **Site sampling**: each site reads the pressure under it spread by the elastomer (a Gaussian of
+   ``spread`` m), at the site's position on the pad (the mounting may be rotated).
+3. **Piezoresistive response**: ``r = 1 - exp(-p / p_sat)`` (saturation), zero below the threshold
+   pressure ``p_min``, times a fixed per-site gain (mismatch between sites), zero at dead sites, plus
+   Gaussian noise, clipped to [0, 1] and quantised by an ``adc_bits`` converter.
+4. **Pre-filter**: the paper's Gaussian filter against sensor noise (``prefilter_sigma`` sites).
+
+Frames are indexed ``frame[i, j]`` with ``i`` along the finger's lateral axis x_f and ``j`` along its
+major axis y_f, as the paper's eq. (1) sums ``i T(i, j)`` for x and ``j T(i, j)`` for y.
+
+Layout: the paper gives the extent and "a resolution from 1.8 mm in the fovea to 4.4 mm in the
+periphery".  Fifteen gaps cannot range from 1.8 to 4.4 mm inside 29.2 mm (two 4.4 mm edge gaps and
+thirteen 1.8 mm gaps already need 32.2 mm), so we read the resolution as the diagonal of a cell: gaps
+grow from 1.8/sqrt(2) = 1.27 mm at the centre to 4.4/sqrt(2) = 3.11 mm at the edge as
+``g(m) = g_f + (g_p - g_f) (m / 7)^q`` (m = gaps from the centre), with ``q`` solved per axis so the
+extents are exactly 29.2 and 30.7 mm.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy import ndimage, sparse
+
+from bodyschema.errors import ConfigError, InputError
+from bodyschema.sensors import check_finite
+
+__all__ = ["ArtsLayout", "TactileArraySpec", "TactileArray", "gap_profile"]
+
+N_SITES = 16
+FRAME_RATE_HZ = 50.0
+
+
+def gap_profile(extent: float, fovea: float, periphery: float, n_sites: int = N_SITES) -> np.ndarray:
+    """Gaps between adjacent sites along one axis, shape (n_sites - 1,), m.
+
+    Args:
+        extent: Distance between the first and last site, m.
+        fovea: Gap at the centre, m.
+        periphery: Gap at the edges, m.
+        n_sites: Number of sites on the axis.
+
+    Raises:
+        ConfigError: If the extent cannot be met with gaps between ``fovea`` and ``periphery``.
+    """
+    n_gaps = n_sites - 1
+    half = n_gaps // 2
+    m = np.abs(np.arange(n_gaps) - half) / half
+
+    def total(q: float) -> float:
+        return float(np.sum(fovea + (periphery - fovea) * m**q))
+
+    lo_q, hi_q = 1e-3, 60.0
+    if not total(hi_q) <= extent <= total(lo_q):
+        raise ConfigError(
+            f"array extent {extent * 1e3:.2f} mm cannot be met by {n_gaps} gaps from "
+            f"{fovea * 1e3:.2f} to {periphery * 1e3:.2f} mm (possible {total(hi_q) * 1e3:.2f}-"
+            f"{total(lo_q) * 1e3:.2f} mm)"
+        )
+    for _ in range(80):  # total(q) decreases with q
+        mid = 0.5 * (lo_q + hi_q)
+        if total(mid) > extent:
+            lo_q = mid
+        else:
+            hi_q = mid
+    q = 0.5 * (lo_q + hi_q)
+    return fovea + (periphery - fovea) * m**q
+
+
+@dataclass(frozen=True)
+class ArtsLayout:
+    """Site positions of the space-variant array on the pad (nominal, as designed).
+
+    Attributes:
+        extent_x: Extent across the finger, m (paper 2.92 cm).
+        extent_y: Extent along the finger, m (paper 3.07 cm).
+        resolution_fovea: Cell diagonal in the fovea, m (paper 1.8 mm).
+        resolution_periphery: Cell diagonal at the periphery, m (paper 4.4 mm).
+    """
+
+    extent_x: float = 0.0292
+    extent_y: float = 0.0307
+    resolution_fovea: float = 0.0018
+    resolution_periphery: float = 0.0044
+
+    def axis(self, extent: float) -> np.ndarray:
+        """Site coordinates along one axis, centred on 0, shape (16,), m."""
+        s2 = math.sqrt(2.0)
+        g = gap_profile(extent, self.resolution_fovea / s2, self.resolution_periphery / s2)
+        pos = np.concatenate([[0.0], np.cumsum(g)])
+        return pos - pos[-1] / 2.0
+
+    @property
+    def x(self) -> np.ndarray:
+        """Site x coordinates (lateral), shape (16,), m."""
+        return self.axis(self.extent_x)
+
+    @property
+    def y(self) -> np.ndarray:
+        """Site y coordinates (along the finger), shape (16,), m."""
+        return self.axis(self.extent_y)
+
+    @staticmethod
+    def _cell(pos: np.ndarray) -> np.ndarray:
+        gaps = np.diff(pos)
+        return 0.5 * (np.concatenate([[gaps[0]], gaps]) + np.concatenate([gaps, [gaps[-1]]]))
+
+    def cell_areas(self) -> np.ndarray:
+        """Area of the pad each site stands for (its Voronoi cell), shape (16, 16) [i, j], m^2."""
+        return np.outer(self._cell(self.x), self._cell(self.y))
+
+    def grid(self) -> tuple[np.ndarray, np.ndarray]:
+        """Site coordinates as two (16, 16) arrays indexed [i, j] (i along x, j along y), m."""
+        return np.meshgrid(self.x, self.y, indexing="ij")
+
+
+@dataclass(frozen=True)
+class TactileArraySpec:
+    """Parameters of the array's physics and electronics (SI units).
+
+    Attributes:
+        foundation_modulus: Winkler modulus k_w of the elastomer, Pa/m (E / thickness).
+        spread: Standard deviation of the elastomer's pressure spread, m.
+        p_sat: Saturation pressure of the piezoresistive response, Pa.
+        p_min: Pressure below which a site does not respond, Pa.
+        gain_std: Standard deviation of the per-site gain mismatch (fraction).
+        noise_std: Standard deviation of the additive noise, fraction of full scale.
+        dead_fraction: Fraction of sites that read zero.
+        mount_rotation_deg: Rotation of the array on the pad about the pad normal, degrees.
+        gain_drift: Common multiplicative drift of all gains (0 = none; 0.2 = +20 %).
+        adc_bits: Resolution of the converter, bits.
+        prefilter_sigma: The paper's Gaussian pre-filter, in sites (0 = off).
+        max_force: Upper end of the usable range, N (paper 20 N).
+    """
+
+    foundation_modulus: float = 2.5e8
+    spread: float = 0.0006
+    p_sat: float = 2.0e5
+    p_min: float = 2.0e3
+    gain_std: float = 0.05
+    noise_std: float = 0.005
+    dead_fraction: float = 0.0
+    mount_rotation_deg: float = 0.0
+    gain_drift: float = 0.0
+    adc_bits: int = 10
+    prefilter_sigma: float = 0.7
+    max_force: float = 20.0
+
+    def __post_init__(self) -> None:
+        checks = {
+            "foundation_modulus": self.foundation_modulus > 0,
+            "spread": self.spread >= 0,
+            "p_sat": self.p_sat > 0,
+            "p_min": self.p_min >= 0,
+            "gain_std": 0 <= self.gain_std < 0.5,
+            "noise_std": 0 <= self.noise_std < 0.5,
+            "dead_fraction": 0 <= self.dead_fraction < 1,
+            "adc_bits": 4 <= self.adc_bits <= 16,
+            "prefilter_sigma": self.prefilter_sigma >= 0,
+            "max_force": self.max_force > 0,
+        }
+        for name, ok in checks.items():
+            if not ok:
+                raise ConfigError(f"tactile array {name}={getattr(self, name)!r} is out of range")
+
+
+class TactileArray:
+    """A 16 x 16 ARTS array attached to a pad grid.
+
+    Args:
+        grid_u: Pad grid coordinates across the finger, shape (nu,), m.
+        grid_v: Pad grid coordinates along the finger, shape (nv,), m.
+        spec: Physics and electronics.
+        rng: Generator for the sensor's fixed imperfections (gains, dead sites) and its noise.
+        layout: Site layout.
+    """
+
+    def __init__(
+        self,
+        grid_u: np.ndarray,
+        grid_v: np.ndarray,
+        spec: TactileArraySpec,
+        rng: np.random.Generator,
+        layout: ArtsLayout | None = None,
+    ) -> None:
+        self.grid_u = np.asarray(grid_u, dtype=float)
+        self.grid_v = np.asarray(grid_v, dtype=float)
+        self.layout = layout or ArtsLayout()
+        self.rng = rng
+        self.pitch = float(self.grid_u[1] - self.grid_u[0])
+        self.cell_area = self.pitch * float(self.grid_v[1] - self.grid_v[0])
+        self.frames_read = 0
+        self._gain_base = 1.0 + spec.gain_std * rng.standard_normal((N_SITES, N_SITES))
+        self._dead_order = rng.permutation(N_SITES * N_SITES)
+        self.spec = spec
+        self._configure(spec)
+
+    # ------------------------------------------------------------------ set-up
+    def _configure(self, spec: TactileArraySpec) -> None:
+        self.spec = spec
+        xs, ys = self.layout.grid()
+        a = math.radians(spec.mount_rotation_deg)
+        ca, sa = math.cos(a), math.sin(a)
+        # physical positions of the sites on the pad (the robot keeps believing the nominal layout)
+        self.site_u = ca * xs - sa * ys
+        self.site_v = sa * xs + ca * ys
+        self._weights = self._sampling_matrix(self.site_u.ravel(), self.site_v.ravel(), spec.spread)
+        self.gain = self._gain_base * (1.0 + spec.gain_drift)
+        n_dead = int(round(spec.dead_fraction * N_SITES * N_SITES))
+        dead = np.zeros(N_SITES * N_SITES, dtype=bool)
+        dead[self._dead_order[:n_dead]] = True
+        self.dead = dead.reshape(N_SITES, N_SITES)
+
+    def _sampling_matrix(self, su: np.ndarray, sv: np.ndarray, spread: float) -> sparse.csr_matrix:
+        """Sparse (256, nv * nu) weights: Gaussian spread of the pressure sampled at the sites."""
+        nu, nv = len(self.grid_u), len(self.grid_v)
+        sig = max(spread, 0.5 * self.pitch)
+        rows, cols, vals = [], [], []
+        for k, (u0, v0) in enumerate(zip(su, sv, strict=True)):
+            iu = np.flatnonzero(np.abs(self.grid_u - u0) <= 3 * sig)
+            iv = np.flatnonzero(np.abs(self.grid_v - v0) <= 3 * sig)
+            if iu.size == 0 or iv.size == 0:
+                raise ConfigError(
+                    f"tactile site {k} at ({u0 * 1e3:.1f}, {v0 * 1e3:.1f}) mm lies off the pad grid"
+                )
+            wu = np.exp(-0.5 * ((self.grid_u[iu] - u0) / sig) ** 2)
+            wv = np.exp(-0.5 * ((self.grid_v[iv] - v0) / sig) ** 2)
+            w = np.outer(wv, wu)
+            w /= w.sum()
+            jj, ii = np.meshgrid(iv, iu, indexing="ij")
+            rows.append(np.full(w.size, k))
+            cols.append((jj * nu + ii).ravel())
+            vals.append(w.ravel())
+        return sparse.csr_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(N_SITES * N_SITES, nu * nv),
+        )
+
+    def calibrate(self, foundation_modulus: float) -> None:
+        """Set the foundation modulus found by calibrating against a force sensor, Pa/m."""
+        if not foundation_modulus > 0:
+            raise ConfigError(f"foundation modulus {foundation_modulus} Pa/m: expected a positive value")
+        self._configure(replace(self.spec, foundation_modulus=float(foundation_modulus)))
+
+    def damage(
+        self,
+        dead_fraction: float | None = None,
+        mount_rotation_deg: float | None = None,
+        gain_drift: float | None = None,
+    ) -> None:
+        """Age or damage the sensor in place (dead sites, a rotated mounting, a gain drift).
+
+        Dead sites are taken in a fixed random order, so a larger fraction keeps the earlier ones dead.
+        """
+        changes = {
+            k: v
+            for k, v in (
+                ("dead_fraction", dead_fraction),
+                ("mount_rotation_deg", mount_rotation_deg),
+                ("gain_drift", gain_drift),
+            )
+            if v is not None
+        }
+        self._configure(replace(self.spec, **changes))
+
+    # ------------------------------------------------------------------ physics
+    def pressure(self, penetration: np.ndarray) -> np.ndarray:
+        """Elastic-foundation pressure of a penetration field, same shape, Pa."""
+        pen = self._check(penetration)
+        return self.spec.foundation_modulus * np.maximum(pen, 0.0)
+
+    def total_force(self, penetration: np.ndarray) -> float:
+        """Normal force carried by the pad, N: the pressure integrated over the grid cells."""
+        return float(self.pressure(penetration).sum() * self.cell_area)
+
+    def site_pressure(self, penetration: np.ndarray) -> np.ndarray:
+        """Pressure under each site, shape (16, 16), Pa (before the electronics)."""
+        p = self.pressure(penetration).ravel()
+        return (self._weights @ p).reshape(N_SITES, N_SITES)
+
+    def _check(self, penetration: np.ndarray) -> np.ndarray:
+        pen = np.asarray(penetration, dtype=float)
+        if pen.shape != (len(self.grid_v), len(self.grid_u)):
+            raise InputError(
+                f"penetration field has shape {pen.shape}; expected "
+                f"{(len(self.grid_v), len(self.grid_u))} (pad grid nv x nu)"
+            )
+        check_finite("tactile_array", self.frames_read, pen)
+        return pen
+
+    # ------------------------------------------------------------------ frames
+    def frame(self, penetration: np.ndarray, *, prefilter: bool = True) -> np.ndarray:
+        """One 50 Hz frame, shape (16, 16), in [0, 1] of full scale (see the module docstring)."""
+        sp = self.spec
+        p = self.site_pressure(penetration)
+        r = np.where(p >= sp.p_min, 1.0 - np.exp(-p / sp.p_sat), 0.0) * self.gain
+        r = np.where(self.dead, 0.0, r)
+        if sp.noise_std > 0:
+            r = r + sp.noise_std * self.rng.standard_normal(r.shape)
+            r = np.where(self.dead, 0.0, r)
+        levels = 2**sp.adc_bits - 1
+        r = np.round(np.clip(r, 0.0, 1.0) * levels) / levels
+        if prefilter and sp.prefilter_sigma > 0:
+            r = ndimage.gaussian_filter(r, sp.prefilter_sigma, mode="constant")
+        self.frames_read += 1
+        return r
