@@ -328,3 +328,24 @@ def test_touch_switch_threshold_hysteresis_debounce():
         TouchSwitches(0.0)
     with pytest.raises(InputError):
         sw.update([np.nan, 0.0])
+
+
+def test_controller_kinematics_match_models_and_mujoco(rig):
+    """The reaching controller's J_h and forward map equal models.kinematics (eq. 9), and the
+    forward map puts the hand and the stick tip where MuJoCo has them."""
+    arm, _, _ = rig
+    c = arm.config
+    hand = reaching.hand_effector(c.l1, c.l2)
+    tool = reaching.tool_effector(c.l1, c.l2, kinematics.theoretical_jc(c.l2, c.stick_length))
+    rng = RngStreams(2)["body"]
+    for _ in range(20):
+        th = rng.uniform(arm.joint_limits[:, 0], arm.joint_limits[:, 1])
+        assert np.allclose(hand.jacobian(th), kinematics.jacobian(th, c.l1, c.l2))
+        assert np.allclose(hand.forward(th), kinematics.forward(th, c.l1, c.l2))
+        js = kinematics.tool_jacobian(th, c.l1, c.l2, c.stick_length)
+        assert np.allclose(tool.jacobian(th), js)
+        arm.reset(th, stick=True)
+        truth = arm.true_positions()
+        assert np.allclose(truth["hand"], kinematics.forward(th, c.l1, c.l2), atol=1e-9)
+        tip = kinematics.tool_point(th, c.l1, c.l2, c.stick_length)
+        assert np.allclose(truth["stick_tip"], tip, atol=1e-9)

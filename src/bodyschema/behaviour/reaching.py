@@ -32,6 +32,7 @@ Example:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -83,12 +84,31 @@ class Effector:
     forward: Callable[[np.ndarray], np.ndarray] | None = None
 
 
+def _hand_jacobian(th: np.ndarray, l1: float, l2: float) -> np.ndarray:
+    """Eq. (9) for one posture (scalar fast path of :func:`kinematics.jacobian`)."""
+    a1 = float(th[0])
+    a12 = a1 + float(th[1])
+    s1, c1, s12, c12 = math.sin(a1), math.cos(a1), math.sin(a12), math.cos(a12)
+    return np.array([[-l1 * s1 - l2 * s12, -l2 * s12], [l1 * c1 + l2 * c12, l2 * c12]])
+
+
+def _hand_forward(th: np.ndarray, l1: float, l2: float) -> np.ndarray:
+    a1 = float(th[0])
+    a12 = a1 + float(th[1])
+    return np.array([l1 * math.cos(a1) + l2 * math.cos(a12), l1 * math.sin(a1) + l2 * math.sin(a12)])
+
+
 def hand_effector(l1: float, l2: float) -> Effector:
-    """The hand with its a-priori kinematics (eq. 9): ``J_h`` and the forward map."""
+    """The hand with its a-priori kinematics (eq. 9): ``J_h`` and the forward map.
+
+    Equal to :func:`bodyschema.models.kinematics.jacobian` / ``forward`` (a test checks it), written
+    for one posture at a time because the internal simulation calls it thousands of times.
+    """
+    kinematics.jacobian(np.zeros(2), l1, l2)  # validates the lengths
     return Effector(
         name="hand",
-        jacobian=lambda th: kinematics.jacobian(th, l1, l2),
-        forward=lambda th: kinematics.forward(th, l1, l2),
+        jacobian=lambda th: _hand_jacobian(th, l1, l2),
+        forward=lambda th: _hand_forward(th, l1, l2),
     )
 
 
@@ -110,7 +130,8 @@ def tool_effector(l1: float, l2: float, jc: np.ndarray | JacobianFn) -> Effector
         if mat.shape != (2, 2) or not np.all(np.isfinite(mat)):
             raise InputError(f"J_c has shape {mat.shape}; expected a finite (2, 2) matrix")
         jc_fn = lambda th: mat  # noqa: E731
-    return Effector(name="stick_tip", jacobian=lambda th: kinematics.jacobian(th, l1, l2) @ jc_fn(th))
+    kinematics.jacobian(np.zeros(2), l1, l2)  # validates the lengths
+    return Effector(name="stick_tip", jacobian=lambda th: _hand_jacobian(th, l1, l2) @ jc_fn(th))
 
 
 def approach_direction(effector_xy: np.ndarray, target_xy: np.ndarray) -> np.ndarray:
@@ -254,6 +275,16 @@ def find_start(
     return None
 
 
+def _solve2(jac: np.ndarray, dr: np.ndarray, min_abs_det: float) -> np.ndarray | None:
+    """``jac^-1 dr`` for a 2x2 ``jac`` (Cramer's rule), ``None`` if ``|det| < min_abs_det``."""
+    a, b, c, d = float(jac[0, 0]), float(jac[0, 1]), float(jac[1, 0]), float(jac[1, 1])
+    det = a * d - b * c
+    if not abs(det) >= min_abs_det:  # also catches NaN
+        return None
+    x, y = float(dr[0]), float(dr[1])
+    return np.array([(d * x - b * y) / det, (a * y - c * x) / det])
+
+
 def _min_jerk(tau: np.ndarray) -> np.ndarray:
     return tau**3 * (10 - 15 * tau + 6 * tau**2)
 
@@ -308,7 +339,7 @@ def simulate_path(
     *,
     duration_s: float,
     phi_deg: float = float("nan"),
-    sim_dt: float = 0.01,
+    sim_dt: float = 0.02,
     max_joint_speed: float = 4.0,
     min_abs_det: float = 1e-5,
     tol_m: float = 0.003,
@@ -349,30 +380,32 @@ def simulate_path(
     thetas, preds, times = [th.copy()], [r.copy()], [0.0]
     reason = "ok"
     max_step = max_joint_speed * duration_s / n_steps
+    (lo0, hi0), (lo1, hi1) = (float(v) for v in lim[0]), (float(v) for v in lim[1])
     for k in range(1, n_steps + 1):
         cur = effector.forward(th) if effector.forward is not None else r
         dr = desired[k] - cur
-        jac = effector.jacobian(th)
-        if abs(np.linalg.det(jac)) < min_abs_det:
+        dth = _solve2(effector.jacobian(th), dr, min_abs_det)
+        if dth is None:
             reason = "singular"
             break
-        dth = np.linalg.solve(jac, dr)
         jmid = effector.jacobian(th + 0.5 * dth)
-        if abs(np.linalg.det(jmid)) < min_abs_det:
+        dth = _solve2(jmid, dr, min_abs_det)
+        if dth is None:
             reason = "singular"
             break
-        dth = np.linalg.solve(jmid, dr)
-        if np.max(np.abs(dth)) > max_step:
+        d0, d1 = float(dth[0]), float(dth[1])
+        if abs(d0) > max_step or abs(d1) > max_step:
             reason = "too_fast"
             break
         new = th + dth
-        if np.any(new < lim[:, 0]) or np.any(new > lim[:, 1]):
+        n0, n1 = float(new[0]), float(new[1])
+        if not (lo0 <= n0 <= hi0 and lo1 <= n1 <= hi1):
             reason = "joint_limit"
             break
         r = cur + jmid @ dth if effector.forward is None else effector.forward(new)
         th = new
-        thetas.append(th.copy())
-        preds.append(np.asarray(r, dtype=float).copy())
+        thetas.append(th)
+        preds.append(np.asarray(r, dtype=float))
         times.append(k * duration_s / n_steps)
     pred = np.array(preds)
     if reason == "ok":

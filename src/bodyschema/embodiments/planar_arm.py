@@ -45,22 +45,48 @@ Default body (the paper gives no dimensions; a small table-top robot): l1 = l2 =
 0.12 m beyond the hand point, shoulder -30..210 deg, elbow 0..150 deg (servo travel -45..225 deg and
 -160..160 deg), 2 ms physics step, servos kp = 2 N m/rad with kv chosen for a ~30 ms rise time.
 
-Usage (what an experiment does)::
+Usage (what the tool-use experiment does; ``rng`` from ``RngStreams(seed)["protocol"]``)::
 
-    from bodyschema.embodiments.planar_arm import PlanarArm, PlanarArmConfig, calibrate_camera
+    import numpy as np
+    from bodyschema.behaviour import babbling, reaching
+    from bodyschema.behaviour.recording import run_commands
+    from bodyschema.embodiments.planar_arm import PlanarArm, calibrate_camera
     from bodyschema.perception.markers import MarkerTracker
-    from bodyschema.behaviour import reaching
 
-    arm = PlanarArm(PlanarArmConfig(stick_length=0.12))
-    tracker = MarkerTracker(calibrate_camera(arm))          # once, before the experiment
-    arm.set_target((0.02, 0.17))
-    hand = reaching.hand_effector(arm.config.l1, arm.config.l2)
-    plans = reaching.plan_paths(hand, arm.joint_angles(), tracker.positions(arm.camera_frame())[
-        "hand"], target_xy, phis_deg=(60, 90, 240, 270), limits=arm.joint_limits)
-    plan = next(p for p in plans if p.feasible)
-    log = reaching.execute(arm, plan, tracker, control_dt=0.05, hold_s=1.5)
-    # log["t"], log["vision"]["hand"], log["theta_cmd"], log["switches"], ...
+    arm = PlanarArm(stick_length=0.12)
+    tracker = MarkerTracker(calibrate_camera(arm))      # camera-to-body, once, before the runs
+    l1, l2 = arm.config.l1, arm.config.l2
+    hand = reaching.hand_effector(l1, l2)
+    # (1) bare-hand reaches from the paper's four directions, recorded every 50 ms
+    for phi in reaching.PAPER_PHIS_DEG:
+        _, theta = reaching.find_start(l1, l2, (0.0, 0.12), phi, arm.joint_limits)
+        arm.reset(theta, stick=False, target_xy=(0.0, 0.12))
+        seen = tracker.positions(arm.camera_frame())
+        plan = reaching.plan_paths(hand, arm.joint_angles(), seen["hand"], seen["target"],
+                                   limits=arm.joint_limits, phis_deg=(phi,))[0]
+        log = reaching.execute(arm, plan, tracker, hold_s=1.5)
+        # log["t"], log["vision"]["hand" | "stick_tip" | "target"], log["theta_cmd"],
+        # log["switches"], log["touch_index"], log["truth"][...] (errors only)
+    # (2) hold the stick and swing until accidental hits
+    arm.reset(np.radians([60.0, 60.0]), stick=True, target_xy=(-0.1, 0.25))
+    swing = babbling.swing_until_hits(arm, tracker, rng, n_hits=3)   # swing["hit_indices"]
+    # (3) joint babbling; (theta, dtheta, seen dr_s) every 500 ms
+    cmds = babbling.joint_babbling(arm.joint_angles(), arm.joint_limits, rng)
+    pairs = babbling.babbling_pairs(run_commands(arm, cmds, tracker=tracker))
+    # (4) hand or stick, decided by internal simulation with the learned J_c
+    tool = reaching.tool_effector(l1, l2, learned_jc)         # (2, 2) array or callable
+    arm.set_target((-0.22, 0.12))
+    seen = tracker.positions(arm.camera_frame())
+    d = reaching.decide([(hand, seen["hand"]), (tool, seen["stick_tip"])],
+                        arm.joint_angles(), seen["target"], limits=arm.joint_limits)
+    if d.chosen is not None:                                  # d.effector: "hand" | "stick_tip"
+        log = reaching.execute(arm, d.chosen, tracker)
     arm.close()
+
+Measured on the 2-core CPU machine (``python benchmarks/bench_planar_arm.py``): physics about
+1.5e5 steps/s, rendering 800-1100 frames/s at 320x240, marker tracking 0.4 ms a frame; a reach with
+vision at every 50 ms step runs 17-25x faster than robot time depending on the machine's load,
+babbling with vision every 500 ms about 75x.
 """
 
 from __future__ import annotations
