@@ -274,11 +274,19 @@ def test_babbling_moves_one_joint_at_a_time_and_recovers_jc(rig):
 def test_swing_until_hits(rig):
     """Swinging the stick across the target ends with the requested number of switch hits."""
     arm, _, tracker = rig
-    arm.reset(np.radians([60.0, 60.0]), stick=True, target_xy=(-0.1, 0.25))
-    rec = babbling.swing_until_hits(arm, tracker, RngStreams(0)["protocol"], n_hits=2, max_time_s=30)
+    target = (-0.1, 0.25)
+    arm.reset(stick=True, target_xy=target)
+    c = arm.config
+    centre = babbling.swing_centre(c.l1, c.l2 + c.stick_length, target, arm.joint_limits)
+    rng = RngStreams(0)["protocol"]
+    rec = babbling.swing_until_hits(arm, tracker, rng, theta_center=centre, n_hits=2, max_time_s=30)
     assert len(rec["hit_indices"]) == 2
     assert rec["switches"][rec["hit_indices"]].any(axis=1).all()
-    assert "stick" in set(rec["contact_geom"].tolist())
+    assert set(rec["contact_geom"].tolist()) == {"", "stick"}
+    # at each hit the seen tip is at the target's rim (target radius + stick radius)
+    for k in rec["hit_indices"]:
+        gap = np.linalg.norm(rec["vision"]["stick_tip"][k] - rec["vision"]["target"][k])
+        assert gap < c.target_radius + c.stick_radius + 0.01
 
 
 def test_gym_env_passes_check_env():

@@ -16,6 +16,7 @@ All randomness comes from the ``np.random.Generator`` given.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterator, Sequence
 from typing import Any
 
@@ -29,6 +30,7 @@ __all__ = [
     "joint_babbling",
     "babbling_pairs",
     "swing_commands",
+    "swing_centre",
     "swing_until_hits",
 ]
 
@@ -177,6 +179,43 @@ def swing_commands(
         k += 1
 
 
+def swing_centre(
+    l1: float,
+    l_eff: float,
+    target_xy: Sequence[float],
+    limits: np.ndarray,
+    offset_rad: float = 0.25,
+) -> np.ndarray | None:
+    """A swing centre from which the shoulder swing sweeps a point at ``l_eff`` across the target.
+
+    This is the experimenter's placement of the target in the swing's path (the robot knows neither
+    the stick nor where it will hit): the posture that puts the point at the target, turned at the
+    shoulder by ``offset_rad`` so the swing does not start in contact. Swing amplitudes above
+    ``offset_rad`` then reach the target.
+
+    Args:
+        l1: Upper-arm length, m.
+        l_eff: Distance of the swinging point along the forearm (``l2 + stick``), m.
+        target_xy: Target, shape (2,), m.
+        limits: Joint limits, shape (2, 2), rad.
+        offset_rad: Shoulder offset from the touching posture, rad.
+
+    Returns:
+        The centre posture, shape (2,), rad, or ``None`` if the target is out of reach.
+    """
+    from bodyschema.behaviour.reaching import start_posture
+
+    lim = _check_limits(limits)
+    th = start_posture(l1, l_eff, target_xy, lim)
+    if th is None:
+        return None
+    for off in (offset_rad, -offset_rad):
+        cand = th + np.array([off, 0.0])
+        if lim[0, 0] <= cand[0] <= lim[0, 1]:
+            return cand
+    return None
+
+
 def swing_until_hits(
     arm: Any,
     tracker: MarkerTracker | None,
@@ -187,6 +226,7 @@ def swing_until_hits(
     max_time_s: float = 60.0,
     after_hit_s: float = 1.5,
     control_dt: float = 0.05,
+    move_s: float = 1.0,
     on_step: StepCallback | None = None,
     **swing_kwargs: Any,
 ) -> dict[str, Any]:
@@ -200,11 +240,13 @@ def swing_until_hits(
         arm: The embodiment.
         tracker: Marker tracker (vision recorded when given).
         rng: Random generator for the swings.
-        theta_center: Centre posture, rad (default: the current command).
+        theta_center: Centre posture, rad (default: the current command); the arm first moves
+            there smoothly in ``move_s`` (see :func:`swing_centre` for one that sweeps a target).
         n_hits: Hits to collect.
         max_time_s: Longest swing, s of robot time.
         after_hit_s: Recording time after the last hit, s.
         control_dt: Control period, s.
+        move_s: Duration of the initial move to the centre, s.
         on_step: Extra per-step callback.
         **swing_kwargs: Passed to :func:`swing_commands`.
 
@@ -212,8 +254,14 @@ def swing_until_hits(
         The record of :func:`~bodyschema.behaviour.recording.run_commands` plus ``hit_indices``
         (steps of the rising edges, (H,) int) and ``hit_switch`` (which switch rose, (H,) int).
     """
-    centre = arm.joint_angles() if theta_center is None else np.asarray(theta_center, float)
-    cmds = swing_commands(centre, arm.joint_limits, rng, control_dt=control_dt, **swing_kwargs)
+    start = arm.joint_angles()
+    centre = start if theta_center is None else np.asarray(theta_center, float)
+    swing = swing_commands(centre, arm.joint_limits, rng, control_dt=control_dt, **swing_kwargs)
+    n_move = max(1, int(round(move_s / control_dt)))
+    tau = np.arange(1, n_move + 1) / n_move
+    s = tau**3 * (10 - 15 * tau + 6 * tau**2)  # minimum-jerk move to the centre first
+    move = start[None, :] + s[:, None] * (centre - start)[None, :]
+    cmds = itertools.chain(iter(move), swing)
     n_max = int(round(max_time_s / control_dt))
     state: dict[str, Any] = {"prev": np.zeros(2, bool), "hits": [], "which": [], "stop_at": None}
 
