@@ -43,7 +43,8 @@ joint limits) and advances the physics ``round(duration_s / timestep)`` substeps
 
 Default body (the paper gives no dimensions; a small table-top robot): l1 = l2 = 0.10 m, stick
 0.12 m beyond the hand point, shoulder -30..210 deg, elbow 0..150 deg (servo travel -45..225 deg and
--160..160 deg), 2 ms physics step, servos kp = 2 N m/rad with kv chosen for a ~30 ms rise time.
+-160..160 deg), 2 ms physics step, servos kp = 6 N m/rad, kv = 0.1 N m s/rad (a 10 deg step
+settles to 0.2 deg within one 50 ms control period; a 1 rad/s ramp lags by 0.13 deg).
 
 Usage (what the tool-use experiment does; ``rng`` from ``RngStreams(seed)["protocol"]``)::
 
@@ -205,8 +206,10 @@ class PlanarArmConfig(Config):
         doc="elbow joint limits: one elbow posture (bent to the left) and no straight-arm singularity "
         "beyond 0 deg",
     )
-    kp: float = param(2.0, unit="N m/rad", doc="servo position gain (follows within ~30 ms)", gt=0)
-    kv: float = param(0.06, unit="N m s/rad", doc="servo velocity gain (near critical damping)", ge=0)
+    kp: float = param(
+        6.0, unit="N m/rad", doc="servo position gain: a 10 deg step settles to 0.2 deg in 50 ms", gt=0
+    )
+    kv: float = param(0.1, unit="N m s/rad", doc="servo velocity gain (near critical damping)", ge=0)
     max_torque: float = param(1.0, unit="N m", doc="servo torque limit (stall torque)", gt=0)
     joint_damping: float = param(0.002, unit="N m s/rad", doc="passive joint damping", ge=0)
     armature: float = param(2e-4, unit="kg m^2", doc="reflected rotor inertia of each servo", ge=0)
