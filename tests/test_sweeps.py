@@ -270,6 +270,26 @@ def test_local_and_ray_give_identical_summary(tmp_path: Path) -> None:
     assert len(_csv(tmp_path / "ray" / "summary.csv")) == 12
 
 
+@pytest.mark.slow
+def test_real_experiment_same_on_local_and_ray(tmp_path: Path) -> None:
+    """A quick paper experiment swept on local and on Ray gives the same summary, bit for bit."""
+    pytest.importorskip("ray")
+    real = [n for n in ("tool-use", "cutaneo-motor", "action-mirroring") if n in registry.names()]
+    if not real:
+        pytest.skip("no paper experiment is registered yet")
+    name = real[0]
+    tables = {}
+    for backend in ("local", "ray"):
+        plan = plan_sweep(name, [], "0:1", quick=True, out=tmp_path / backend)
+        outcome = run_sweep(plan, backend=backend, workers=1, progress=False)
+        assert len(outcome.ran) + len(outcome.failures) == 1
+        tables[backend] = (tmp_path / backend / "summary.csv").read_bytes()
+        metrics = tmp_path / backend / name / "seed-0" / "metrics.json"
+        if metrics.is_file():
+            assert {"metrics.json", "series.h5", "figures"} <= {p.name for p in metrics.parent.iterdir()}
+    assert tables["local"] == tables["ray"]
+
+
 # ---------------------------------------------------------------- interrupted drivers
 def _start_driver(tmp_path: Path, out: Path, workers: int) -> subprocess.Popen[str]:
     """Start `bodyschema sweep` of the slow experiment (2 values x 4 seeds) in its own session."""

@@ -14,7 +14,9 @@ round-trip form; booleans as ``true``/``false``.
 Over the ``n`` complete seeds, ``sd`` is the sample standard deviation (``ddof=1``),
 ``sem = sd / sqrt(n)``, and the 95% confidence interval of the mean is
 ``mean +- t_{0.975, n-1} * sem`` (Student's t).  A boolean metric is averaged as 0/1 (a rate).
-With ``n = 1`` the spread columns are empty.
+With ``n = 1`` the spread columns are empty.  Wall-clock timings an experiment reports among its
+metrics (keys with a part containing ``wall_time``) are left out of both tables: they are not
+results, and they differ from run to run.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ __all__ = [
     "Stat",
     "mean_ci",
     "scalar_metrics",
+    "is_timing",
     "find_sweeps",
     "load_sweep",
     "summary_rows",
@@ -93,13 +96,27 @@ def mean_ci(values: Sequence[float], level: float = 0.95) -> Stat | None:
     return Stat(n, mean, sd, sem, t * sem)
 
 
-def scalar_metrics(metrics: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    """Flatten nested metrics to ``{dotted key: number or bool}``; lists and text are left out."""
+def is_timing(key: str) -> bool:
+    """Whether a dotted metric key is a wall-clock timing (any part containing ``wall_time``)."""
+    return any("wall_time" in part for part in key.split("."))
+
+
+def scalar_metrics(metrics: Mapping[str, Any], prefix: str = "", timings: bool = False) -> dict[str, Any]:
+    """Flatten nested metrics to ``{dotted key: number or bool}``; lists and text are left out.
+
+    Args:
+        metrics: A run's ``metrics``.
+        prefix: Prepended to every key.
+        timings: Keep wall-clock timings (:func:`is_timing`); they differ from run to run, so the
+            sweep tables leave them out to stay identical across backends and reruns.
+    """
     out: dict[str, Any] = {}
     for k, v in metrics.items():
         key = f"{prefix}{k}"
+        if not timings and is_timing(key):
+            continue
         if isinstance(v, Mapping):
-            out.update(scalar_metrics(v, key + "."))
+            out.update(scalar_metrics(v, key + ".", timings))
         elif isinstance(v, bool | int | float) or v is None:
             out[key] = v
     return out

@@ -18,6 +18,7 @@ import pickle
 import shutil
 import signal
 import sys
+import sysconfig
 import threading
 import time
 import traceback
@@ -89,13 +90,21 @@ def spec_blob(spec: Any) -> bytes | None:
         return None
 
 
+def _library_dirs() -> tuple[str, ...]:
+    paths = sysconfig.get_paths()
+    return tuple(str(Path(paths[k]).resolve()) for k in ("stdlib", "purelib", "platlib") if k in paths)
+
+
 def error_line(exc: BaseException) -> str:
-    """``"Type: first line of message (file:line)"`` for the innermost frame of ``exc``."""
+    """``"Type: first line of message (file:line)"``, at the innermost frame outside installed
+    libraries (the experiment's own code rather than, say, pydantic's)."""
     msg = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
     where = ""
     tb = traceback.extract_tb(exc.__traceback__)
     if tb:
-        last = tb[-1]
+        libs = _library_dirs()
+        own = [f for f in tb if not str(Path(f.filename).resolve()).startswith(libs)]
+        last = (own or tb)[-1]
         where = f" ({Path(last.filename).name}:{last.lineno})"
     return f"{type(exc).__name__}: {msg}{where}" if msg else f"{type(exc).__name__}{where}"
 
