@@ -13,14 +13,20 @@ angle relative to the upper arm, both counter-clockwise seen from above, so the 
 ``(l1 c1 + l2 c12, l1 s1 + l2 s12)``.
 
 The palm (how touch reaches the switches). The palm plate, with the fingertip and the held stick,
-hangs on the forearm through a stiff spring hinge ("wrist_spring", a few degrees of play). Its
-proximal lever sits between two switch pads on the forearm. A contact force on the fingertip or on
-the stick that has a component across the forearm turns the palm about the hinge, the lever closes
-the gap to one pad, and the pad's MuJoCo ``touch`` sensor reads the pressing force;
-:class:`~bodyschema.sensors.touch.TouchSwitches` thresholds it. A push from the robot's left of the
-forearm (force towards -y of the forearm frame, e.g. the target ahead-left) presses pad B; from the
-right, pad A. Nothing is computed geometrically: a switch fires only when physics presses it. A push
-exactly along the forearm makes no torque and fires neither switch.
+hangs on the forearm through a stiff spring hinge ("wrist_spring", 0.6 N m/rad, a few degrees of
+play) 3 cm behind the hand point. A lever through the hinge has two switch pads beside it on the
+forearm, both on its right: pad A 1.5 cm behind the pivot, pad B 1.5 cm in front of it (staggered
+so that neither pad's contact normal crosses the other's touch site). A contact force on the
+fingertip or on the stick with a component across the forearm turns the palm about the hinge; once
+the lever closes its 0.4 mm gap, the pad's MuJoCo ``touch`` sensor reads the pressing force and
+:class:`~bodyschema.sensors.touch.TouchSwitches` thresholds it. A counter-clockwise turn (the hand
+or stick pushed towards the forearm's left, i.e. the target on the forearm's right) presses A, a
+clockwise turn presses B. Nothing is computed geometrically: a switch fires only when physics
+presses it. Measured with the default body: arriving at the target along phi = 60 or 90 deg fires A,
+along 240 or 270 deg fires B (paper Fig. 11), with the hand and with the stick's tip; the switch
+closes in the control step after the first contact (the lever's travel). A push exactly along the
+forearm makes no torque and fires neither switch; contacts of the links themselves (not the palm)
+press nothing.
 
 Observations (methods of :class:`PlanarArm`):
 
@@ -313,7 +319,6 @@ def _fill_template(cfg: PlanarArmConfig) -> str:
     view_h = cfg.cam_view_width_m / aspect
     fovy = 2 * math.degrees(math.atan(0.5 * view_h / (cfg.cam_height_m - _ARM_Z - _MARKER_DZ)))
     rad = math.radians
-    # a position servo needs kv below what the time step supports; keep it implicit-safe
     values = {
         "timestep": cfg.timestep,
         "cam_width": cfg.cam_width,
