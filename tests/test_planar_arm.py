@@ -249,6 +249,11 @@ def test_decide_hand_stick_or_none():
     assert d.effector == "stick_tip" and d.reachable_by == ["stick_tip"]
     none = reaching.decide(cands, theta0, (0.0, 0.40), limits=lim)
     assert none.effector is None and none.chosen is None
+    zones = [
+        reaching.reach_zone(t, c.l1, c.l2, c.stick_length, lim)
+        for t in ((-0.05, 0.12), (-0.2, 0.18), (0.0, 0.40))
+    ]
+    assert zones == ["hand", "stick", "none"]
 
 
 def test_babbling_moves_one_joint_at_a_time_and_recovers_jc(rig):

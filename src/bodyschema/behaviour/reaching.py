@@ -54,6 +54,7 @@ __all__ = [
     "approach_start",
     "start_posture",
     "arm_clearance",
+    "reach_zone",
     "find_start",
     "PathPlan",
     "simulate_path",
@@ -228,6 +229,35 @@ def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     ab = b - a
     t = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-12), 0.0, 1.0))
     return float(np.linalg.norm(p - (a + t * ab)))
+
+
+def reach_zone(
+    target_xy: Sequence[float],
+    l1: float,
+    l2: float,
+    stick_length: float,
+    limits: np.ndarray,
+) -> str:
+    """Ground-truth zone of a target from the known kinematics and joint limits (for scoring).
+
+    Args:
+        target_xy: Target centre, shape (2,), m.
+        l1: Upper-arm length, m.
+        l2: Forearm length, m.
+        stick_length: Stick length beyond the hand point, m.
+        limits: Joint limits, shape (2, 2), rad.
+
+    Returns:
+        ``"hand"`` if the hand point can be put on the target centre within the joint limits,
+        else ``"stick"`` if the stick tip can, else ``"none"``. Whether a Bezier path from a given
+        posture along one of the approach directions gets there is a further question, which
+        :func:`decide` answers by internal simulation.
+    """
+    if start_posture(l1, l2, target_xy, limits) is not None:
+        return "hand"
+    if start_posture(l1, l2 + stick_length, target_xy, limits) is not None:
+        return "stick"
+    return "none"
 
 
 def arm_clearance(theta: Sequence[float], l1: float, l_eff: float, point: Sequence[float]) -> float:
