@@ -1,0 +1,200 @@
+"""Figures of the tool-use paper, drawn from a saved run (never simulated here).
+
+One function per figure, ``(result, ax or fig) -> ax or fig``:
+
+* :func:`fig11_visuotactile_patterns` -- Fig. 11: d[t], phi[t] and switches A, B of the bare-hand
+  reaches, aligned at the contact.
+* :func:`fig12_recall` -- Fig. 12: the visual pattern recalled from the tactile pattern of the stick
+  hit, beside the distance the camera saw.
+* :func:`fig13_jacobian` -- Fig. 13: hand and stick-tip trajectories during babbling (left) and the
+  perceptron's learning error at 2 Hz (right).
+* :func:`fig15_tool_reaching` -- Fig. 15: the simulated stick reaches (rejected ones end early) and
+  the executed one.
+* :func:`timing_control` -- incorporation rate against the injected visuo-tactile delay.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from bodyschema.experiments.results import RunResult
+from bodyschema.plots import new_figure, save_figure
+
+__all__ = [
+    "fig11_visuotactile_patterns",
+    "fig12_recall",
+    "fig13_jacobian",
+    "fig15_tool_reaching",
+    "timing_control",
+    "all_figures",
+]
+
+
+def fig11_visuotactile_patterns(result: RunResult, fig: Figure) -> Figure:
+    """Fig. 11: one column per approach direction; rows d, phi, switch A, switch B."""
+    pats: dict[str, Any] = result.series.get("fig11", {})
+    keys = sorted(pats, key=lambda k: int(k[3:]))
+    if not keys:
+        fig.text(0.5, 0.5, "no bare-hand reach touched the target", ha="center")
+        return fig
+    axes = fig.subplots(4, len(keys), sharex=True, squeeze=False)
+    for j, key in enumerate(keys):
+        p = pats[key]
+        t = np.asarray(p["t"]) * 1000.0
+        axes[0, j].plot(t, 1000 * np.asarray(p["d"]), color="k")
+        axes[1, j].plot(t, np.degrees(np.asarray(p["phi"])), color="k")
+        axes[2, j].step(t, np.asarray(p["touch"])[:, 0], color="tab:red", where="post")
+        axes[3, j].step(t, np.asarray(p["touch"])[:, 1], color="tab:blue", where="post")
+        axes[0, j].set_title(f"phi[t_c] = {key[3:]} deg", fontsize=9)
+        axes[3, j].set_xlabel("time from contact [ms]")
+    for i, lab in enumerate(("d [mm]", "phi [deg]", "switch A", "switch B")):
+        axes[i, 0].set_ylabel(lab)
+    fig.suptitle("Fig. 11: visuo-tactile patterns of bare-hand reaches")
+    return fig
+
+
+def fig12_recall(result: RunResult, fig: Figure) -> Figure:
+    """Fig. 12: recalled distance and direction from the stick hit's touch, beside the seen ones."""
+    w: dict[str, Any] = result.series.get("fig12", {})
+    if not w:
+        fig.text(0.5, 0.5, "no stick hit was recorded", ha="center")
+        return fig
+    axes = fig.subplots(3, 1, sharex=True, squeeze=False)[:, 0]
+    t = np.asarray(w["t"]) * 1000.0
+    axes[0].plot(t, 1000 * np.asarray(w["d_tip"]), color="k", label="seen: tip-target")
+    axes[0].plot(t, 1000 * np.asarray(w["d_hand"]), color="0.6", label="seen: hand-target")
+    if "d_recalled" in w:
+        axes[0].plot(t, 1000 * np.asarray(w["d_recalled"]), color="tab:orange", lw=2, label="recalled (NNN)")
+    axes[0].set_ylabel("d [mm]")
+    axes[0].legend(fontsize=7)
+    axes[1].plot(t, np.degrees(np.asarray(w["phi_tip"])), color="k", label="seen: tip")
+    if "phi_recalled" in w:
+        axes[1].plot(
+            t, np.degrees(np.asarray(w["phi_recalled"])), color="tab:orange", lw=2, label="recalled (GNN)"
+        )
+    axes[1].set_ylabel("phi [deg]")
+    axes[1].legend(fontsize=7)
+    touch = np.asarray(w["touch"])
+    dt = float(np.median(np.diff(w["t"]))) if len(t) > 1 else 0.05
+    axes[2].plot(t, np.cumsum(touch[:, 0]) * dt, color="tab:red", label="p: integrated A")
+    axes[2].plot(t, np.cumsum(touch[:, 1]) * dt, color="tab:blue", label="p: integrated B")
+    axes[2].set_ylabel("p [s]")
+    axes[2].set_xlabel("time from touch onset [ms]")
+    axes[2].legend(fontsize=7)
+    r = result.metrics.get("recall_correlation")
+    fig.suptitle("Fig. 12: visual pattern recalled from touch" + (f" (r = {r:.2f})" if r is not None else ""))
+    return fig
+
+
+def fig13_jacobian(result: RunResult, fig: Figure) -> Figure:
+    """Fig. 13: babbling trajectories (left) and learning error (right)."""
+    s: dict[str, Any] = result.series.get("fig13", {})
+    ax_l, ax_r = fig.subplots(1, 2, squeeze=False)[0]
+    hand, tip = np.asarray(s.get("hand", np.zeros((0, 2)))), np.asarray(s.get("tip", np.zeros((0, 2))))
+    if len(hand):
+        ax_l.plot(1000 * hand[:, 0], 1000 * hand[:, 1], ".-", ms=2, lw=0.6, label="hand")
+        ax_l.plot(1000 * tip[:, 0], 1000 * tip[:, 1], ".-", ms=2, lw=0.6, label="stick tip")
+        ax_l.legend(fontsize=7)
+    ax_l.set_aspect("equal")
+    ax_l.set_xlabel("x [mm]")
+    ax_l.set_ylabel("y [mm]")
+    ax_l.set_title("trajectories (first episode)", fontsize=9)
+    err = np.asarray(s.get("error", np.zeros(0)))
+    if len(err):
+        ax_r.plot(np.arange(len(err)) / 2.0, err, lw=0.7, color="k")
+        ax_r.set_yscale("log")
+    ax_r.set_xlabel("learning time [s] (samples at 2 Hz)")
+    ax_r.set_ylabel("|error| [rad]")
+    rel = result.metrics.get("jc_relative_error")
+    ax_r.set_title(
+        "learning error" + (f"; final J_c error {100 * rel:.1f}%" if rel is not None else ""), fontsize=9
+    )
+    fig.suptitle("Fig. 13: learning the stick's Jacobian map J_c")
+    return fig
+
+
+def fig15_tool_reaching(result: RunResult, ax: Axes) -> Axes:
+    """Fig. 15: simulated stick paths (rejected ones end early) and the executed reach."""
+    s: dict[str, Any] = result.series.get("fig15", {})
+    if not s:
+        ax.text(0.5, 0.5, "no stick reach (stick not incorporated)", ha="center", transform=ax.transAxes)
+        return ax
+    xy, sizes, feas = np.asarray(s["plans_xy"]), np.asarray(s["plan_sizes"]), np.asarray(s["plan_feasible"])
+    start = 0
+    for n, ok in zip(sizes, feas, strict=True):
+        seg = xy[start : start + n]
+        start += n
+        ax.plot(
+            1000 * seg[:, 0],
+            1000 * seg[:, 1],
+            "-" if ok else "--",
+            color="tab:green" if ok else "tab:red",
+            lw=1.2,
+            label="simulated: executable" if ok else "simulated: rejected",
+        )
+    ex = np.asarray(s["executed_tip"])
+    if len(ex):
+        ax.plot(1000 * ex[:, 0], 1000 * ex[:, 1], color="k", lw=2, label="executed: stick tip (seen)")
+        hd = np.asarray(s["executed_hand"])
+        ax.plot(1000 * hd[:, 0], 1000 * hd[:, 1], color="0.5", lw=1.5, label="executed: hand (seen)")
+    tg = np.asarray(s["target"])
+    ax.plot(1000 * tg[0], 1000 * tg[1], "o", ms=12, mfc="none", mec="tab:blue", label="target")
+    ax.plot(0, 0, "k+", ms=10)
+    handles, labels = ax.get_legend_handles_labels()
+    uniq = dict(zip(labels, handles, strict=True))
+    ax.legend(uniq.values(), uniq.keys(), fontsize=7)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    test = result.series.get("test", {})
+    if len(test):
+        acc = result.metrics.get("reach_decision_accuracy")
+        ax.set_title(
+            f"Fig. 15: reaching a target the hand cannot reach (decisions {100 * acc:.0f}% right)"
+            if acc is not None
+            else "Fig. 15",
+            fontsize=9,
+        )
+    return ax
+
+
+def timing_control(result: RunResult, ax: Axes) -> Axes:
+    """Incorporation rate of stick hits against the injected visuo-tactile delay."""
+    s: dict[str, Any] = result.series.get("delay_sweep", {})
+    if not s:
+        return ax
+    d, r = np.asarray(s["delay_s"]), np.asarray(s["incorporation_rate"])
+    ax.plot(d, r, "o-", color="k")
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_xlabel("touch delayed behind vision [s]")
+    ax.set_ylabel("hits attributed to the stick tip")
+    ax.set_title("Timing is crucial: incorporation rate against visuo-tactile delay", fontsize=9)
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def all_figures(result: RunResult, folder: Path) -> list[Path]:
+    """Every figure of the experiment as PNGs in ``folder``."""
+    from bodyschema.plots import plt
+
+    out = []
+    fig = plt.figure(figsize=(10, 6), constrained_layout=True)
+    out.append(
+        save_figure(fig11_visuotactile_patterns(result, fig), folder / "fig11_visuotactile_patterns.png")
+    )
+    fig = plt.figure(figsize=(6, 6), constrained_layout=True)
+    out.append(save_figure(fig12_recall(result, fig), folder / "fig12_recall.png"))
+    fig = plt.figure(figsize=(10, 4), constrained_layout=True)
+    out.append(save_figure(fig13_jacobian(result, fig), folder / "fig13_jacobian.png"))
+    fig, ax = new_figure(size=(6, 6))
+    fig15_tool_reaching(result, ax[0, 0])
+    out.append(save_figure(fig, folder / "fig15_tool_reaching.png"))
+    fig, ax = new_figure(size=(6, 4))
+    timing_control(result, ax[0, 0])
+    out.append(save_figure(fig, folder / "timing_control.png"))
+    return out

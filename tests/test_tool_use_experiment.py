@@ -1,0 +1,116 @@
+"""End-to-end tests of the tool-use experiment on its --quick preset."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bodyschema.cli import main
+from bodyschema.experiments.results import load_run
+from bodyschema.experiments.runner import execute
+from bodyschema.models import kinematics
+from bodyschema.sensors.delay import TouchDelay
+
+REQUIRED = {
+    "stick_incorporated", "incorporation_sim_time_s", "recall_correlation", "jc_learned", "jc_theory",
+    "jc_relative_error", "hand_reach_success_rate", "tool_reach_success_rate", "reach_decision_accuracy",
+    "decoy_rejection_rate", "vision_error_mm",
+}
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, Path]:
+    out = tmp_path_factory.mktemp("tool-use")
+    code = main(["run", "tool-use", "--quick", "--seed", "0", "--out", str(out)])
+    assert code == 0
+    folder = out / "tool-use" / "seed-0"
+    return json.loads((folder / "metrics.json").read_text()), folder
+
+
+def test_quick_run_writes_every_metric_and_figure(quick_run: tuple[dict, Path]) -> None:
+    """The run writes the issue's metric keys, the paper's values beside them, and the figures."""
+    doc, folder = quick_run
+    assert REQUIRED <= set(doc["metrics"])
+    assert doc["sim_time_s"] > 0 and doc["wall_time_s"] > 0
+    names = {p.name for p in (folder / "figures").glob("*.png")}
+    assert {"fig11_visuotactile_patterns.png", "fig12_recall.png", "fig13_jacobian.png",
+            "fig15_tool_reaching.png", "timing_control.png"} <= names
+
+
+def test_quick_run_incorporates_the_stick_by_timing(quick_run: tuple[dict, Path]) -> None:
+    """With the robot's own timing the stick tip's hit is rationalized and the stick incorporated."""
+    m = quick_run[0]["metrics"]
+    assert m["stick_incorporated"] is True
+    assert 0 < m["incorporation_sim_time_s"] <= 60
+    assert m["recall_correlation"] >= 0.8
+    assert m["vision_error_mm"] <= 3.0
+
+
+def test_jc_theory_follows_stick_length(quick_run: tuple[dict, Path]) -> None:
+    """J_c theory is [[1, 0], [k-1, k]] with k = (l2 + stick) / l2 for the configured stick."""
+    doc = quick_run[0]
+    l2, stick = doc["config"]["arm"]["l2"], doc["config"]["tool"]["length"]
+    k = (l2 + stick) / l2
+    assert np.allclose(doc["metrics"]["jc_theory"], [[1, 0], [k - 1, k]])
+    assert np.allclose(kinematics.theoretical_jc(l2, stick), [[1, 0], [k - 1, k]])
+
+
+def test_series_hold_the_figure_data(quick_run: tuple[dict, Path]) -> None:
+    """series.h5 keeps the bare-hand patterns (Fig. 11) with a touch in each, and the delay sweep."""
+    run = load_run(quick_run[1])
+    fig11 = run.series["fig11"]
+    assert fig11, "no bare-hand pattern stored"
+    for pat in fig11.values():
+        assert pat["touch"].any() and np.nanmin(pat["d"]) < 0.04
+    assert len(run.series["delay_sweep"]["delay_s"]) == len(run.series["delay_sweep"]["incorporation_rate"])
+
+
+def test_touch_delayed_behind_vision_is_not_incorporated(tmp_path: Path) -> None:
+    """The paper's claim: with touch 1.5 s late against vision, no hit extends the body schema."""
+    result, _ = execute(
+        "tool-use", 1, ["timing.visuotactile_delay_s=1.5", "protocol.swing_max_s=30",
+                        "protocol.delay_sweep_s=[1.5]"],
+        quick=True, out=tmp_path, figures=False,
+    )
+    m = result.metrics
+    assert m["stick_incorporated"] is False
+    assert m["swing_hits_judged"] >= 1, "the arm never hit the target: the test would prove nothing"
+    assert m["jc_learned"] is None and m["tool_reach_success_rate"] == 0.0
+
+
+class _FakeBody:
+    def __init__(self) -> None:
+        self.k = 0
+
+    def step(self, *args: object) -> None:
+        self.k += 1
+
+    def palm_switches(self) -> np.ndarray:
+        return np.array([self.k == 3, False])
+
+
+def test_touch_delay_line_shifts_by_whole_periods() -> None:
+    """TouchDelay reports the switches exactly round(delay / dt) control periods late."""
+    body = TouchDelay(_FakeBody(), 0.1, 0.05)
+    seen = []
+    for _ in range(7):
+        body.step()
+        seen.append(bool(body.palm_switches()[0]))
+    assert seen.index(True) == 2 + 2
+
+
+@pytest.mark.parametrize(
+    "override",
+    ["tool.length=0", "tool.length=-0.1", "arm.shoulder_limits_deg=[-90,210]", "arm.stick_length=0.2",
+     "timing.visuotactile_delay_s=-1", "tool.lenght=0.1"],
+)
+def test_bad_config_exits_2_with_one_line(override: str, tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """A stick length <= 0, a joint limit outside the servo range, an unknown key: one line, exit 2."""
+    code = main(["run", "tool-use", "--quick", "--set", override, "--out", str(tmp_path)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err
+    assert not any(tmp_path.iterdir())
