@@ -208,6 +208,8 @@ def get(name: str) -> ExperimentSpec:
     Raises:
         UnknownNameError: With the closest registered name.
     """
+    if name in _REGISTRY:  # already registered: no need to import the built-in modules
+        return _REGISTRY[name]
     _load_builtins()
     if name in _REGISTRY:
         return _REGISTRY[name]
