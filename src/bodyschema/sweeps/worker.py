@@ -129,7 +129,6 @@ def _ensure_registered(task: CellTask) -> None:
         except Exception:
             spec = None
         if spec is not None and spec.name == task.experiment:
-            registry.names()  # load the built-in experiments first, then keep the driver's spec
             registry.register(spec)
             return
     registry.get(task.experiment)
