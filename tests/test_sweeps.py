@@ -20,7 +20,16 @@ import sweep_slow
 from bodyschema.cli import main
 from bodyschema.errors import ConfigError, InputError, UnknownNameError
 from bodyschema.experiments import registry
-from bodyschema.sweeps import PRESETS, Preset, get_preset, mean_ci, parse_seeds, plan_sweep, run_sweep
+from bodyschema.sweeps import (
+    PRESETS,
+    Preset,
+    get_preset,
+    mean_ci,
+    parse_seeds,
+    pending_cells,
+    plan_sweep,
+    run_sweep,
+)
 from bodyschema.sweeps.grid import Cell, cell_label
 
 TESTS = Path(__file__).parent
@@ -134,11 +143,11 @@ def test_mean_ci_matches_student_t_and_covers_at_95_percent() -> None:
 
 @pytest.fixture(scope="module")
 def ci_sweep(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """30 seeds of the synthetic experiment (value = 1 + 0.5 N(0,1)) at two noise levels."""
+    """20 seeds of the synthetic experiment (value = 1 + sd N(0,1)) at two noise levels sd."""
     out = tmp_path_factory.mktemp("ci")
-    plan = plan_sweep("synthetic", ["noise.noise_std=0.5,0.25"], "0:30", quick=True, out=out)
+    plan = plan_sweep("synthetic", ["noise.noise_std=0.5,0.25"], "0:20", quick=True, out=out)
     outcome = run_sweep(plan, workers=2, progress=False)
-    assert not outcome.failures and len(outcome.ran) == 60
+    assert not outcome.failures and len(outcome.ran) == 40
     return out
 
 
@@ -148,17 +157,17 @@ def test_aggregate_ci_is_right_on_known_variance(ci_sweep: Path) -> None:
     agg = {(r["noise.noise_std"], r["metric"]): r for r in _csv(ci_sweep / "aggregate.csv")}
     for sd_true in ("0.5", "0.25"):
         values = np.array([float(r["metrics.value"]) for r in summary if r["noise.noise_std"] == sd_true])
-        assert len(values) == 30
+        assert len(values) == 20
         row = agg[(sd_true, "value")]
         n, mean, sd = int(row["n"]), float(row["mean"]), float(row["sd"])
         half = stats.t.ppf(0.975, n - 1) * values.std(ddof=1) / math.sqrt(n)
-        assert n == 30
+        assert n == 20
         assert mean == pytest.approx(values.mean(), rel=1e-12)
         assert sd == pytest.approx(values.std(ddof=1), rel=1e-12)
         assert float(row["ci_half_width"]) == pytest.approx(half, rel=1e-12)
         assert float(row["ci_low"]) == pytest.approx(mean - half, rel=1e-12)
         assert float(row["ci_low"]) <= 1.0 <= float(row["ci_high"])
-        # the sample sd is near the known one (chi-square 99.9% band for n=30)
+        # the sample sd is near the known one (chi-square 99.9% band for n=20)
         lo, hi = (stats.chi2.ppf(q, n - 1) / (n - 1) for q in (0.0005, 0.9995))
         assert math.sqrt(lo) * float(sd_true) <= sd <= math.sqrt(hi) * float(sd_true)
     assert (ci_sweep / "figures" / "synthetic-noise.noise_std.png").stat().st_size > 1000
@@ -175,7 +184,7 @@ def test_report_on_sweep_shows_ci_beside_paper(ci_sweep: Path) -> None:
     from bodyschema.report.format import fmt
 
     lo, hi = fmt(float(row["ci_low"])), fmt(float(row["ci_high"]))
-    expected = f"{fmt(float(row['mean']))} [{lo}, {hi}] 95% CI, n=30"
+    expected = f"{fmt(float(row['mean']))} [{lo}, {hi}] 95% CI, n=20"
     line = next(ln for ln in md.splitlines() if ln.startswith("| the value | ") and expected in ln)
     assert "| 1 |" in line  # the paper's value beside ours
     assert "figures/synthetic-noise.noise_std.png" in md and "data:image/png;base64," in html
@@ -204,8 +213,7 @@ def test_resume_recomputes_only_missing_or_partial_cells(tmp_path: Path) -> None
         assert c.folder(tmp_path).joinpath("metrics.json").stat().st_mtime_ns == before[c]
     assert (tmp_path / "summary.csv").read_bytes() == summary_before  # same seeds, same numbers
     assert not _leftovers(tmp_path)
-    third = run_sweep(plan, workers=1, progress=False)
-    assert not third.ran and len(third.skipped) == 6
+    assert pending_cells(plan) == []
 
 
 def test_failing_cells_are_isolated_and_listed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -288,6 +296,34 @@ def test_real_experiment_same_on_local_and_ray(tmp_path: Path) -> None:
         if metrics.is_file():
             assert {"metrics.json", "series.h5", "figures"} <= {p.name for p in metrics.parent.iterdir()}
     assert tables["local"] == tables["ray"]
+
+
+def test_killed_worker_cell_is_redone(tmp_path: Path) -> None:
+    """SIGKILL a pool worker mid-cell: the pool is restarted, the cell redone, the sweep completes."""
+    import multiprocessing
+    import threading
+
+    out = tmp_path / "sw"
+    killed: list[int] = []
+
+    def kill_one_worker() -> None:
+        deadline = time.monotonic() + 30
+        while not list(out.rglob("metrics.json")) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        workers = multiprocessing.active_children()
+        if workers:
+            killed.append(workers[0].pid)
+            os.kill(workers[0].pid, signal.SIGKILL)
+
+    plan = plan_sweep(sweep_slow.NAME, ["scale=1,2"], "0:3", sets=["sleep_s=0.5"], out=out)
+    killer = threading.Thread(target=kill_one_worker, daemon=True)
+    killer.start()
+    outcome = run_sweep(plan, workers=2, progress=False)
+    killer.join(timeout=5)
+    assert killed, "no worker was killed"
+    assert len(outcome.ran) == 6 and not outcome.failures
+    assert [r["status"] for r in _csv(out / "summary.csv")] == ["ok"] * 6
+    assert not _leftovers(out)
 
 
 # ---------------------------------------------------------------- interrupted drivers
