@@ -89,6 +89,11 @@ def _validate(cls: type[C], data: Mapping[str, Any]) -> C:
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
             raise ConfigError(_unknown_key_message(cls, key)) from None
+        if msg.startswith("Value error, "):
+            msg = msg[len("Value error, ") :]
+        if isinstance(given, Mapping):  # a check across fields of a section: name the section only
+            where = key or "config"
+            raise ConfigError(f"{where}: {_lower(msg)}") from None
         raise ConfigError(f"{key}={_show(given)}: {_lower(msg)}") from None
 
 

@@ -132,8 +132,12 @@ class ProtocolConfig(Config):
     swing_max_s: float = param(
         120.0, unit="s", doc="longest stick swinging before giving up on incorporation (robot time)", gt=0
     )
-    swing_target_rho: float = param(
-        0.26, unit="m", doc="distance of the swing target from the shoulder (beyond the hand's reach)", gt=0
+    swing_target_rho: float | None = param(
+        None,
+        unit="m",
+        doc="distance of the swing target from the shoulder; None: the middle of the zone only the stick "
+        "reaches (0.26 m with the default arm and stick)",
+        gt=0,
     )
     swing_amplitude_rad: float = param(
         0.4, unit="rad", doc="largest shoulder swing amplitude (paper silent)", gt=0
@@ -193,7 +197,8 @@ class ToolUseConfig(Config):
 
     @model_validator(mode="after")
     def _one_stick_length(self) -> ToolUseConfig:
-        if "stick_length" in self.arm.model_fields_set and self.arm.stick_length != self.tool.length:
+        default = PlanarArmConfig.model_fields["stick_length"].default
+        if self.arm.stick_length not in (default, self.tool.length):
             raise ValueError("set the stick length with tool.length, not arm.stick_length")
         return self
 
@@ -450,7 +455,8 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         # ---------------------------------------------------------------- 2: swinging the stick
         t0 = time.perf_counter()
         ang = np.radians(90.0)
-        swing_target = pr.swing_target_rho * np.array([np.cos(ang), np.sin(ang)])
+        rho = pr.swing_target_rho if pr.swing_target_rho is not None else float(np.mean(z.bounds["stick"]))
+        swing_target = rho * np.array([np.cos(ang), np.sin(ang)])
         centre = _swing_centre(cfg, swing_target, limits)
         swing_kw = {"amplitude_rad": pr.swing_amplitude_rad, "period_s": pr.swing_period_s}
         with ctx.phase("2 stick swinging", total=1) as ph:
