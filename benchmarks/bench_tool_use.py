@@ -25,8 +25,10 @@ def main() -> None:
     width = max(len(k) for k in phases)
     for name, wall in phases.items():
         print(f"{name:<{width}}  {wall:8.2f} s wall")
-    print(f"{'total':<{width}}  {result.wall_time_s:8.2f} s wall for {result.sim_time_s:.1f} s of robot time: "
-          f"{result.sim_time_s / result.wall_time_s:.1f}x faster than robot time")
+    print(
+        f"{'total':<{width}}  {result.wall_time_s:8.2f} s wall for {result.sim_time_s:.1f} s of robot time: "
+        f"{result.sim_time_s / result.wall_time_s:.1f}x faster than robot time"
+    )
 
 
 if __name__ == "__main__":
