@@ -22,6 +22,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
+import shlex
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -141,8 +142,6 @@ class SweepPlan:
         if self.quick:
             parts.append("--quick")
         parts += ["--out", str(self.root)]
-        import shlex
-
         return " ".join(shlex.quote(p) for p in parts)
 
     def manifest(self) -> dict[str, Any]:
@@ -193,6 +192,9 @@ def parse_seeds(text: str | int) -> tuple[int, ...]:
 
 def parse_vary(text: str) -> tuple[str, tuple[Any, ...]]:
     """Split ``"key=v1,v2,..."`` into the key and its values (each parsed like a ``--set`` value).
+
+    Values are split at every comma, so a list-valued key (``protocol.approach_deg``) cannot be
+    varied this way; vary a scalar key, or run one sweep per list with ``--set``.
 
     Raises:
         InputError: Without ``=``, with an empty key or value list, or with a repeated value.

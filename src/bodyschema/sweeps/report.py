@@ -82,7 +82,7 @@ def _ours(row: dict[str, Any]) -> str:
     return f"{text} {row['ci']}" if row.get("ci") else text
 
 
-def _header(record: SweepRecord, runs: int) -> list[str]:
+def _header(record: SweepRecord) -> list[str]:
     rows = summary_rows(record)
     done = sum(r.status == "ok" for r in rows)
     failed = sum(r.status == "failed" for r in rows)
@@ -111,7 +111,7 @@ def _md(record: SweepRecord, root: Path) -> str:
     if spec:
         lines += [spec.summary, ""]
     tables = _tables(record)
-    for line in _header(record, sum(len(t[2]) for t in tables)):
+    for line in _header(record):
         lines += [line, ""]
     for title, rows, _runs in tables:
         if title:
@@ -147,7 +147,7 @@ def _html(record: SweepRecord) -> str:
     if spec:
         out.append(f"<p>{e(spec.summary)}</p>")
     tables = _tables(record)
-    out += [f"<p>{e(line)}</p>" for line in _header(record, sum(len(t[2]) for t in tables))]
+    out += [f"<p>{e(line)}</p>" for line in _header(record)]
     for title, rows, _runs in tables:
         if title:
             out.append(f"<h3>{e(title)}</h3>")
