@@ -164,6 +164,12 @@ class ProtocolConfig(Config):
     decoy_min_delay_s: float = param(
         0.5, unit="s", doc="hits delayed this much or more count as decoys (must be rejected)", ge=0
     )
+    poke_decoys: int = param(
+        4, doc="decoy touches made by pushing the target into the stick's shaft while the arm is still", ge=0
+    )
+    poke_start_m: float = param(0.05, unit="m", doc="gap between target and stick when a poke starts", gt=0)
+    poke_depth_m: float = param(0.01, unit="m", doc="how far a poke pushes past the stick's surface", gt=0)
+    poke_s: float = param(1.5, unit="s", doc="duration of the push", gt=0)
     window_before_s: float = param(
         3.0, unit="s", doc="history before a touch onset handed to rationalization", gt=0
     )
@@ -172,12 +178,15 @@ class ProtocolConfig(Config):
     )
 
 
-_MEMORY_DEFAULT = MemoryConfig(rationalization=RationalizationConfig(r_min=0.6))
+_MEMORY_DEFAULT = MemoryConfig(rationalization=RationalizationConfig(r_min=0.6, level_tol_m=0.01))
 """The memory as the tool-use robot uses it: the time-correlation threshold is 0.6, not the model's
 generic 0.8.  Measured on the simulated robot, the recall of a bare-hand approach matches the hand's
 own approach with r ~ 0.93, but a stick swing approaches faster and straighter than a curved reach,
 so a true stick hit scores r ~ 0.75-0.9; the timing itself is judged by the lag and contact tests,
-which reject injected delays of 0.5 s and more at any r."""
+which reject injected delays of 0.5 s and more at any r.  The contact test allows 1 cm (not 3 cm)
+between the recalled contact distance and the candidate's: a touch on the stick's shaft leaves the
+tip several centimetres from the target, and the hand's and the tip's contact distances differ by
+the 6 mm between their radii."""
 
 
 class ToolUseConfig(Config):
@@ -541,6 +550,49 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                         shaft_hits += int(not at_tip and delay < pr.decoy_min_delay_s)
                 rates.append(ok_n / len(judge.decisions) if judge.decisions else np.nan)
                 ph.advance()
+        # touches not caused by a tracked point: the experimenter pushes the target into the stick's
+        # shaft while the arm holds still; the switches close, but no tracked point approached
+        pokes_rejected = 0
+        with ctx.phase("5 timing control (pokes)", total=pr.poke_decoys) as ph:
+            rng_k = streams["pokes"]
+            for _ in range(pr.poke_decoys):
+                arm.hide_target()
+                _move_to(arm, centre, dt, log)
+                truth_now = arm.true_positions()
+                frac = rng_k.uniform(0.2, 0.6)  # where along the stick the poke lands (its shaft)
+                on_stick = truth_now["hand"] + frac * (truth_now["stick_tip"] - truth_now["hand"])
+                axis = truth_now["stick_tip"] - truth_now["hand"]
+                normal = np.array([-axis[1], axis[0]]) / np.linalg.norm(axis) * rng_k.choice([-1.0, 1.0])
+                contact = arm_cfg.target_radius + arm_cfg.stick_radius
+                path = (
+                    on_stick[None, :]
+                    + normal[None, :]
+                    * np.linspace(
+                        contact + pr.poke_start_m, contact - pr.poke_depth_m, int(round(pr.poke_s / dt))
+                    )[:, None]
+                )
+                judge = _HitJudge(mem, dt, pr.window_before_s, cfg.memory.delay_s, max_judged=1)
+                hold = [arm.joint_angles()] * (len(path) + int(round((cfg.memory.delay_s + 0.5) / dt)))
+
+                def _poke(
+                    k: int, sample: dict[str, Any], frame: np.ndarray | None, path=path, judge=judge
+                ) -> bool:
+                    arm.set_target(path[min(k + 1, len(path) - 1)])
+                    return judge(k, sample, frame)
+
+                arm.set_target(path[0])
+                log.add(
+                    run_commands(arm, hold, tracker=tracker, control_dt=dt, on_step=_poke, frame_sink=sink)
+                )
+                for _, dec, _ in judge.decisions:
+                    decoys += 1
+                    decoys_rejected += int(dec.source is None)
+                    pokes_rejected += int(dec.source is None)
+                metrics.setdefault("decoy_pokes_felt", 0)
+                metrics["decoy_pokes_felt"] += len(judge.decisions)
+                ph.advance()
+        metrics.setdefault("decoy_pokes_felt", 0)
+        metrics["decoy_pokes_rejected"] = pokes_rejected
         series["delay_sweep"] = {"delay_s": delays, "incorporation_rate": np.array(rates)}
         metrics["incorporation_rate_by_delay"] = {f"{d:g}": r for d, r in zip(delays, rates, strict=True)}
         metrics["decoy_touches"] = decoys

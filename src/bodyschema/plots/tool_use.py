@@ -109,7 +109,7 @@ def fig13_jacobian(result: RunResult, fig: Figure) -> Figure:
         ax_r.plot(np.arange(len(err)) / 2.0, err, lw=0.7, color="k")
         ax_r.set_yscale("log")
     ax_r.set_xlabel("learning time [s] (samples at 2 Hz)")
-    ax_r.set_ylabel("|error| [rad]")
+    ax_r.set_ylabel("relative error |dtheta - W x| / |dtheta|")
     rel = result.metrics.get("jc_relative_error")
     ax_r.set_title(
         "learning error" + (f"; final J_c error {100 * rel:.1f}%" if rel is not None else ""), fontsize=9
