@@ -231,7 +231,7 @@ def test_failing_cells_are_isolated_and_listed(tmp_path: Path, capsys: pytest.Ca
     assert not (tmp_path / "synthetic" / "fail=true").exists() or not any(
         (tmp_path / "synthetic" / "fail=true").rglob("metrics.json")
     )
-    manifest = json.loads((tmp_path / "synthetic" / "sweep.json").read_text())
+    manifest = json.loads((tmp_path / "synthetic" / "sweep-fail.json").read_text())
     assert len(manifest["failures"]) == 2 and "Traceback" in manifest["failures"][0]["traceback"]
     assert not _leftovers(tmp_path)
 
@@ -367,7 +367,7 @@ def test_ctrl_c_keeps_complete_cells_and_leaves_no_partial_files(tmp_path: Path)
     rows = _csv(out / "summary.csv")
     done = {(r["cell"], r["seed"]) for r in rows if r["status"] == "ok"}
     assert 2 <= len(done) < 8
-    assert json.loads((out / sweep_slow.NAME / "sweep.json").read_text())["state"] == "interrupted"
+    assert json.loads((out / sweep_slow.NAME / "sweep-scale.json").read_text())["state"] == "interrupted"
 
 
 def test_killed_driver_then_rerun_completes_without_redoing(tmp_path: Path) -> None:

@@ -1,6 +1,6 @@
 """Tables of a sweep folder: ``summary.csv`` (one row a cell) and ``aggregate.csv`` (statistics).
 
-Both are rebuilt from what is on disk: every ``DIR/<experiment>/sweep.json`` manifest, and the
+Both are rebuilt from what is on disk: every ``DIR/<experiment>/sweep*.json`` manifest, and the
 ``metrics.json`` of each complete cell.  They never depend on which backend ran the cells or in
 which order, and they hold no wall-clock times, so the same sweep gives the same bytes.
 
@@ -36,6 +36,7 @@ from bodyschema.sweeps.grid import Cell, expand_grid, value_text
 
 __all__ = [
     "MANIFEST",
+    "manifest_path",
     "SweepRecord",
     "CellRow",
     "Stat",
@@ -50,6 +51,16 @@ __all__ = [
 ]
 
 MANIFEST = "sweep.json"
+
+
+def manifest_path(root: str | Path, experiment: str, keys: Sequence[str]) -> Path:
+    """Where a sweep's manifest lives: ``root/<experiment>/sweep.json`` for a seeds-only sweep,
+    ``root/<experiment>/sweep-<key1,key2>.json`` otherwise, so sweeps of the same experiment over
+    different keys (e.g. two paper presets) share one folder and one report."""
+    from bodyschema.sweeps.grid import cell_label
+
+    name = MANIFEST if not keys else "sweep-" + cell_label([(k, "") for k in keys]).replace("=", "") + ".json"
+    return Path(root) / experiment / name
 
 
 @dataclass(frozen=True)
@@ -157,7 +168,7 @@ class CellRow:
 
 
 def load_sweep(manifest: str | Path) -> SweepRecord:
-    """Read a ``sweep.json`` manifest.
+    """Read a sweep manifest (``sweep.json`` / ``sweep-<keys>.json``).
 
     Raises:
         InputError: If it cannot be read or lacks the sweep's keys.
@@ -182,9 +193,9 @@ def load_sweep(manifest: str | Path) -> SweepRecord:
 
 
 def find_sweeps(root: str | Path) -> list[SweepRecord]:
-    """Every sweep recorded in ``root`` (``root/<experiment>/sweep.json``), by experiment name."""
+    """Every sweep recorded in ``root`` (``root/<experiment>/sweep*.json``), by experiment and keys."""
     root = Path(root)
-    return [load_sweep(p) for p in sorted(root.glob(f"*/{MANIFEST}"))]
+    return [load_sweep(p) for p in sorted(root.glob("*/sweep*.json"))]
 
 
 def _read_metrics(folder: Path) -> dict[str, Any] | None:
@@ -267,7 +278,7 @@ def write_tables(root: str | Path) -> tuple[Path, Path]:
     root = Path(root)
     records = find_sweeps(root)
     if not records:
-        raise InputError(f"{root}: no sweep found (no */{MANIFEST}); run `bodyschema sweep` first")
+        raise InputError(f"{root}: no sweep found (no */sweep*.json); run `bodyschema sweep` first")
     param_keys: list[str] = []
     for rec in records:
         param_keys += [k for k in rec.keys if k not in param_keys]

@@ -3,7 +3,7 @@
 :func:`run_sweep` takes a validated :class:`~bodyschema.sweeps.grid.SweepPlan`:
 
 1. takes an exclusive lock on ``DIR/<experiment>/.sweep.lock`` (one driver per sweep folder);
-2. writes the manifest ``DIR/<experiment>/sweep.json``;
+2. writes the manifest ``DIR/<experiment>/sweep-<keys>.json`` (``sweep.json`` if only seeds vary);
 3. skips every cell whose folder holds ``metrics.json`` (complete: cells are renamed into place
    only when whole), removes the hidden staging folders of unfinished ones, and runs the rest with
    at most ``workers`` in flight, drawing a progress bar (done, running, failed, time left);
@@ -34,7 +34,7 @@ from typing import Any
 from bodyschema.errors import InputError
 from bodyschema.experiments import registry
 from bodyschema.experiments.results import atomic_write_text, is_complete
-from bodyschema.sweeps.aggregate import MANIFEST, find_sweeps, write_tables
+from bodyschema.sweeps.aggregate import find_sweeps, manifest_path, write_tables
 from bodyschema.sweeps.backends import Backend, WorkerLost, make_backend
 from bodyschema.sweeps.grid import Cell, SweepPlan
 from bodyschema.sweeps.worker import CellOutcome, CellTask, spec_blob, staging_folder
@@ -106,7 +106,8 @@ def _write_manifest(plan: SweepPlan, failures: list[Failure], backend: str, stat
         {"cell": f.cell.label, "seed": f.cell.seed, "error": f.error, "traceback": f.traceback}
         for f in failures
     ]
-    atomic_write_text(plan.root / plan.experiment / MANIFEST, json.dumps(doc, indent=2) + "\n")
+    path = manifest_path(plan.root, plan.experiment, [k for k, _ in plan.vary])
+    atomic_write_text(path, json.dumps(doc, indent=2) + "\n")
 
 
 class _NullProgress:
@@ -252,7 +253,8 @@ def _finish(plan: SweepPlan, outcome: SweepOutcome) -> None:
     from bodyschema.sweeps.figures import sweep_figures
 
     outcome.summary, outcome.aggregate = write_tables(plan.root)
+    keys = [k for k, _ in plan.vary]
     for rec in find_sweeps(plan.root):
-        if rec.experiment == plan.experiment:
+        if rec.experiment == plan.experiment and rec.keys == keys:
             outcome.figures = sweep_figures(rec)
 

@@ -9,7 +9,8 @@ Folder layout below the sweep folder ``DIR``::
 
     DIR/<experiment>/<key1=v1,key2=v2>/seed-<N>/   one cell: an ordinary run folder, as `run` writes it
     DIR/<experiment>/seed-<N>/                     the same when nothing is varied (a seeds-only sweep)
-    DIR/<experiment>/sweep.json                    the sweep's manifest (grid, seeds, failures)
+    DIR/<experiment>/sweep-<key1,key2>.json        the sweep's manifest (grid, seeds, failures);
+                                                   sweep.json for a seeds-only sweep
 
 The cell folder name joins ``key=value`` in the order of the ``--vary`` options with commas.  Values
 are written as JSON scalars (``0.1``, ``true``, ``left`` for strings); any character other than
@@ -145,7 +146,7 @@ class SweepPlan:
         return " ".join(shlex.quote(p) for p in parts)
 
     def manifest(self) -> dict[str, Any]:
-        """The plan as plain data (written to ``sweep.json``)."""
+        """The plan as plain data (written to the sweep's manifest)."""
         return {
             "experiment": self.experiment,
             "vary": [[k, list(v)] for k, v in self.vary],

@@ -1,7 +1,7 @@
 """Report sections of the sweeps in a folder: means with 95% confidence intervals beside the paper.
 
 :func:`sweep_sections` is called by :func:`bodyschema.report.build_report` for every
-``<experiment>/sweep.json`` in the folder: one section per sweep, one table per parameter
+``<experiment>/sweep*.json`` in the folder: one section per sweep, one table per parameter
 combination (a single table for a seeds-only sweep such as ``reproduce --seeds N``) whose "ours"
 column is ``mean [95% CI low, high] (n)`` over the complete seeds, then the figure of each varied
 parameter and the failed cells with their error lines.  The rows, paper values, targets and pass
