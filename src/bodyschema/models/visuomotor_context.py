@@ -1,0 +1,73 @@
+"""The visuo-motor context: arm postures against the hand's visual location.
+
+Before acting, the robot builds a correspondence between its arm's motor coordinates and where it
+then sees its hand (section IV-C: "the robot previously built a correspondence between the arm
+joint angles and the visual location of the hand").  The target state of an arm synergy is then
+decoded from a seen location: the posture whose hand appears there.  Both directions are local
+linear regressions on the ``k`` nearest stored samples (distance-weighted least squares), which
+interpolate between babbled postures instead of snapping to one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bodyschema.errors import InputError
+
+__all__ = ["VisuomotorContext"]
+
+
+@dataclass
+class VisuomotorContext:
+    """Stored (motor coordinates, visual location) pairs.
+
+    Args:
+        k: Neighbours used by each local regression.
+    """
+
+    k: int = 10
+    motor: list[np.ndarray] = field(default_factory=list)
+    visual: list[np.ndarray] = field(default_factory=list)
+
+    def add(self, motor: np.ndarray, visual: np.ndarray) -> None:
+        """Store one sample: motor coordinates (m,) and the hand's visual location (2,)."""
+        m, v = np.asarray(motor, float).ravel(), np.asarray(visual, float).ravel()
+        if v.size != 2 or not np.all(np.isfinite(v)) or not np.all(np.isfinite(m)):
+            raise InputError(f"visuo-motor sample motor={m}, visual={v}: expected finite values, visual (x, y)")
+        self.motor.append(m)
+        self.visual.append(v)
+
+    def __len__(self) -> int:
+        return len(self.motor)
+
+    @staticmethod
+    def _local_linear(x: np.ndarray, xs: np.ndarray, ys: np.ndarray, k: int) -> np.ndarray:
+        d = np.linalg.norm(xs - x, axis=1)
+        idx = np.argsort(d)[: min(k, len(d))]
+        w = 1.0 / (d[idx] + 1e-6 * max(1.0, float(d[idx].max())))
+        a = np.hstack([xs[idx] - x, np.ones((len(idx), 1))])
+        sw = np.sqrt(w)[:, None]
+        sol, *_ = np.linalg.lstsq(a * sw, ys[idx] * sw, rcond=None)
+        return sol[-1]
+
+    def _check(self) -> None:
+        if len(self.motor) < 3:
+            raise InputError(f"the visuo-motor context holds {len(self.motor)} samples: babble the arm first")
+
+    def forward(self, motor: np.ndarray) -> np.ndarray:
+        """Expected visual location (2,) of the hand at motor coordinates (m,)."""
+        self._check()
+        return self._local_linear(np.asarray(motor, float), np.stack(self.motor), np.stack(self.visual), self.k)
+
+    def inverse(self, visual: np.ndarray) -> np.ndarray:
+        """Motor coordinates (m,) whose hand appears at ``visual`` (2,)."""
+        self._check()
+        return self._local_linear(np.asarray(visual, float), np.stack(self.visual), np.stack(self.motor), self.k)
+
+    def nearest_reachable(self, visual: np.ndarray) -> np.ndarray:
+        """The stored visual location (2,) nearest to ``visual`` (for targets outside the babbled area)."""
+        self._check()
+        v = np.stack(self.visual)
+        return v[int(np.argmin(np.linalg.norm(v - np.asarray(visual, float), axis=1)))]

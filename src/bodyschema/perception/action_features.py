@@ -1,0 +1,191 @@
+"""Visual and proprioceptive action features, and the vision code (paper section IV-A, IV-B, Table III).
+
+Image coordinates are normalised as in the paper: the origin is the image centre and the distance
+from the centre to a corner is 1, so every distance lies in [0, 2].  With ``x_e`` the effector's and
+``x_t`` the target's position, and ``x_n``, ``x_f`` the near and far sides::
+
+    d_e = |x_t - x_e|  (7)      d_n = |x_t - x_n|  (8)      d_f = |x_t - x_f|  (9)
+    v_t = |dx_t/dt|    (10)     v_e = |dx_e/dt|    (11)
+    T_i = sum_j T_ij   (12)     v_hi = |dq_hi/dt|  (13)     v_ai = |dq_ai/dt|  (14)
+
+The near side is the side from which the acting agent's arm comes (the image border its arm
+enters), the far side its opposite; both are points at distance ``side_radius`` (default 1, the
+corner distance) from the centre along that axis, so a target at the centre is at distance 1 from
+both, as the paper says.  They are adapted to every demonstrator.
+
+The vision code averages the initial and final 10% of each profile (the parts that include the
+first and the last sample) and thresholds them by a step function: 0.5 for target-effector, 0.85
+for target-near and target-far.  A code is (initial, final) x (d_e, d_n, d_f), 6 bits.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bodyschema.errors import InputError
+
+__all__ = [
+    "SIDES",
+    "normalise",
+    "side_points",
+    "near_side",
+    "FeatureProfile",
+    "features",
+    "vision_code",
+    "observation_window",
+    "touch_profile",
+]
+
+SIDES: dict[str, np.ndarray] = {
+    "left": np.array([-1.0, 0.0]),
+    "right": np.array([1.0, 0.0]),
+    "top": np.array([0.0, -1.0]),
+    "bottom": np.array([0.0, 1.0]),
+}
+_OPPOSITE = {"left": "right", "right": "left", "top": "bottom", "bottom": "top"}
+
+
+def normalise(points: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Pixel (x, y) -> normalised coordinates (centre 0, corner distance 1); shape kept (..., 2)."""
+    h, w = shape
+    half_diag = 0.5 * float(np.hypot(w, h))
+    p = np.asarray(points, float)
+    return (p - np.array([w / 2.0, h / 2.0])) / half_diag
+
+
+def side_points(side: str, radius: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """The near and far points (normalised) for an agent whose arm comes from ``side``."""
+    if side not in SIDES:
+        raise InputError(f"side {side!r}: expected one of {sorted(SIDES)}")
+    return SIDES[side] * radius, SIDES[_OPPOSITE[side]] * radius
+
+
+def near_side(mask: np.ndarray, band: int = 4) -> str | None:
+    """The image border most covered by an agent's pixels (where its arm enters), or None."""
+    m = np.asarray(mask, bool)
+    counts = {
+        "left": int(m[:, :band].sum()),
+        "right": int(m[:, -band:].sum()),
+        "top": int(m[:band, :].sum()),
+        "bottom": int(m[-band:, :].sum()),
+    }
+    side = max(counts, key=counts.__getitem__)
+    return side if counts[side] > 0 else None
+
+
+@dataclass
+class FeatureProfile:
+    """Feature time series of one observed action.
+
+    Attributes:
+        t: Sample times [s] (n,).
+        d_e, d_n, d_f: Distances (7)-(9), normalised (n,).
+        v_t, v_e: Speeds (10)-(11) [normalised units / s] (n,).
+        side: The near side used.
+    """
+
+    t: np.ndarray
+    d_e: np.ndarray
+    d_n: np.ndarray
+    d_f: np.ndarray
+    v_t: np.ndarray
+    v_e: np.ndarray
+    side: str
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def as_array(self) -> np.ndarray:
+        """(n, 5): d_e, d_n, d_f, v_t, v_e."""
+        return np.stack([self.d_e, self.d_n, self.d_f, self.v_t, self.v_e], axis=1)
+
+
+def features(t: np.ndarray, x_t: np.ndarray, x_e: np.ndarray, side: str, side_radius: float = 1.0) -> FeatureProfile:
+    """Eqs. (7)-(11) from normalised target and effector tracks.
+
+    Args:
+        t: Times (n,) [s].
+        x_t: Target positions (n, 2), normalised.
+        x_e: Effector positions (n, 2), normalised.
+        side: Near side of the acting agent.
+        side_radius: Distance of the near/far points from the centre.
+    """
+    t = np.asarray(t, float)
+    xt, xe = np.asarray(x_t, float).reshape(-1, 2), np.asarray(x_e, float).reshape(-1, 2)
+    if not (len(t) == len(xt) == len(xe)) or len(t) < 2:
+        raise InputError(f"tracks of lengths {len(t)}, {len(xt)}, {len(xe)}: expected equal lengths >= 2")
+    xn, xf = side_points(side, side_radius)
+    dt = np.gradient(t)
+    dt[dt <= 0] = 1e-9
+    return FeatureProfile(
+        t=t,
+        d_e=np.linalg.norm(xt - xe, axis=1),
+        d_n=np.linalg.norm(xt - xn, axis=1),
+        d_f=np.linalg.norm(xt - xf, axis=1),
+        v_t=np.linalg.norm(np.gradient(xt, axis=0), axis=1) / dt,
+        v_e=np.linalg.norm(np.gradient(xe, axis=0), axis=1) / dt,
+        side=side,
+    )
+
+
+def vision_code(profile: FeatureProfile, fraction: float = 0.1, effector_threshold: float = 0.5,
+                side_threshold: float = 0.85) -> np.ndarray:
+    """Table III's code: (initial, final) x (target-effector, target-near, target-far), shape (2, 3) uint8.
+
+    Each entry is the step function of the mean over the initial / final ``fraction`` of the
+    profile (at least one sample) minus its threshold.
+    """
+    n = len(profile)
+    if n < 2:
+        raise InputError(f"profile of {n} samples: expected at least 2")
+    k = max(1, int(round(fraction * n)))
+    rows = []
+    for sl in (slice(0, k), slice(n - k, n)):
+        rows.append([
+            float(np.mean(profile.d_e[sl])) > effector_threshold,
+            float(np.mean(profile.d_n[sl])) > side_threshold,
+            float(np.mean(profile.d_f[sl])) > side_threshold,
+        ])
+    return np.asarray(rows, dtype=np.uint8)
+
+
+def observation_window(d_e: np.ndarray, activity: np.ndarray, start_distance: float, still_samples: int,
+                       valid: np.ndarray | None = None) -> tuple[int, int] | None:
+    """Start and end sample of an observed action, detected from the features.
+
+    The action starts at the first sample where an effector is seen (``valid``) within
+    ``start_distance`` of the target; it ends once the scene has been still (``activity`` False)
+    for ``still_samples`` samples after some activity, or at the last sample.
+
+    Returns:
+        ``(start, stop)`` with ``stop`` exclusive, or None if nothing starts.
+    """
+    de = np.asarray(d_e, float)
+    act = np.asarray(activity, bool)
+    ok = np.isfinite(de) if valid is None else (np.asarray(valid, bool) & np.isfinite(de))
+    cand = np.nonzero(ok & (de < start_distance))[0]
+    if len(cand) == 0:
+        return None
+    start = int(cand[0])
+    seen_activity = False
+    still = 0
+    for i in range(start, len(de)):
+        if act[i]:
+            seen_activity, still = True, 0
+        else:
+            still += 1
+            if seen_activity and still >= still_samples:
+                return start, i + 1
+    if not seen_activity:
+        return None
+    return start, len(de)
+
+
+def touch_profile(taxels: np.ndarray) -> np.ndarray:
+    """Eq. (12): ``T_i = sum_j T_ij`` per finger, from taxels (n, fingers, taxels) -> (n, fingers)."""
+    t = np.asarray(taxels, float)
+    if t.ndim != 3:
+        raise InputError(f"taxel readings of shape {t.shape}: expected (samples, fingers, taxels)")
+    return t.sum(axis=2)

@@ -1,0 +1,238 @@
+"""Observing an action in a stream of camera frames: target, effector, features, vision code.
+
+The observer assembles the perception parts for one observed action (section IV-A):
+
+- the *target* is found in every frame by the object memory's binary search;
+- the *own body* is segmented by its learned appearance (no motion cue), and the own hand is the
+  body-mask centroid around where the visuo-motor context expects it for the current posture;
+- the *other's effector* is what moves towards the target: the moving segment (flicker, disks,
+  merging) outside the own body and the target that comes nearest to the target; its point
+  nearest to the target is the effector position;
+- the action starts when an effector is within ``start_distance`` of the target (detected from
+  ``d_e``, not given) and ends when the scene has been still for ``still_time``;
+- the near side is the robot's own side when the robot acts (it knows its own body) and the image
+  border where the other's moving arm enters when someone else acts.
+
+All inputs are arrays; nothing here touches the simulator.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from bodyschema.errors import InputError
+from bodyschema.perception.action_features import (
+    FeatureProfile,
+    features,
+    near_side,
+    normalise,
+    observation_window,
+    vision_code,
+)
+from bodyschema.perception.body_filter import BodyAppearance
+from bodyschema.perception.motion import MotionParams, segment_motion
+from bodyschema.perception.objects import ObjectMemory, cue_channels
+
+__all__ = ["ObserverParams", "Observation", "ActionObserver"]
+
+
+@dataclass(frozen=True)
+class ObserverParams:
+    """Parameters of action observation.
+
+    Attributes:
+        start_distance: ``d_e`` below which an observation starts (normalised).
+        still_time: Stillness that ends an observation [s].
+        side_radius: Distance of the near/far points from the image centre (normalised).
+        fraction: Initial/final part of a profile used by the vision code (paper: 10%).
+        effector_threshold: Threshold of target-effector (paper: 0.5).
+        side_threshold: Threshold of target-near/far (paper: 0.85).
+        own_side: The image border the robot's own body is at.
+        body_dilate: Dilation of the own-body mask before it hides motion [px].
+        hand_radius: Radius round the expected hand location used to refine it on the body mask [px].
+        target_move: Target displacement per frame that counts as activity [px].
+        nearest_points: Points of the effector segment averaged for its position.
+    """
+
+    start_distance: float = 0.9
+    still_time: float = 0.5
+    side_radius: float = 1.0
+    fraction: float = 0.1
+    effector_threshold: float = 0.5
+    side_threshold: float = 0.85
+    own_side: str = "bottom"
+    body_dilate: int = 5
+    hand_radius: float = 14.0
+    target_move: float = 1.0
+    nearest_points: int = 8
+
+
+@dataclass
+class Observation:
+    """The result of observing one action.
+
+    Attributes:
+        code: Vision code (2, 3) uint8, or None if no action was recognised in the stream.
+        profile: Features inside the detected window, or None.
+        reason: Why there is no code ("" when there is one).
+        side: Near side used.
+        t: Frame times (n,) [s].
+        target_px: Target track (n, 2) [px] (NaN where not found).
+        effector_px: Effector track (n, 2) [px] (NaN where not seen).
+        window: ``(start, stop)`` sample indices of the action.
+    """
+
+    code: np.ndarray | None
+    profile: FeatureProfile | None
+    reason: str
+    side: str
+    t: np.ndarray
+    target_px: np.ndarray
+    effector_px: np.ndarray
+    window: tuple[int, int] | None
+
+
+@dataclass
+class ActionObserver:
+    """Turns a frame stream into an :class:`Observation`.
+
+    Args:
+        memory: Object memory holding the target.
+        appearance: Learned appearance of the own body.
+        shape: Image (H, W).
+        rng: Generator for the motion sampling.
+        motion: Motion parameters.
+        params: Observer parameters.
+    """
+
+    memory: ObjectMemory
+    appearance: BodyAppearance
+    shape: tuple[int, int]
+    rng: np.random.Generator
+    motion: MotionParams = field(default_factory=MotionParams)
+    params: ObserverParams = field(default_factory=ObserverParams)
+
+    def begin(self, target: str, agent: str) -> None:
+        """Start observing an action on ``target`` by ``agent`` (``"self"`` or ``"other"``)."""
+        if agent not in ("self", "other"):
+            raise InputError(f"agent {agent!r}: expected 'self' or 'other'")
+        self.memory.template(target)
+        self.target, self.agent = target, agent
+        self._prev: np.ndarray | None = None
+        self._t: list[float] = []
+        self._xt: list[np.ndarray] = []
+        self._xe: list[np.ndarray] = []
+        self._act: list[bool] = []
+        self._side_mask = np.zeros(self.shape, bool)
+        self.last_body: np.ndarray | None = None
+
+    def add(self, frame: np.ndarray, t: float, own_hand: np.ndarray | None = None, joint_speed: float = 0.0) -> None:
+        """Process one frame.
+
+        Args:
+            frame: RGB (H, W, 3) uint8.
+            t: Time [s].
+            own_hand: Where the visuo-motor context expects the own hand (x, y) [px] (self only).
+            joint_speed: Norm of the own arm's joint velocity [rad/s].
+        """
+        p = self.params
+        f = np.asarray(frame)
+        if f.shape[:2] != tuple(self.shape):
+            raise InputError(f"frame of shape {f.shape}: expected {self.shape} + (3,)")
+        ch = cue_channels(f, self.memory.params)
+        det = self.memory.locate(ch, self.target)
+        xt = det.position if det is not None else np.full(2, np.nan)
+        body = self.appearance.segment(f)
+        self.last_body = body
+        k = 2 * p.body_dilate + 1
+        hide = cv2.dilate(body.astype(np.uint8), np.ones((k, k), np.uint8)) > 0
+        if det is not None:
+            x0, y0, x1, y1 = det.box
+            hide[max(0, y0 - 2):max(0, y1 + 2), max(0, x0 - 2):max(0, x1 + 2)] = True
+        xe = np.full(2, np.nan)
+        moving = False
+        if self._prev is not None:
+            seg = segment_motion(f, self._prev, self.rng, self.motion, mask=~hide)
+            moving = seg.count > 0
+            if self.agent == "other" and seg.count > 0 and det is not None:
+                best, best_d = -1, np.inf
+                for c in range(seg.count):
+                    mem = seg.points[seg.labels == c]
+                    dmin = float(np.min(np.linalg.norm(mem - xt, axis=1)))
+                    if dmin < best_d:
+                        best, best_d = c, dmin
+                mem = seg.points[seg.labels == best]
+                order = np.argsort(np.linalg.norm(mem - xt, axis=1))[: p.nearest_points]
+                xe = mem[order].mean(axis=0)
+                pts = seg.points.astype(int)
+                self._side_mask[pts[:, 1], pts[:, 0]] = True
+        if self.agent == "self" and own_hand is not None:
+            xe = self._refine_hand(body, np.asarray(own_hand, float))
+            moving = moving or joint_speed > 0.05
+        if len(self._xt) and det is not None and np.all(np.isfinite(self._xt[-1])):
+            moving = moving or float(np.linalg.norm(xt - self._xt[-1])) > p.target_move
+        self._prev = f
+        self._t.append(float(t))
+        self._xt.append(xt)
+        self._xe.append(xe)
+        self._act.append(bool(moving))
+
+    def _refine_hand(self, body: np.ndarray, pred: np.ndarray) -> np.ndarray:
+        h, w = self.shape
+        r = self.params.hand_radius
+        x0, x1 = int(max(0, pred[0] - r)), int(min(w, pred[0] + r + 1))
+        y0, y1 = int(max(0, pred[1] - r)), int(min(h, pred[1] + r + 1))
+        if x1 <= x0 or y1 <= y0:
+            return pred
+        ys, xs = np.nonzero(body[y0:y1, x0:x1])
+        if len(xs) < 5:
+            return pred
+        pts = np.stack([xs + x0, ys + y0], axis=1).astype(float)
+        near = np.linalg.norm(pts - pred, axis=1) <= r
+        return pts[near].mean(axis=0) if near.sum() >= 5 else pred
+
+    def finish(self) -> Observation:
+        """Detect the action in the stream and code it."""
+        p = self.params
+        t = np.asarray(self._t)
+        xt = np.asarray(self._xt, float).reshape(-1, 2)
+        xe = np.asarray(self._xe, float).reshape(-1, 2)
+        side = p.own_side if self.agent == "self" else (near_side(self._side_mask) or "top")
+        empty = Observation(None, None, "", side, t, xt, xe, None)
+        if len(t) < 3:
+            empty.reason = "too few frames"
+            return empty
+        # targets not found in a frame keep their last location (occlusion by the hand)
+        xt_f = _fill_forward(xt)
+        xe_f = _fill_forward(xe)
+        valid = np.all(np.isfinite(xt_f), axis=1) & np.all(np.isfinite(xe_f), axis=1)
+        if not valid.any():
+            empty.reason = "no effector seen near the target" if np.isfinite(xt_f).any() else "target not found"
+            return empty
+        nt = normalise(xt_f, self.shape)
+        ne = normalise(xe_f, self.shape)
+        de = np.where(valid, np.linalg.norm(nt - ne, axis=1), np.inf)
+        dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
+        win = observation_window(de, np.asarray(self._act), p.start_distance,
+                                 max(1, int(round(p.still_time / max(dt, 1e-6)))), valid)
+        if win is None or win[1] - win[0] < 3:
+            empty.reason = "nothing moved near the target"
+            return empty
+        a, b = win
+        prof = features(t[a:b], nt[a:b], ne[a:b], side, p.side_radius)
+        code = vision_code(prof, p.fraction, p.effector_threshold, p.side_threshold)
+        return Observation(code, prof, "", side, t, xt, xe, win)
+
+
+def _fill_forward(x: np.ndarray) -> np.ndarray:
+    out = x.copy()
+    last = np.full(x.shape[1], np.nan)
+    for i in range(len(out)):
+        if np.all(np.isfinite(out[i])):
+            last = out[i]
+        else:
+            out[i] = last
+    return out

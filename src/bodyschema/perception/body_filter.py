@@ -1,0 +1,285 @@
+"""The body filter: the own body found by visuo-proprioceptive correlation (paper section III-C).
+
+While the robot moves its arm at random, the visual motion of the arm goes with the motion felt in
+the joints.  The correlation map, eq. (6), accumulates this on the visual field::
+
+    I_vp(x, y, t) = gamma I_vp(x, y, t - dt) + alpha C(t)
+    C(t) = +1  if |dq/dt| > p_u and I_v(x, y, t) > v_u   (seen moving while the joints move)
+           -1  if |dq/dt| < p_l and I_v(x, y, t) > v_u   (seen moving while the joints are still)
+            0  otherwise
+
+with baseline 128 in [0, 255]: the decay pulls ``I_vp`` back to 128, so the body is marked high and
+an independent mover low (unless it moves in step with the body).  :class:`BodyAppearance` then
+stores the appearance of the extracted body (a colour histogram of the pixels marked high against
+that of the whole scene), which finds the body in any frame *without the motion cue* (Fig. 9c);
+:func:`hand_point` reads the hand's visual location off the body mask as the distal end of the arm.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from bodyschema.errors import InputError
+
+__all__ = [
+    "BodyFilterParams",
+    "CorrelationMap",
+    "BodyAppearance",
+    "hand_point",
+    "geodesic_distance",
+    "mask_iou",
+    "components",
+]
+
+BASELINE = 128.0
+
+
+@dataclass(frozen=True)
+class BodyFilterParams:
+    """Parameters of eq. (6) and of the appearance model.
+
+    Attributes:
+        p_u: Joint speed above which the body counts as moving [rad/s].
+        p_l: Joint speed below which it counts as still [rad/s].
+        v_u: Accumulated-motion level that counts as seen motion, eq. (6).
+        alpha: Gain of ``C(t)`` per frame [grey levels].
+        gamma: Decay towards the baseline per frame.
+        margin: ``I_vp`` above ``128 + margin`` marks the body [grey levels].
+        bins: Colour histogram bins per RGB channel for the appearance model.
+        ratio: A colour is the body's when it is ``ratio`` times more frequent on the body than in
+            the scene.
+        min_area: Smallest body component kept [px].
+        still_frames: Frames the joints must have been still before seen motion counts against the
+            body (the accumulated motion image lags the joints by its decay).
+    """
+
+    p_u: float = 0.3
+    p_l: float = 0.05
+    v_u: float = 20.0
+    alpha: float = 12.0
+    gamma: float = 0.95
+    margin: float = 40.0
+    bins: int = 8
+    ratio: float = 1.5
+    min_area: int = 30
+    still_frames: int = 4
+
+
+class CorrelationMap:
+    """The visuo-proprioceptive correlation map ``I_vp`` of eq. (6).
+
+    Args:
+        shape: Image (H, W).
+        params: Filter parameters.
+    """
+
+    def __init__(self, shape: tuple[int, int], params: BodyFilterParams | None = None) -> None:
+        self.params = params or BodyFilterParams()
+        self.image = np.full(shape, BASELINE, dtype=np.float32)
+        self.total = np.zeros(shape, dtype=np.float32)  # long-term sum of C(t) (no decay)
+        self.seen = np.zeros(shape, dtype=np.float32)  # frames in which each pixel was seen moving
+        self._still = 0  # consecutive frames with still joints
+
+    def update(self, motion: np.ndarray, joint_speed: float) -> np.ndarray:
+        """One step of eq. (6).
+
+        Args:
+            motion: Accumulated motion image ``I_v`` (H, W).
+            joint_speed: ``|dq/dt|``, the norm of the joint velocity vector [rad/s].
+
+        Returns:
+            ``I_vp`` (H, W) float32 in [0, 255].
+        """
+        p = self.params
+        iv = np.asarray(motion)
+        if iv.shape != self.image.shape:
+            raise InputError(f"motion image of shape {iv.shape}: expected {self.image.shape}")
+        seen = iv > p.v_u
+        c = np.zeros_like(self.image)
+        self._still = self._still + 1 if joint_speed < p.p_l else 0
+        if joint_speed > p.p_u:
+            c[seen] = 1.0
+        elif self._still > p.still_frames:
+            c[seen] = -1.0
+        self.image = np.clip(BASELINE + p.gamma * (self.image - BASELINE) + p.alpha * c, 0.0, 255.0)
+        self.total += c
+        self.seen += seen
+        return self.image
+
+    def body_region(self) -> np.ndarray:
+        """Pixels marked as the own body, (H, W) bool."""
+        return self.image > BASELINE + self.params.margin
+
+    def long_term_body(self, min_correlation: float = 0.5, min_seen: float = 3.0) -> np.ndarray:
+        """Pixels whose seen motion went with the joints' motion, over the whole history, (H, W) bool.
+
+        The long-term mean of ``C`` where motion was seen: about 1 for the body (it moves only
+        when the joints do), near 0 or below for an independent mover.
+        """
+        corr = self.total / np.maximum(self.seen, 1.0)
+        return (corr >= min_correlation) & (self.seen >= min_seen)
+
+    def own_components(self, mask: np.ndarray, min_correlation: float = 0.4) -> np.ndarray:
+        """The components of a body mask whose pixels' long-term correlation is the body's, (H, W) bool.
+
+        A component (e.g. of an appearance mask) is kept when the mean long-term correlation of its
+        pixels that were ever seen moving reaches ``min_correlation``.
+        """
+        m = np.asarray(mask, np.uint8)
+        n, lab = cv2.connectedComponents(m, connectivity=8)
+        corr = self.total / np.maximum(self.seen, 1.0)
+        keep = np.zeros(n, bool)
+        for c in range(1, n):
+            sel = (lab == c) & (self.seen >= 3)
+            keep[c] = bool(sel.any()) and float(corr[sel].mean()) >= min_correlation
+        return keep[lab]
+
+    def other_region(self) -> np.ndarray:
+        """Pixels marked as an independent mover, (H, W) bool."""
+        return self.image < BASELINE - self.params.margin
+
+
+def _quantise(frame: np.ndarray, bins: int) -> np.ndarray:
+    f = np.asarray(frame)
+    if f.ndim != 3 or f.shape[2] != 3:
+        raise InputError(f"frame of shape {f.shape}: expected (H, W, 3) RGB")
+    q = (f.astype(np.int32) * bins) // 256
+    return (q[..., 0] * bins + q[..., 1]) * bins + q[..., 2]
+
+
+class BodyAppearance:
+    """The stored appearance of the extracted body: colour histograms, body against scene.
+
+    Args:
+        params: Filter parameters (``bins``, ``ratio``, ``min_area``).
+    """
+
+    def __init__(self, params: BodyFilterParams | None = None) -> None:
+        self.params = params or BodyFilterParams()
+        n = self.params.bins**3
+        self.body_hist = np.zeros(n)
+        self.scene_hist = np.zeros(n)
+        self._table: np.ndarray | None = None
+
+    def add(self, frame: np.ndarray, body: np.ndarray) -> None:
+        """Accumulate one frame: the pixels marked as body and all pixels of the scene."""
+        idx = _quantise(frame, self.params.bins)
+        b = np.asarray(body, bool)
+        if b.shape != idx.shape:
+            raise InputError(f"body mask of shape {b.shape}: expected {idx.shape}")
+        self.body_hist += np.bincount(idx[b], minlength=self.body_hist.size)
+        self.scene_hist += np.bincount(idx.ravel(), minlength=self.scene_hist.size)
+        self._table = None
+
+    @property
+    def trained(self) -> bool:
+        """Whether any body pixel has been seen."""
+        return bool(self.body_hist.sum() > 0)
+
+    def _lookup(self) -> np.ndarray:
+        if self._table is None:
+            pb = self.body_hist / max(self.body_hist.sum(), 1.0)
+            ps = self.scene_hist / max(self.scene_hist.sum(), 1.0)
+            self._table = (pb > self.params.ratio * ps) & (self.body_hist >= 3)
+        return self._table
+
+    def segment(self, frame: np.ndarray) -> np.ndarray:
+        """The body in ``frame`` from appearance alone, (H, W) bool.
+
+        Raises:
+            InputError: If no body has been learned yet.
+        """
+        if not self.trained:
+            raise InputError("the body appearance is empty: learn it from the correlation map first")
+        m = self._lookup()[_quantise(frame, self.params.bins)].astype(np.uint8)
+        k = np.ones((3, 3), np.uint8)
+        m = cv2.morphologyEx(m, cv2.MORPH_OPEN, k)
+        m = cv2.morphologyEx(m, cv2.MORPH_CLOSE, k)
+        n, lab, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=8)
+        keep = np.zeros(n, bool)
+        keep[1:] = stats[1:, cv2.CC_STAT_AREA] >= self.params.min_area
+        return keep[lab]
+
+
+def components(mask: np.ndarray) -> list[np.ndarray]:
+    """Connected components of ``mask`` as pixel lists (N_k, 2) in (x, y), largest first."""
+    n, lab = cv2.connectedComponents(np.asarray(mask, np.uint8), connectivity=8)
+    out = []
+    for c in range(1, n):
+        ys, xs = np.nonzero(lab == c)
+        out.append(np.stack([xs, ys], axis=1).astype(float))
+    out.sort(key=len, reverse=True)
+    return out
+
+
+def geodesic_distance(mask: np.ndarray, seed: np.ndarray, limit: int = 2000) -> np.ndarray:
+    """Distance [px, 8-connected steps] from ``seed`` (x, y) to every pixel of ``mask`` through the mask.
+
+    Pixels not reachable inside the mask get -1.
+    """
+    m = np.asarray(mask, np.uint8)
+    dist = np.full(m.shape, -1, np.int32)
+    front = np.zeros_like(m)
+    x, y = int(seed[0]), int(seed[1])
+    if not m[y, x]:
+        return dist
+    front[y, x] = 1
+    reached = front.copy()
+    k = np.ones((3, 3), np.uint8)
+    dist[y, x] = 0
+    for step in range(1, limit):
+        grown = cv2.dilate(reached, k) & m
+        new = grown & (1 - reached)
+        if not new.any():
+            break
+        dist[new.astype(bool)] = step
+        reached = grown
+    return dist
+
+
+def hand_point(mask: np.ndarray, near: np.ndarray | None = None, distal_fraction: float = 0.12) -> np.ndarray | None:
+    """The hand's visual location: the distal end of the arm component of a body mask.
+
+    The arm's root is where it enters the image (its lowest pixel, the robot's side of the view,
+    or its border pixels); the hand is the centroid of the component's pixels farthest from the
+    root *along the arm* (geodesic distance inside the mask, so a folded elbow is not mistaken for
+    the hand): the outer ``distal_fraction`` of the distance range.
+
+    Args:
+        mask: Body mask (H, W) bool.
+        near: Optional expected location (2,) [px]; the component closest to it is the arm.
+        distal_fraction: Fraction of the distance range counted as the distal end.
+
+    Returns:
+        (x, y) [px], or None if the mask is empty.
+    """
+    comps = components(mask)
+    if not comps:
+        return None
+    h, w = np.asarray(mask).shape
+    if near is not None:
+        nr = np.asarray(near, float)
+        comp = min(comps[:4], key=lambda c: float(np.min(np.sum((c - nr) ** 2, axis=1))))
+    else:
+        comp = comps[0]
+    x0, y0 = comp.min(axis=0).astype(int)
+    x1, y1 = comp.max(axis=0).astype(int)
+    sub = np.zeros((y1 - y0 + 1, x1 - x0 + 1), bool)
+    sub[comp[:, 1].astype(int) - y0, comp[:, 0].astype(int) - x0] = True
+    root = comp[np.argmax(comp[:, 1])] - (x0, y0)
+    dist = geodesic_distance(sub, root)
+    ys, xs = np.nonzero(dist >= 0)
+    d = dist[ys, xs].astype(float)
+    hi = float(d.max())
+    sel = d >= hi * (1.0 - distal_fraction)
+    return np.array([xs[sel].mean() + x0, ys[sel].mean() + y0])
+
+
+def mask_iou(a: np.ndarray, b: np.ndarray) -> float:
+    """Intersection over union of two (H, W) bool masks (1.0 when both are empty)."""
+    a, b = np.asarray(a, bool), np.asarray(b, bool)
+    union = np.count_nonzero(a | b)
+    return 1.0 if union == 0 else float(np.count_nonzero(a & b) / union)

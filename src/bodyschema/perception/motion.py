@@ -1,0 +1,252 @@
+"""Motion perception from camera frames: flicker image, disk merging, accumulated motion image.
+
+The paper's section III-B, step by step:
+
+1. flicker image, eq. (1): ``I_f(x, y, t) = |I_m(x, y, t) - I_m(x, y, t - tau)|`` on the monochrome
+   frames;
+2. a set of points is sampled at random from the bright flicker pixels, and each gets a small disk
+   ``D_i`` (centre, radius ``r_0``), eq. (2);
+3. disks that intersect, eq. (3) ``|c_i - c_j| < r_i + r_j``, are merged into one disk whose members
+   are all their points; its centre is the members' mean and its radius their distance deviation
+   (root-mean-square distance from the centre, plus ``r_0``); merging repeats while a new disk
+   appears.  The final centres ``S_c`` segment the moving objects (about one per mover);
+4. the flicker pixels are assigned to their nearest centre, random points are interpolated inside
+   each segment's outline, and the accumulated motion image is eq. (4)-(5) (kept in [0, 255] like an image):
+   ``I_v(t) = gamma I_v(t - dt) + alpha sum_i K(x, y, x_i, y_i)`` with a Gaussian kernel ``K`` of
+   width ``sigma``.
+
+Everything works on arrays (no simulator), so it runs as well on synthetic frames or a robot's log.
+Image coordinates are pixels, ``x`` to the right and ``y`` down.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from bodyschema.errors import InputError
+
+__all__ = [
+    "MotionParams",
+    "MotionSegments",
+    "flicker_image",
+    "to_gray",
+    "merge_disks",
+    "segment_motion",
+    "MotionImage",
+]
+
+
+@dataclass(frozen=True)
+class MotionParams:
+    """Parameters of motion perception (the paper gives the equations, not the values).
+
+    Attributes:
+        flicker_threshold: Grey-level difference that counts as a bright flicker pixel [0-255].
+        n_samples: Points sampled from the bright flicker pixels per frame.
+        r0: Radius of each sampled point's initial disk [px].
+        min_members: Disks with fewer member points are dropped as noise.
+        gamma: Decay rate of the accumulated motion image per frame, eq. (4).
+        alpha: Gain of each point's kernel, eq. (4).
+        sigma: Width of the Gaussian kernel ``K``, eq. (5) [px].
+        fill_points: Random points interpolated inside each segment per frame.
+    """
+
+    flicker_threshold: float = 18.0
+    n_samples: int = 200
+    r0: float = 4.0
+    min_members: int = 4
+    gamma: float = 0.5
+    alpha: float = 30.0
+    sigma: float = 2.5
+    fill_points: int = 300
+
+
+def to_gray(frame: np.ndarray) -> np.ndarray:
+    """Monochrome image ``I_m`` (H, W) float32 in [0, 255] from an RGB (H, W, 3) uint8 frame."""
+    f = np.asarray(frame)
+    if f.ndim == 2:
+        return f.astype(np.float32)
+    if f.ndim != 3 or f.shape[2] != 3:
+        raise InputError(f"frame of shape {f.shape}: expected (H, W, 3) RGB or (H, W) grey")
+    return cv2.cvtColor(f.astype(np.uint8), cv2.COLOR_RGB2GRAY).astype(np.float32)
+
+
+def flicker_image(frame: np.ndarray, previous: np.ndarray) -> np.ndarray:
+    """Eq. (1): absolute difference of two monochrome frames, (H, W) float32."""
+    a, b = to_gray(frame), to_gray(previous)
+    if a.shape != b.shape:
+        raise InputError(f"frames of shapes {a.shape} and {b.shape}: expected the same size")
+    return np.abs(a - b)
+
+
+def merge_disks(points: np.ndarray, r0: float, max_rounds: int = 50) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Iteratively merge intersecting disks, eqs. (2)-(3).
+
+    Args:
+        points: Sampled points (N, 2) [px].
+        r0: Initial radius of each point's disk [px].
+        max_rounds: Safety bound on the number of merge rounds.
+
+    Returns:
+        ``(centres (K, 2), radii (K,), labels (N,))`` with ``labels[i]`` the final disk of point i.
+    """
+    pts = np.asarray(points, float).reshape(-1, 2)
+    n = len(pts)
+    if n == 0:
+        return np.zeros((0, 2)), np.zeros(0), np.zeros(0, dtype=int)
+    labels = np.arange(n)
+    centres = pts.copy()
+    radii = np.full(n, float(r0))
+    for _ in range(max_rounds):
+        k = len(centres)
+        d = np.linalg.norm(centres[:, None, :] - centres[None, :, :], axis=2)
+        touch = d < np.abs(radii[:, None] + radii[None, :])
+        np.fill_diagonal(touch, False)
+        if not touch.any():
+            break
+        # connected components of the intersection graph (union-find)
+        parent = np.arange(k)
+
+        def find(i: int) -> int:
+            while parent[i] != i:
+                parent[i] = parent[parent[i]]
+                i = parent[i]
+            return i
+
+        for i, j in zip(*np.nonzero(np.triu(touch)), strict=False):
+            ri, rj = find(int(i)), find(int(j))
+            if ri != rj:
+                parent[max(ri, rj)] = min(ri, rj)
+        roots = np.array([find(i) for i in range(k)])
+        _, comp = np.unique(roots, return_inverse=True)
+        labels = comp[labels]
+        m = comp.max() + 1
+        centres = np.zeros((m, 2))
+        radii = np.zeros(m)
+        for c in range(m):
+            mem = pts[labels == c]
+            centres[c] = mem.mean(axis=0)
+            dev = np.sqrt(np.mean(np.sum((mem - centres[c]) ** 2, axis=1)))
+            radii[c] = dev + r0
+    return centres, radii, labels
+
+
+@dataclass
+class MotionSegments:
+    """One frame's motion segmentation.
+
+    Attributes:
+        flicker: The flicker image (H, W).
+        centres: Disk centres ``S_c`` (K, 2) [px], one per moving object.
+        radii: Their radii (K,) [px].
+        points: Bright flicker pixels (M, 2) [px], each assigned to its nearest centre.
+        labels: Segment of each of ``points`` (M,).
+    """
+
+    flicker: np.ndarray
+    centres: np.ndarray
+    radii: np.ndarray
+    points: np.ndarray
+    labels: np.ndarray
+
+    @property
+    def count(self) -> int:
+        """``N_c``, the number of moving segments."""
+        return int(len(self.centres))
+
+
+def segment_motion(
+    frame: np.ndarray,
+    previous: np.ndarray,
+    rng: np.random.Generator,
+    params: MotionParams | None = None,
+    mask: np.ndarray | None = None,
+) -> MotionSegments:
+    """Segment the moving objects between two frames.
+
+    Args:
+        frame: Current frame (H, W, 3) uint8 or (H, W).
+        previous: Frame ``tau`` earlier, same shape.
+        rng: Random generator for the point sampling.
+        params: Motion parameters.
+        mask: Optional (H, W) bool; only flicker pixels where it is True are used.
+
+    Returns:
+        The segmentation; no motion gives zero segments.
+    """
+    p = params or MotionParams()
+    fl = flicker_image(frame, previous)
+    bright = fl > p.flicker_threshold
+    if mask is not None:
+        bright &= np.asarray(mask, bool)
+    ys, xs = np.nonzero(bright)
+    allpts = np.stack([xs, ys], axis=1).astype(float)
+    if len(allpts) < p.min_members:
+        return MotionSegments(fl, np.zeros((0, 2)), np.zeros(0), allpts, np.zeros(len(allpts), dtype=int))
+    take = rng.choice(len(allpts), size=min(p.n_samples, len(allpts)), replace=False)
+    centres, radii, labels = merge_disks(allpts[take], p.r0)
+    counts = np.bincount(labels, minlength=len(centres))
+    keep = counts >= p.min_members
+    centres, radii = centres[keep], radii[keep]
+    if len(centres) == 0:
+        return MotionSegments(fl, centres, radii, allpts, np.zeros(len(allpts), dtype=int))
+    d = np.linalg.norm(allpts[:, None, :] - centres[None, :, :], axis=2)
+    lab = np.argmin(d, axis=1)
+    return MotionSegments(fl, centres, radii, allpts, lab)
+
+
+@dataclass
+class MotionImage:
+    """The accumulated motion image ``I_v``, eq. (4)-(5).
+
+    Args:
+        shape: Image (H, W).
+        params: Motion parameters (``gamma``, ``alpha``, ``sigma``, ``fill_points``).
+    """
+
+    shape: tuple[int, int]
+    params: MotionParams = field(default_factory=MotionParams)
+
+    def __post_init__(self) -> None:
+        self.image = np.zeros(self.shape, dtype=np.float32)
+
+    def update(self, seg: MotionSegments, rng: np.random.Generator) -> np.ndarray:
+        """Decay ``I_v`` and add the kernels of points covering this frame's motion areas.
+
+        The points are the flicker pixels plus random points inside each segment's outline
+        (its convex hull), so a moving object's whole area lights up, not only its edges.
+
+        Returns:
+            ``I_v`` (H, W) float32 (a view kept by this object).
+        """
+        p = self.params
+        h, w = self.shape
+        acc = np.zeros(self.shape, dtype=np.float32)
+        pts = [seg.points]
+        for c in range(seg.count):
+            mem = seg.points[seg.labels == c]
+            if len(mem) < 3:
+                continue
+            hull = cv2.convexHull(mem.astype(np.float32))
+            x0, y0 = mem.min(axis=0)
+            x1, y1 = mem.max(axis=0)
+            n = p.fill_points
+            cand = np.stack([rng.uniform(x0, x1 + 1, n), rng.uniform(y0, y1 + 1, n)], axis=1)
+            inside = np.array([cv2.pointPolygonTest(hull, (float(a), float(b)), False) >= 0 for a, b in cand])
+            pts.append(cand[inside])
+        allp = np.concatenate(pts) if pts else np.zeros((0, 2))
+        if len(allp):
+            xi = np.clip(allp[:, 0].astype(int), 0, w - 1)
+            yi = np.clip(allp[:, 1].astype(int), 0, h - 1)
+            np.add.at(acc, (yi, xi), 1.0)
+            # sum_i K(x, y, x_i, y_i): an unnormalised Gaussian (peak 1) around every point
+            acc = cv2.GaussianBlur(acc, (0, 0), p.sigma) * (2 * np.pi * p.sigma**2)
+        self.image = np.clip(p.gamma * self.image + p.alpha * acc, 0.0, 255.0)
+        return self.image
+
+    def reset(self) -> None:
+        """Clear the accumulated image."""
+        self.image[:] = 0.0

@@ -1,0 +1,306 @@
+"""Objects: colour and shape cues, the cue histogram, a memory, and identification (section III-D).
+
+An object is sensed by its motion.  Points sampled from a moving object are characterised by the
+most similar of four colour cues ``c_1..c_4`` (points in the UV plane of YUV colour space) and by
+the most similar of four edge directions ``e_1..e_4`` (0, 45, 90, 135 degrees).  The histogram of
+the eight cues ``(c_1..c_4, e_1..e_4)`` represents the object; histograms are voted over a short
+time and the principal cluster in this feature space is stored in the memory.
+
+Identification (Fig. 5, 10) decomposes a frame into the eight cue channels and searches it by
+recursive binary search: the current region is split into two overlapping halves along its longer
+side, each half is scored by *channel-based matching* (the matching scores of the channels,
+integrated with weights that favour the channels in which the object stands out from the scene),
+and the search descends into the better half until the region has the object's size; the object
+is then located at the centroid of its distinctive channels inside the final region.  A final score
+below a threshold means "not found" (e.g. an object outside the view).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from bodyschema.errors import InputError, UnknownNameError
+
+__all__ = [
+    "CueParams",
+    "CueChannels",
+    "cue_channels",
+    "ObjectTemplate",
+    "ObjectMemory",
+    "Detection",
+    "principal_cluster",
+    "N_CUES",
+]
+
+N_CUES = 8
+
+# Four UV prototypes: neutral, red, green, blue (chroma 0.3 in the directions of the primaries).
+_DEFAULT_UV = ((0.0, 0.0), (-0.07, 0.29), (-0.15, -0.26), (0.29, -0.07))
+
+
+@dataclass(frozen=True)
+class CueParams:
+    """Parameters of the cues and of the search (the paper names the cues, not their values).
+
+    Attributes:
+        uv_prototypes: The four colour cues, points (U, V) in YUV space (R, G, B in [0, 1]).
+        edge_threshold: Sobel gradient magnitude that makes a pixel an edge [grey levels / px].
+        overlap: Each half of a split keeps this fraction of the parent's length (> 0.5 overlaps).
+        stop_factor: The search stops when the region is this many times the object's size.
+        min_score: Final matching score below which the object counts as not found.
+        refine: Pixels the final region is shifted by in the last local search.
+    """
+
+    uv_prototypes: tuple[tuple[float, float], ...] = _DEFAULT_UV
+    edge_threshold: float = 60.0
+    overlap: float = 0.62
+    stop_factor: float = 1.6
+    min_score: float = 0.35
+    refine: int = 3
+
+
+@dataclass
+class CueChannels:
+    """A frame decomposed into the eight cue channels.
+
+    Attributes:
+        colour: Index of the nearest colour cue per pixel (H, W) int.
+        edge: Edge direction per pixel (H, W) int, -1 where there is no edge.
+        integral: Integral images of the eight binary channels (8, H + 1, W + 1).
+        density: Fraction of the frame's pixels in each channel (8,).
+    """
+
+    colour: np.ndarray
+    edge: np.ndarray
+    integral: np.ndarray
+    density: np.ndarray
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.colour.shape  # type: ignore[return-value]
+
+    def counts(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
+        """Pixels of each channel in the box [x0, x1) x [y0, y1), shape (8,)."""
+        h, w = self.shape
+        x0, x1 = max(0, min(w, x0)), max(0, min(w, x1))
+        y0, y1 = max(0, min(h, y0)), max(0, min(h, y1))
+        s = self.integral
+        return s[:, y1, x1] - s[:, y0, x1] - s[:, y1, x0] + s[:, y0, x0]
+
+    def cues_at(self, points: np.ndarray) -> np.ndarray:
+        """Cue histogram of a set of points (N, 2) [px] as fractions, shape (8,)."""
+        p = np.asarray(points, int).reshape(-1, 2)
+        h, w = self.shape
+        p = p[(p[:, 0] >= 0) & (p[:, 0] < w) & (p[:, 1] >= 0) & (p[:, 1] < h)]
+        out = np.zeros(N_CUES)
+        if len(p) == 0:
+            return out
+        c = self.colour[p[:, 1], p[:, 0]]
+        e = self.edge[p[:, 1], p[:, 0]]
+        out[:4] = np.bincount(c, minlength=4)[:4]
+        out[4:] = np.bincount(e[e >= 0], minlength=4)[:4]
+        return out / len(p)
+
+
+def cue_channels(frame: np.ndarray, params: CueParams | None = None) -> CueChannels:
+    """Decompose an RGB frame (H, W, 3) uint8 into the eight cue channels."""
+    p = params or CueParams()
+    f = np.asarray(frame)
+    if f.ndim != 3 or f.shape[2] != 3:
+        raise InputError(f"frame of shape {f.shape}: expected (H, W, 3) RGB")
+    rgb = f.astype(np.float32) / 255.0
+    u = -0.147 * rgb[..., 0] - 0.289 * rgb[..., 1] + 0.436 * rgb[..., 2]
+    v = 0.615 * rgb[..., 0] - 0.515 * rgb[..., 1] - 0.100 * rgb[..., 2]
+    proto = np.asarray(p.uv_prototypes, np.float32)
+    if proto.shape != (4, 2):
+        raise InputError(f"uv_prototypes of shape {proto.shape}: expected four (U, V) points")
+    d = (u[..., None] - proto[:, 0]) ** 2 + (v[..., None] - proto[:, 1]) ** 2
+    colour = np.argmin(d, axis=2)
+    grey = cv2.cvtColor(f.astype(np.uint8), cv2.COLOR_RGB2GRAY).astype(np.float32)
+    gx = cv2.Sobel(grey, cv2.CV_32F, 1, 0, ksize=3)
+    gy = cv2.Sobel(grey, cv2.CV_32F, 0, 1, ksize=3)
+    mag = np.hypot(gx, gy)
+    ang = (np.degrees(np.arctan2(gy, gx)) + 180.0) % 180.0
+    edge = np.round(ang / 45.0).astype(int) % 4
+    edge[mag < p.edge_threshold] = -1
+    chans = np.zeros((N_CUES, *colour.shape), np.float64)
+    for k in range(4):
+        chans[k] = colour == k
+        chans[4 + k] = edge == k
+    integral = np.zeros((N_CUES, colour.shape[0] + 1, colour.shape[1] + 1))
+    integral[:, 1:, 1:] = chans.cumsum(axis=1).cumsum(axis=2)
+    density = chans.reshape(N_CUES, -1).mean(axis=1)
+    return CueChannels(colour=colour, edge=edge, integral=integral, density=density)
+
+
+def principal_cluster(hists: np.ndarray, rng: np.random.Generator, k: int = 2, iters: int = 20) -> np.ndarray:
+    """Mean of the largest cluster of cue histograms (k-means in the 8-D feature space).
+
+    Args:
+        hists: Voted histograms (N, 8).
+        rng: Generator for the initial centres.
+        k: Number of clusters.
+        iters: k-means iterations.
+
+    Returns:
+        The principal cluster's mean histogram (8,).
+    """
+    h = np.asarray(hists, float).reshape(-1, N_CUES)
+    if len(h) == 0:
+        raise InputError("no cue histograms were voted: the object never moved in view")
+    if len(h) <= k:
+        return h.mean(axis=0)
+    centres = h[rng.choice(len(h), size=k, replace=False)].copy()
+    lab = np.zeros(len(h), int)
+    for _ in range(iters):
+        lab = np.argmin(((h[:, None, :] - centres[None]) ** 2).sum(axis=2), axis=1)
+        for c in range(k):
+            if np.any(lab == c):
+                centres[c] = h[lab == c].mean(axis=0)
+    big = int(np.argmax(np.bincount(lab, minlength=k)))
+    return centres[big]
+
+
+@dataclass
+class ObjectTemplate:
+    """A memorised object.
+
+    Attributes:
+        name: The object's name.
+        hist: Cue densities inside the object's window (8,).
+        size: Window width and height [px].
+    """
+
+    name: str
+    hist: np.ndarray
+    size: tuple[int, int]
+
+    @property
+    def area(self) -> float:
+        return float(self.size[0] * self.size[1])
+
+
+@dataclass
+class Detection:
+    """Where a memorised object was found.
+
+    Attributes:
+        name: Object name.
+        position: Centroid (x, y) [px].
+        box: Final search region (x0, y0, x1, y1) [px].
+        score: Channel-matching score in [0, 1].
+        steps: Binary-search steps taken.
+    """
+
+    name: str
+    position: np.ndarray
+    box: tuple[int, int, int, int]
+    score: float
+    steps: int
+
+
+@dataclass
+class ObjectMemory:
+    """The memory of objects, and their identification in frames.
+
+    Args:
+        params: Cue and search parameters.
+    """
+
+    params: CueParams = field(default_factory=CueParams)
+    templates: dict[str, ObjectTemplate] = field(default_factory=dict)
+
+    def memorise(self, name: str, hists: np.ndarray, size: tuple[int, int], rng: np.random.Generator) -> ObjectTemplate:
+        """Store the principal cluster of voted histograms (N, 8) as object ``name``."""
+        t = ObjectTemplate(name, principal_cluster(hists, rng), (max(4, int(size[0])), max(4, int(size[1]))))
+        self.templates[name] = t
+        return t
+
+    def _weights(self, t: ObjectTemplate, ch: CueChannels) -> np.ndarray:
+        w = t.hist / (ch.density + 1e-3)
+        return w * t.hist
+
+    def score(self, ch: CueChannels, name: str, box: tuple[int, int, int, int]) -> float:
+        """Channel-based matching score of object ``name`` in region ``box``, in [0, 1]."""
+        t = self.template(name)
+        need = t.hist * t.area
+        got = ch.counts(*box)
+        w = self._weights(t, ch)
+        return float(np.sum(w * np.minimum(got, need)) / max(np.sum(w * need), 1e-12))
+
+    def template(self, name: str) -> ObjectTemplate:
+        if name not in self.templates:
+            raise UnknownNameError(f"unknown object {name!r}; memorised: {sorted(self.templates)}")
+        return self.templates[name]
+
+    def locate(self, frame_or_channels: np.ndarray | CueChannels, name: str,
+               region: tuple[int, int, int, int] | None = None) -> Detection | None:
+        """Find object ``name`` by recursive binary search with channel-based matching.
+
+        Args:
+            frame_or_channels: An RGB frame (H, W, 3) or its :class:`CueChannels`.
+            name: A memorised object.
+            region: Optional start region (x0, y0, x1, y1) [px]; the whole frame by default.
+
+        Returns:
+            The detection, or None when the best final score is below ``min_score``.
+        """
+        ch = frame_or_channels if isinstance(frame_or_channels, CueChannels) else cue_channels(
+            frame_or_channels, self.params)
+        t = self.template(name)
+        p = self.params
+        h, w = ch.shape
+        x0, y0, x1, y1 = region if region is not None else (0, 0, w, h)
+        tw, th = t.size
+        steps = 0
+        while (x1 - x0) > p.stop_factor * tw or (y1 - y0) > p.stop_factor * th:
+            if (x1 - x0) / tw >= (y1 - y0) / th:
+                span = max(int(round((x1 - x0) * p.overlap)), int(p.stop_factor * tw))
+                a, b = (x0, y0, x0 + span, y1), (x1 - span, y0, x1, y1)
+            else:
+                span = max(int(round((y1 - y0) * p.overlap)), int(p.stop_factor * th))
+                a, b = (x0, y0, x1, y0 + span), (x0, y1 - span, x1, y1)
+            x0, y0, x1, y1 = a if self.score(ch, name, a) >= self.score(ch, name, b) else b
+            steps += 1
+            if steps > 64:
+                break
+        best, best_box = -1.0, (x0, y0, x1, y1)
+        r = p.refine
+        for dy in range(-2 * r, 2 * r + 1, r):
+            for dx in range(-2 * r, 2 * r + 1, r):
+                bx = (x0 + dx, y0 + dy, x1 + dx, y1 + dy)
+                s = self.score(ch, name, bx)
+                if s > best:
+                    best, best_box = s, bx
+        if best < p.min_score:
+            return None
+        pos = self._centroid(ch, t, best_box)
+        return Detection(name, pos, best_box, best, steps)
+
+    def _centroid(self, ch: CueChannels, t: ObjectTemplate, box: tuple[int, int, int, int]) -> np.ndarray:
+        h, w = ch.shape
+        x0, y0, x1, y1 = max(0, box[0]), max(0, box[1]), min(w, box[2]), min(h, box[3])
+        wts = self._weights(t, ch)
+        ck = int(np.argmax(wts[:4]))  # the object's most distinctive colour channel
+        sub = ch.colour[y0:y1, x0:x1] == ck
+        ys, xs = np.nonzero(sub)
+        if len(xs) == 0:
+            return np.array([(x0 + x1) / 2.0, (y0 + y1) / 2.0])
+        return np.array([xs.mean() + x0, ys.mean() + y0])
+
+    def identify(self, frame_or_channels: np.ndarray | CueChannels, point: np.ndarray, radius: float = 12.0) -> str | None:
+        """Which memorised object is at ``point`` (x, y) [px] (best score in a window), or None."""
+        ch = frame_or_channels if isinstance(frame_or_channels, CueChannels) else cue_channels(
+            frame_or_channels, self.params)
+        x, y = (int(round(v)) for v in point)
+        best, arg = self.params.min_score, None
+        for name, t in self.templates.items():
+            tw, th = t.size
+            box = (x - tw // 2, y - th // 2, x + tw - tw // 2, y + th - th // 2)
+            s = self.score(ch, name, box)
+            if s > best:
+                best, arg = s, name
+        return arg
