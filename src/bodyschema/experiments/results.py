@@ -60,6 +60,8 @@ class RunResult:
         wall_time_s: Wall-clock time the run took, in seconds.
         package_version: bodyschema version that produced the run.
         command: The command line that reproduces the run.
+        phase_wall_time_s: Wall time of each protocol phase, s (kept out of ``metrics``, which
+            must be the same bit for bit for the same seed and config).
     """
 
     experiment: str
@@ -72,6 +74,7 @@ class RunResult:
     wall_time_s: float = 0.0
     package_version: str = ""
     command: str = ""
+    phase_wall_time_s: dict[str, float] = field(default_factory=dict)
 
     @property
     def speedup(self) -> float:
@@ -91,6 +94,7 @@ class RunResult:
             "wall_time_s": float(self.wall_time_s),
             "speedup": float(self.speedup) if math.isfinite(self.speedup) else None,
             "command": self.command,
+            "phase_wall_time_s": to_jsonable(self.phase_wall_time_s),
         }
 
 
@@ -234,4 +238,5 @@ def load_run(directory: str | os.PathLike[str], *, series: bool = True) -> RunRe
         wall_time_s=float(doc.get("wall_time_s") or 0.0),
         package_version=doc.get("package_version", ""),
         command=doc.get("command", ""),
+        phase_wall_time_s=doc.get("phase_wall_time_s") or {},
     )

@@ -746,7 +746,6 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
     err = np.concatenate(log.err) if log.err else np.zeros(0)
     metrics["vision_error_mm"] = float(1000 * err.mean()) if len(err) else None
     metrics["vision_error_p95_mm"] = float(1000 * np.percentile(err, 95)) if len(err) else None
-    metrics["phase_wall_time_s"] = timings
     return RunResult(
         experiment=NAME,
         seed=seed,
@@ -754,6 +753,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         metrics=metrics,
         series=series,
         sim_time_s=sim_time,
+        phase_wall_time_s=timings,
     )
 
 
