@@ -201,7 +201,8 @@ def run_sweep(
         attempts: dict[int, int] = {}
         interrupted = False
         try:
-            with prog, be:
+            # Nothing to run: do not start a pool or a Ray for it.
+            with prog, (be if todo else contextlib.nullcontext()):
                 update(completed=len(outcome.skipped))
                 queue = deque(todo)
                 while queue or inflight:
