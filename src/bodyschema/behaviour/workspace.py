@@ -102,7 +102,7 @@ def sample_targets(
     rng: np.random.Generator,
     truth: Callable[[np.ndarray], str] | None = None,
     margin: float = 0.015,
-    max_tries: int = 10_000,
+    max_tries: int = 2_000,
 ) -> tuple[np.ndarray, list[str]]:
     """``n`` test targets cycling through the zones ``hand, stick, stick, none, hand, ...``.
 
@@ -120,27 +120,33 @@ def sample_targets(
         max_tries: Draws per target before giving up.
 
     Returns:
-        Target centres, shape (n, 2), m, and each target's zone.
+        Target centres, shape (m, 2), m, and each target's zone; ``m < n`` when a zone has no
+        unambiguous point that ``truth`` accepts (that zone's targets are left out).
 
     Raises:
-        ConfigError: If ``n < 1`` or a zone has no unambiguous point.
+        ConfigError: If ``n < 1`` or no zone has an unambiguous point.
     """
     if n < 1:
         raise ConfigError(f"protocol.n_test_targets={n}: need at least 1 test target")
     ring = margin * np.array([[np.cos(a), np.sin(a)] for a in np.linspace(0, 2 * np.pi, 8, endpoint=False)])
-    xy = np.empty((n, 2))
+    xy: list[np.ndarray] = []
     names: list[str] = []
+    empty: set[str] = set()
     for i in range(n):
         name = _CYCLE[i % len(_CYCLE)]
+        if name in empty:
+            continue
         lo, hi = z.bounds[name]
         for _ in range(max_tries):
             rho = rng.uniform(lo, hi)
             a = np.radians(rng.uniform(*z.angle_deg))
             p = np.array([rho * np.cos(a), rho * np.sin(a)])
             if truth is None or all(truth(q) == name for q in (p, *(p + ring))):
+                xy.append(p)
+                names.append(name)
                 break
         else:
-            raise ConfigError(f"no unambiguous {name!r} target found in {max_tries} draws; widen the zone")
-        xy[i] = p
-        names.append(name)
-    return xy, names
+            empty.add(name)  # e.g. the unreachable zone of a long stick lies outside the camera's view
+    if not names:
+        raise ConfigError("no unambiguous test target could be drawn in any zone; check the arm and stick")
+    return np.array(xy).reshape(-1, 2), names

@@ -167,6 +167,22 @@ class ProtocolConfig(Config):
     poke_decoys: int = param(
         4, doc="decoy touches made by pushing the target into the stick's shaft while the arm is still", ge=0
     )
+    poke_tip_gap_m: float = param(
+        0.04,
+        unit="m",
+        doc="a poke lands at least this far from the stick tip (nearer, it is a tip touch)",
+        gt=0,
+    )
+    test_view_lo: tuple[float, float] = param(
+        (-0.28, 0.0),
+        unit="m",
+        doc="lower corner of the table area test targets are drawn in (calibrated view)",
+    )
+    test_view_hi: tuple[float, float] = param(
+        (0.28, 0.33),
+        unit="m",
+        doc="upper corner of the table area test targets are drawn in (calibrated view)",
+    )
     poke_start_m: float = param(0.05, unit="m", doc="gap between target and stick when a poke starts", gt=0)
     poke_depth_m: float = param(0.01, unit="m", doc="how far a poke pushes past the stick's surface", gt=0)
     poke_s: float = param(1.5, unit="s", doc="duration of the push", gt=0)
@@ -496,7 +512,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         if accepted:
             onset = accepted[0][0]
             # decided once the visual delay after the onset has passed
-            metrics["incorporation_sim_time_s"] = judge.t[onset] - swing_start + cfg.memory.delay_s
+            metrics["incorporation_sim_time_s"] = round(judge.t[onset] - swing_start + cfg.memory.delay_s, 3)
             metrics["recall_correlation"] = accepted[0][1].scores.get("stick_tip")
         else:
             metrics["incorporation_sim_time_s"] = None
@@ -559,9 +575,10 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                 arm.hide_target()
                 _move_to(arm, centre, dt, log)
                 truth_now = arm.true_positions()
-                frac = rng_k.uniform(0.2, 0.6)  # where along the stick the poke lands (its shaft)
-                on_stick = truth_now["hand"] + frac * (truth_now["stick_tip"] - truth_now["hand"])
                 axis = truth_now["stick_tip"] - truth_now["hand"]
+                # where the poke lands: on the shaft, at least poke_tip_gap_m from the tip
+                back = rng_k.uniform(pr.poke_tip_gap_m, max(pr.poke_tip_gap_m, 0.8 * cfg.tool.length))
+                on_stick = truth_now["stick_tip"] - back * axis / np.linalg.norm(axis)
                 normal = np.array([-axis[1], axis[0]]) / np.linalg.norm(axis) * rng_k.choice([-1.0, 1.0])
                 contact = arm_cfg.target_radius + arm_cfg.stick_radius
                 path = (
@@ -585,9 +602,10 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                     run_commands(arm, hold, tracker=tracker, control_dt=dt, on_step=_poke, frame_sink=sink)
                 )
                 for _, dec, _ in judge.decisions:
+                    # rejected as a stick touch (a poke next to the palm may rightly be put on the hand)
                     decoys += 1
-                    decoys_rejected += int(dec.source is None)
-                    pokes_rejected += int(dec.source is None)
+                    decoys_rejected += int(dec.source != "stick_tip")
+                    pokes_rejected += int(dec.source != "stick_tip")
                 metrics.setdefault("decoy_pokes_felt", 0)
                 metrics["decoy_pokes_felt"] += len(judge.decisions)
                 ph.advance()
@@ -659,7 +677,11 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         # ---------------------------------------------------------------- 4: hand or stick
         t0 = time.perf_counter()
 
+        lo_xy, hi_xy = np.array(pr.test_view_lo), np.array(pr.test_view_hi)
+
         def _truth(xy: np.ndarray) -> str:
+            if np.any(xy < lo_xy) or np.any(xy > hi_xy):
+                return "out of view"
             return reaching.reach_zone(xy, l1, l2, cfg.tool.length, limits)
 
         targets, truth = sample_targets(z, pr.n_test_targets, streams["targets"], truth=_truth)
