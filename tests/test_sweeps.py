@@ -20,6 +20,7 @@ import sweep_slow
 from bodyschema.cli import main
 from bodyschema.errors import ConfigError, InputError, UnknownNameError
 from bodyschema.experiments import registry
+from bodyschema.report import build_report
 from bodyschema.sweeps import (
     PRESETS,
     Preset,
@@ -188,6 +189,20 @@ def test_report_on_sweep_shows_ci_beside_paper(ci_sweep: Path) -> None:
     line = next(ln for ln in md.splitlines() if ln.startswith("| the value | ") and expected in ln)
     assert "| 1 |" in line  # the paper's value beside ours
     assert "figures/synthetic-noise.noise_std.png" in md and "data:image/png;base64," in html
+
+
+def test_two_sweeps_of_one_experiment_share_a_folder(tmp_path: Path) -> None:
+    """Sweeps over different keys of one experiment keep their own manifests, rows and report sections."""
+    for vary in ("noise.mu=0,1", "steps=5,6"):
+        run_sweep(plan_sweep("synthetic", [vary], "0:2", quick=True, out=tmp_path), workers=2, progress=False)
+    assert {p.name for p in (tmp_path / "synthetic").glob("sweep*.json")} == {
+        "sweep-noise.mu.json", "sweep-steps.json"
+    }
+    cells = {r["cell"] for r in _csv(tmp_path / "summary.csv")}
+    assert cells == {"noise.mu=0.0", "noise.mu=1.0", "steps=5", "steps=6"}
+    md = build_report(tmp_path)[0].read_text()
+    assert "### noise.mu = 1.0" in md and "### steps = 6" in md
+    assert md.count("## synthetic") == 2
 
 
 # ---------------------------------------------------------------- resume and failures
