@@ -6,7 +6,6 @@ direction of each micro-movement.
 
 * :func:`servo_to_pattern` (Fig. 14): move so that the sensed pattern becomes more similar to a
   target pattern, until the Euclidean distance is at most a threshold or a maximum number of moves.
-  A move that does not bring the patterns closer is undone and the step halved.
 * :func:`rotate_until_shift` (Fig. 15): rotate along theta, in the direction the theta unit gives
   for a desired shift of the contact centroid along y, until that shift is reached or the force
   reaches the safety threshold.
@@ -48,69 +47,113 @@ class ServoResult:
     final: Touch | None = None
 
 
-def _desired_change(cur: PatternFeatures, target: PatternFeatures) -> np.ndarray:
-    return np.array([target.xc - cur.xc, target.yc - cur.yc, math.log(target.intensity / cur.intensity)])
+# Largest feature change requested for one movement (dx m, dy m, dp): the maps learned only the
+# changes single micro-movements make, so a larger request is cut to what one movement can do.
+MAX_REQUEST = np.array([0.0003, 0.0003, 0.1])
+
+
+def _desired_change(
+    cur: PatternFeatures, target: PatternFeatures, limit: np.ndarray = MAX_REQUEST
+) -> np.ndarray:
+    d = np.array([target.xc - cur.xc, target.yc - cur.yc, math.log(target.intensity / cur.intensity)])
+    return np.clip(d, -limit, limit)
 
 
 def servo_to_pattern(
     rig: TouchRig,
     coord: CutaneoMotorCoordination,
-    target: np.ndarray,
-    target_features: PatternFeatures,
+    targets: np.ndarray,
+    target_features: list[PatternFeatures | None],
     start: Touch,
     threshold: float,
     max_moves: int = 30,
     angle_step: float = math.radians(1.0),
     z_step: float = 0.0001,
-    min_fraction: float = 1.0 / 16.0,
+    reselect: bool = True,
+    select_by_shape: bool = False,
 ) -> ServoResult:
-    """Move by learned micro-movements until the sensed pattern is within ``threshold`` of ``target``.
+    """Move by learned micro-movements until the sensed pattern is within ``threshold`` of a target.
+
+    At each move the desired change of the features (centroid shifts and log intensity ratio from
+    the current pattern to the target's) goes through the learned maps; every degree of freedom
+    whose output unit is determined moves one step in the direction it gives.  Step sizes adapt
+    per degree of freedom: halved when the direction reverses (the target was overshot), grown by
+    a fifth while it persists.  The run stops at the threshold, after ``max_moves`` movements, or
+    when every output is undetermined (no change the maps can still resolve); the robot then
+    returns to the pose with the smallest distance.
 
     Args:
         rig: The fingertip and its array, touching the surface.
         coord: The learned coordination.
-        target: Target pattern (16, 16).
-        target_features: Its features.
+        targets: Candidate target patterns, shape (K, 16, 16) (one target: K = 1).
+        target_features: Their features.
         start: The touch at the current pose.
         threshold: Distance at which to stop (full-scale units).
         max_moves: Largest number of movements.
         angle_step: First rotation step, rad.
         z_step: First z step, m.
-        min_fraction: Stop when steps shrink below this fraction of the first ones.
+        reselect: Choose the most similar target again after every move (otherwise only at the
+            start, the paper's "initial selection of the most similar pattern").
+        select_by_shape: Choose the target by the distance of the patterns divided by their sums
+            (their shape, which the pressing force changes less than the curvature does); the stop
+            test still uses the plain distance.
 
     Returns:
-        The distances, the number of moves and whether the threshold was reached.
+        Distances, number of moves, whether the threshold was reached and the final touch.
     """
+    targets = np.asarray(targets, dtype=float)
+    if targets.ndim == 2:
+        targets = targets[None]
     res = ServoResult()
-    cur = start
-    dist = pattern_distance(cur.pattern, target)
-    res.distances.append(dist)
-    res.final = cur
-    scale = 1.0
-    while res.moves < max_moves and dist > threshold and scale >= min_fraction:
-        if cur.features is None:
-            break
-        dirs = coord.directions(_desired_change(cur.features, target_features))
-        if not np.any(dirs):
-            scale *= 0.5  # undetermined everywhere: the remaining change is too small to judge
-            continue
-        delta = dirs * np.array([angle_step, angle_step, z_step]) * scale
-        before_cmd = rig.finger.command()
-        nxt = rig.micro_move(delta)
-        res.moves += 1
-        d_new = pattern_distance(nxt.pattern, target)
-        if nxt.features is not None and d_new < dist and nxt.force_ft <= rig.max_force:
-            cur, dist = nxt, d_new
-            res.distances.append(dist)
-            res.final = cur
+
+    flat = targets.reshape(len(targets), -1)
+    shapes = flat / np.maximum(flat.sum(axis=1, keepdims=True), 1e-9)
+
+    def nearest(t: Touch) -> tuple[int, float]:
+        d = np.linalg.norm(flat - t.pattern.ravel(), axis=1)
+        if select_by_shape:
+            tp = t.pattern.ravel()
+            k = int(np.argmin(np.linalg.norm(shapes - tp / max(tp.sum(), 1e-9), axis=1)))
         else:
-            rig.finger.move(before_cmd)  # undo
-            res.moves += 1
-            cur = rig.sense()
-            dist = pattern_distance(cur.pattern, target)
-            res.final = cur
-            scale *= 0.5
-    res.converged = dist <= threshold
+            k = int(np.argmin(d))
+        return k, float(d[k])
+
+    cur = start
+    k, dist = nearest(cur)
+    best, best_dist, best_cmd = cur, dist, rig.finger.command()
+    res.distances.append(dist)
+    steps = np.array([angle_step, angle_step, z_step], dtype=float)
+    last = np.zeros(3)
+    while res.moves < max_moves and dist > threshold:
+        tf = target_features[k]
+        if cur.features is None or tf is None:
+            break
+        dirs = coord.directions(_desired_change(cur.features, tf))
+        if not np.any(dirs):
+            break
+        flip = (dirs != 0) & (dirs == -last)
+        keep = (dirs != 0) & (dirs == last)
+        steps[flip] *= 0.5
+        steps[keep] *= 1.2
+        cur = rig.micro_move(dirs * steps)
+        res.moves += 1
+        last = np.where(dirs != 0, dirs, last)
+        if cur.features is None or cur.force_ft > rig.max_force:
+            break
+        if reselect:
+            k, dist = nearest(cur)
+        else:
+            dist = pattern_distance(cur.pattern, targets[k])
+        res.distances.append(dist)
+        if dist < best_dist:
+            best, best_dist, best_cmd = cur, dist, rig.finger.command()
+    if best is not cur:
+        rig.finger.move(best_cmd)
+        res.moves += 1
+        best = rig.sense()
+        k, best_dist = nearest(best) if reselect else (k, pattern_distance(best.pattern, targets[k]))
+    res.final = best
+    res.converged = best_dist <= threshold
     return res
 
 
@@ -147,11 +190,13 @@ def rotate_until_shift(
     """Rotate along theta until the centroid moves ``target_shift`` m along y or the force limit.
 
     The rotation's direction is the sign the theta output unit gives for the desired shift (the
-    F^y feature map driven by ``target_shift``), not a known kinematic relation.
+    F^y feature map driven by the shift one movement can make towards ``target_shift``), not a
+    known kinematic relation.
     """
     if start.features is None:
         raise ValueError("rotate_until_shift needs a start touch with contact")
-    u = coord.directions(np.array([0.0, target_shift, 0.0]))[1]
+    request = float(np.clip(target_shift, -MAX_REQUEST[1], MAX_REQUEST[1]))
+    u = coord.directions(np.array([0.0, request, 0.0]))[1]
     sign = float(u) if u != 0 else 1.0
     y0 = start.features.yc
     angles, shifts = [], []

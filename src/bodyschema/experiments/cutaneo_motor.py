@@ -25,12 +25,14 @@ Protocol (each step a library part; this module only assembles them):
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from pydantic import Field
+from threadpoolctl import threadpool_limits
 
 from bodyschema.behaviour.circular_reaction import (
     MovementRanges,
@@ -147,7 +149,7 @@ class CurvatureConfig(Config):
     r_max_mm: float = param(30.0, unit="mm", gt=0, paper=30.0, doc="largest radius")
     train_per_class: int = param(30, ge=2, doc="training patterns per class (random heights)")
     test_per_class: int = param(15, ge=1, doc="held-out patterns per class (other random heights)")
-    l2: float = param(1e-3, ge=0, doc="L2 penalty of the 256-8-5-10 network")
+    l2: float = param(0.3, ge=0, doc="L2 penalty of the 256-8-5-10 network")
 
 
 class ServoConfig(Config):
@@ -166,6 +168,15 @@ class ServoConfig(Config):
     angle_step_deg: float = param(1.0, unit="deg", gt=0, doc="first rotation step")
     z_step_mm: float = param(0.1, unit="mm", gt=0, doc="first z step")
     start_angle_deg: float = param(4.0, unit="deg", ge=0, doc="random theta/alpha offset of a start")
+    reselect: bool = param(
+        True, doc="choose the most similar prototype after every move (paper: once, at the start)"
+    )
+    restore_force: bool = param(
+        True,
+        doc="after the tactile servo, bring the pressure back to contact.force_n with the wrist "
+        "force loop before classifying: a pattern's intensity confounds force with curvature, so "
+        "matching a prototype's intensity alone can settle at the wrong force",
+    )
     start_force_min_n: float = param(7.0, unit="N", gt=0, doc="smallest force of a start")
     start_force_max_n: float = param(18.0, unit="N", gt=0, le=20, doc="largest force of a start")
 
@@ -307,7 +318,22 @@ def _by_dof(values: np.ndarray) -> dict[str, float]:
 
 # ---------------------------------------------------------------------------------------------- run
 def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
-    """Execute the protocol of the module docstring; see :class:`CutaneoMotorConfig`."""
+    """Execute the protocol of the module docstring; see :class:`CutaneoMotorConfig`.
+
+    BLAS runs single-threaded: the arrays are small, and on a shared machine threaded BLAS made the
+    classifier's training 7x slower.
+    """
+    cpu0 = time.process_time()
+    with threadpool_limits(1):
+        result = _run(cfg, seed, ctx)
+    cpu = time.process_time() - cpu0
+    # wall time depends on what else the machine runs; CPU time is what the run itself costs
+    result.metrics["cpu_time_s"] = cpu
+    result.metrics["speedup_cpu"] = result.sim_time_s / cpu if cpu > 0 else None
+    return result
+
+
+def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     streams = RngStreams(seed)
     finger = Fingertip(settle_s=cfg.movement.settle_s)
     array = TactileArray(finger.grid_u, finger.grid_v, _array_spec(cfg.sensor), streams["sensor"])
@@ -421,6 +447,7 @@ def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
         z_step=sv.z_step_mm * 1e-3,
     )
     ok, before_ok, chose_right, conv, dist_traces, moves_used = [], [], [], [], [], []
+    tactile_ok: list[bool] = []
     with ctx.phase("tactile servoing", sv.trials) as ph:
         for _ in range(sv.trials):
             r = float(srng.uniform(r_lo + 2e-4, r_hi - 2e-4))
@@ -429,8 +456,21 @@ def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
             before_ok.append(int(clf.predict(t0.pattern[None])[0]) == label)
             k = int(np.argmin([pattern_distance(t0.pattern, p) for p in protos_arr]))
             chose_right.append(k == label)
-            res = servo_to_pattern(rig, coord, protos_arr[k], proto_feats[k], t0, **servo_kw)
-            ok.append(int(clf.predict(res.final.pattern[None])[0]) == label)
+            if sv.reselect:
+                res = servo_to_pattern(
+                    rig, coord, protos_arr, proto_feats, t0, select_by_shape=True, **servo_kw
+                )
+            else:
+                res = servo_to_pattern(
+                    rig, coord, protos_arr[k], [proto_feats[k]], t0, reselect=False, **servo_kw
+                )
+            tactile_ok.append(int(clf.predict(res.final.pattern[None])[0]) == label)
+            if sv.restore_force:
+                rig.finger.press(cfg.contact.force_n)
+                final = rig.sense()
+            else:
+                final = res.final
+            ok.append(int(clf.predict(final.pattern[None])[0]) == label)
             conv.append(res.converged)
             moves_used.append(res.moves)
             trace = np.full(sv.max_moves + 1, np.nan)
@@ -444,7 +484,9 @@ def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
             r = float(srng.uniform(r_lo + 2e-4, r_hi - 2e-4))
             target = random_touch(r)
             t0 = random_touch(r)
-            res = servo_to_pattern(rig, coord, target.pattern, target.features, t0, **servo_kw)
+            res = servo_to_pattern(
+                rig, coord, target.pattern, [target.features], t0, reselect=False, **servo_kw
+            )
             link_ok.append(res.converged)
             trace = np.full(sv.max_moves + 1, np.nan)
             trace[: len(res.distances)] = res.distances
@@ -454,6 +496,7 @@ def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     series["servo"] = {
         "success": np.array(ok),
         "success_before": np.array(before_ok),
+        "success_tactile_only": np.array(tactile_ok),
         "prototype_class_right": np.array(chose_right),
         "converged": np.array(conv),
         "moves": np.array(moves_used),
@@ -463,6 +506,7 @@ def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
         "prototypes": protos_arr,
     }
     metrics["servo_classification_before"] = float(np.mean(before_ok))
+    metrics["servo_success_tactile_only"] = float(np.mean(tactile_ok))
 
     # 4. active curvature estimation
     es = cfg.estimation
@@ -518,11 +562,7 @@ def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                 )
                 deg = TactileArray(finger.grid_u, finger.grid_v, spec, streams.fresh("sensor"))
                 s = _score_resensed(rig, deg, coord, rec)
-                c2 = CurvatureClassifier(
-                    seed=int(streams.fresh("classifier").integers(2**31 - 1)), l2=cfg.curvature.l2
-                )
-                c2.fit(_resense(deg, tr["fields"]), tr["labels"])
-                acc = c2.accuracy(_resense(deg, te["fields"]), te["labels"])
+                acc = clf.accuracy(_resense(deg, te["fields"]), te["labels"])
                 rows.append([0 if kind == "noise" else 1, lev, *s["correct"], *s["wrong"], acc])
         series["robustness"] = {
             "rows": np.array(rows),

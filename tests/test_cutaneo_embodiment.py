@@ -1,0 +1,123 @@
+"""Contract tests of the fingertip embodiment, its force sensor and its Gymnasium environment."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bodyschema.behaviour.circular_reaction import TouchRig, collect_movements
+from bodyschema.embodiments.fingertip import JOINTS, Fingertip
+from bodyschema.errors import InputError
+from bodyschema.sensors.tactile_array import TactileArray, TactileArraySpec
+
+
+@pytest.fixture(scope="module")
+def finger() -> Fingertip:
+    return Fingertip()
+
+
+def rig_of(finger: Fingertip, seed: int = 0, **spec: float) -> TouchRig:
+    return TouchRig(
+        finger,
+        TactileArray(finger.grid_u, finger.grid_v, TactileArraySpec(**spec), np.random.default_rng(seed)),
+    )
+
+
+def test_model_names_and_readings(finger: Fingertip) -> None:
+    """All six wrist joints and the F/T sensor are named; readings have their shapes and are finite."""
+    m = finger.model
+    assert [m.joint(j).name for j in JOINTS] == list(JOINTS)
+    assert m.sensor("wrist_force").dim[0] == 3 and m.sensor("wrist_torque").dim[0] == 3
+    finger.reset()
+    finger.move(finger.command())  # settle in the air
+    assert finger.encoders().shape == (6,) and np.all(np.isfinite(finger.encoders()))
+    assert finger.wrist_wrench().shape == (6,)
+    assert abs(finger.normal_force()) < 0.02  # tared: no contact, no force
+    assert finger.penetration_field().shape == (len(finger.grid_v), len(finger.grid_u))
+    assert not finger.penetration_field().any()
+
+
+def test_press_reaches_the_standard_force(finger: Fingertip) -> None:
+    """Pressing at the paper's 13 N on any cone height gives 13 N at the wrist sensor."""
+    for r in (0.011, 0.02, 0.029):
+        finger.reset(finger.standard_pose(r))
+        assert finger.press(13.0) == pytest.approx(13.0, abs=0.1)
+        assert finger.penetration_field().max() == pytest.approx(finger.contact_depth(), rel=0.02)
+
+
+def test_pressure_integral_matches_force_sensor(finger: Fingertip) -> None:
+    """After one calibration press, the pressure integral tracks the F/T normal force within 35 %
+    (median within 15 %) over 10-30 mm cones and 3-18 N."""
+    rig = rig_of(finger)
+    rig.start(0.02, 0.0, 0.0, 13.0)
+    rig.array.calibrate(13.0 / (finger.penetration_field().sum() * rig.array.cell_area))
+    rel = []
+    for r in (0.011, 0.016, 0.021, 0.026, 0.029):
+        for f in (3.0, 8.0, 13.0, 18.0):
+            t = rig.start(r, 0.0, 0.0, f)
+            rel.append(abs(t.force_ef - t.force_ft) / t.force_ft)
+    assert np.median(rel) < 0.15 and max(rel) < 0.35
+
+
+def test_same_commands_same_trajectory() -> None:
+    """Two fingertips given the same commands follow the same trajectory bit for bit."""
+    out = []
+    for _ in range(2):
+        f = Fingertip()
+        f.reset(f.standard_pose(0.015))
+        f.press(10.0)
+        f.move(f.command() + np.array([0, 0, -1e-4, 0, 0.02, -0.01]))
+        out.append(np.concatenate([f.encoders(), f.wrist_wrench()]))
+    assert np.array_equal(out[0], out[1])
+
+
+def test_same_seed_same_movements(finger: Fingertip) -> None:
+    """Circular-reaction movements with the same seed give identical feature changes and teachers."""
+    a = collect_movements(rig_of(finger), np.random.default_rng(3), 5)
+    b = collect_movements(rig_of(finger), np.random.default_rng(3), 5)
+    assert np.array_equal(a["change"], b["change"]) and np.array_equal(a["teacher"], b["teacher"])
+
+
+def test_bad_requests_raise_clear_errors(finger: Fingertip) -> None:
+    """A radius the scene lacks, a force above the sensor's range or a pose off the wrist's range fail."""
+    rig = rig_of(finger)
+    with pytest.raises(InputError, match="not in the scene"):
+        finger.standard_pose(0.040)
+    with pytest.raises(InputError, match="sensor's range"):
+        rig.start(0.02, 0.0, 0.0, 25.0)
+    with pytest.raises(InputError, match="outside the wrist's range"):
+        finger.move(np.array([0.0, 0.0, 0.1, 0.0, 2.0, 0.0]))
+
+
+@pytest.mark.parametrize(
+    "obj",
+    [
+        '<geom name="block" type="box" size="0.02 0.02 0.01" pos="0 0 0.04" class="object"/>',
+        '<geom name="ball" type="sphere" size="0.02" pos="0 0 0.03" class="object"/>',
+        '<geom name="bar" type="capsule" size="0.01 0.02" pos="0 0 0.04" euler="90 0 0" class="object"/>',
+    ],
+    ids=["box", "sphere", "capsule-by-rays"],
+)
+def test_any_mjcf_object_can_be_touched(obj: str) -> None:
+    """Boxes, spheres and other geoms give a penetration field whose integral follows the F/T force."""
+    f = Fingertip(objects_xml=obj)
+    f.reset(np.array([0.0, 0.0, 0.0515, 0.0, 0.0, 0.0]))
+    force = f.press(6.0)
+    pen = f.penetration_field()
+    assert force == pytest.approx(6.0, abs=0.1)
+    assert pen.max() == pytest.approx(f.contact_depth(), rel=0.05)
+    assert (pen > 0).sum() > 20
+
+
+def test_gymnasium_environment_passes_the_checker() -> None:
+    """bodyschema/Fingertip-v0 is registered and passes gymnasium's environment checker."""
+    import gymnasium as gym
+    from gymnasium.utils.env_checker import check_env
+
+    import bodyschema.envs  # noqa: F401
+
+    env = gym.make("bodyschema/Fingertip-v0")
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, info = env.reset(seed=2)
+    assert obs["tactile"].shape == (16, 16) and info["contact"]
+    env.close()

@@ -1,0 +1,116 @@
+"""End-to-end `cutaneo-motor` run with the --quick preset: metrics, figures, config keys."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bodyschema.config import apply_overrides
+from bodyschema.errors import ConfigError
+from bodyschema.experiments import registry
+from bodyschema.experiments.runner import execute
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, Path]:
+    out = tmp_path_factory.mktemp("cutaneo")
+    _, folder = execute("cutaneo-motor", 0, quick=True, out=out)
+    return json.loads((folder / "metrics.json").read_text()), folder
+
+
+def test_registered_with_the_paper_values() -> None:
+    """The experiment is registered and sets Table I's values beside ours."""
+    spec = registry.get("cutaneo-motor")
+    assert spec.paper["direction_correct"] == {"z": 0.82, "theta": 0.94, "alpha": 0.96}
+    assert spec.paper["servo_success_rate"] == 0.74
+    keys = {c.key for c in spec.comparisons}
+    assert {"direction_wrong.z", "curvature_accuracy", "linking_success_rate"} <= keys
+
+
+def test_quick_run_writes_every_metric(quick_run: tuple[dict, Path]) -> None:
+    """metrics.json holds every key of the issue, with values in range, and the paper's beside them."""
+    doc, _ = quick_run
+    m = doc["metrics"]
+    for key in ("direction_correct", "direction_uncertain", "direction_wrong"):
+        assert set(m[key]) == {"z", "theta", "alpha"}
+        assert all(0.0 <= v <= 1.0 for v in m[key].values())
+    for dof in ("z", "theta", "alpha"):
+        total = m["direction_correct"][dof] + m["direction_wrong"][dof] + m["direction_uncertain"][dof]
+        assert total == pytest.approx(1.0)
+    for key in ("curvature_accuracy", "servo_success_rate", "linking_success_rate"):
+        assert 0.0 <= m[key] <= 1.0
+    assert m["curvature_estimate_error_mm"] >= 0
+    assert 0.0 <= m["force_consistency_error"] < 0.5
+    assert "readaptation_iterations" in m
+    assert doc["sim_time_s"] > 0 and doc["wall_time_s"] > 0
+    assert doc["paper"]["direction_correct"]["z"] == 0.82
+
+
+def test_quick_run_learns_the_rotations(quick_run: tuple[dict, Path]) -> None:
+    """Even 500 movements teach theta and alpha: above 90 % correct and no more than 2 % wrong."""
+    m = quick_run[0]["metrics"]
+    for dof in ("theta", "alpha"):
+        assert m["direction_correct"][dof] > 0.9
+        assert m["direction_wrong"][dof] <= 0.02
+
+
+def test_quick_run_draws_the_figures(quick_run: tuple[dict, Path]) -> None:
+    """Figs. 6, 11, 13, 14, 15, Table I, adaptation and robustness are drawn from the saved run."""
+    figs = {p.name for p in (quick_run[1] / "figures").glob("*.png")}
+    expected = {
+        "fig06_motor_maps.png",
+        "fig11_learning_curve.png",
+        "table1.png",
+        "fig13_errors_vs_change.png",
+        "fig14_servoing.png",
+        "fig15_curvature_estimation.png",
+        "adaptation.png",
+        "robustness.png",
+    }
+    assert expected <= figs
+
+
+def test_issue_config_keys_exist_and_bad_values_fail() -> None:
+    """sensor.noise_std, sensor.dead_taxel_fraction, training.iterations, contact.force_n exist;
+    a force above the 20 N range or an unknown key is a ConfigError naming the key."""
+    cls = registry.get("cutaneo-motor").config_cls
+    cfg = apply_overrides(
+        cls(),
+        {
+            "sensor.noise_std": 0.02,
+            "sensor.dead_taxel_fraction": 0.1,
+            "training.iterations": 10,
+            "contact.force_n": 10.0,
+        },
+    )
+    assert cfg.contact.force_n == 10.0 and cfg.sensor.noise_std == 0.02
+    with pytest.raises(ConfigError, match="contact.force_n"):
+        apply_overrides(cls(), ["contact.force_n=25"])
+    with pytest.raises(ConfigError, match="did you mean"):
+        apply_overrides(cls(), ["sensor.noise=0.1"])
+
+
+def test_cli_rejects_a_bad_key_with_exit_code_2(tmp_path: Path) -> None:
+    """`bodyschema run cutaneo-motor --set sensor.noise=1` exits 2 with one line."""
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "bodyschema.cli",
+            "run",
+            "cutaneo-motor",
+            "--set",
+            "sensor.noise=1",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2
+    assert "sensor.noise" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
