@@ -17,6 +17,7 @@ __all__ = ["register_envs", "ENV_IDS"]
 # id -> "module:Class" entry point
 ENV_IDS: dict[str, str] = {
     "bodyschema/PlanarArm-v0": "bodyschema.envs.planar_arm:PlanarArmEnv",
+    "bodyschema/Fingertip-v0": "bodyschema.envs.fingertip:FingertipEnv",
 }
 
 
