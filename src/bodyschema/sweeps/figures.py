@@ -99,8 +99,8 @@ def sweep_figures(record: SweepRecord) -> list[Path]:
                 rest = tuple(value_text(p[k]) for k in others)
                 x = xs[list(values).index(p[key])]
                 lines.setdefault(rest, []).append((x, table.get((cell.label, metric))))
-            for rest, pts in lines.items():
-                pts = sorted(((x, s) for x, s in pts if s is not None), key=lambda t: t[0])
+            for rest, raw in lines.items():
+                pts = sorted(((x, s) for x, s in raw if s is not None), key=lambda t: t[0])
                 if not pts:
                     continue
                 px = [x for x, _ in pts]

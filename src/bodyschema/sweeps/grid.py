@@ -219,7 +219,7 @@ def expand_grid(
     """Every combination of the varied values (in ``--vary`` order, last key fastest) times seeds."""
     keys = [k for k, _ in vary]
     seeds = tuple(seeds)
-    cells = []
+    cells: list[Cell] = []
     for combo in itertools.product(*[tuple(v) for _, v in vary]):
         params = tuple(zip(keys, combo, strict=True))
         cells.extend(Cell(experiment, params, int(s)) for s in seeds)
