@@ -188,6 +188,9 @@ class EstimationConfig(Config):
     step_deg: float = param(0.5, unit="deg", gt=0, doc="rotation step along theta")
     max_steps: int = param(80, ge=1, doc="largest number of steps")
     n_calibration: int = param(6, ge=2, doc="known cone radii fitting rotation-per-shift to curvature")
+    high_force_n: float = param(
+        18.0, unit="N", gt=0, le=20, doc="start force of the second series (Fig. 15's force-stopped case)"
+    )
     n_test: int = param(20, ge=1, doc="radii estimated")
 
 
@@ -529,6 +532,16 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
         for r in test_r:
             test_res.append(measure(float(r)))
             ph.advance()
+    with ctx.phase("curvature estimation at high force", es.n_calibration) as ph:
+        high = []
+        for r in cal_r:
+            t = rig.start(float(r), 0.0, 0.0, es.high_force_n)
+            high.append(
+                rotate_until_shift(
+                    rig, coord, t, shift, math.radians(es.step_deg), es.max_steps, cfg.contact.force_limit_n
+                )
+            )
+            ph.advance()
     q_cal = np.array([abs(m.rotation) / max(abs(m.shift), 1e-6) for m in cal_res])  # rad per m
     slope, icpt = np.polyfit(1.0 / cal_r, q_cal, 1)  # q = icpt + slope / R
     q_test = np.array([abs(m.rotation) / max(abs(m.shift), 1e-6) for m in test_res])
@@ -543,6 +556,9 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
         "by_force": np.array([m.by_force for m in cal_res + test_res]),
         "force": np.array([m.force for m in cal_res + test_res]),
         "is_calibration": np.array([True] * len(cal_r) + [False] * len(test_r)),
+        "high_force_rotation_deg": np.degrees([abs(m.rotation) for m in high]),
+        "high_force_by_force": np.array([m.by_force for m in high]),
+        "high_force_radius": cal_r,
         "estimate": r_est,
         "truth": test_r,
         "fit": np.array([icpt, slope]),
@@ -563,7 +579,13 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                 deg = TactileArray(finger.grid_u, finger.grid_v, spec, streams.fresh("sensor"))
                 s = _score_resensed(rig, deg, coord, rec)
                 acc = clf.accuracy(_resense(deg, te["fields"]), te["labels"])
-                rows.append([0 if kind == "noise" else 1, lev, *s["correct"], *s["wrong"], acc])
+                # the same network trained anew on the degraded sensor (it knows no better sensor)
+                c2 = CurvatureClassifier(
+                    seed=int(streams.fresh("classifier").integers(2**31 - 1)), l2=cfg.curvature.l2
+                )
+                c2.fit(_resense(deg, tr["fields"]), tr["labels"])
+                acc2 = c2.accuracy(_resense(deg, te["fields"]), te["labels"])
+                rows.append([0 if kind == "noise" else 1, lev, *s["correct"], *s["wrong"], acc, acc2])
         series["robustness"] = {
             "rows": np.array(rows),
             "columns": np.array(

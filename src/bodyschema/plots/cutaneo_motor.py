@@ -176,6 +176,12 @@ def curvature_estimation(result: RunResult, fig: Any) -> Any:
     rot, force_stop = np.asarray(e["rotation_deg"]), np.asarray(e["by_force"]).astype(bool)
     ax1.plot(r[~force_stop], rot[~force_stop], "o", color="tab:blue", label="target shift reached")
     ax1.plot(r[force_stop], rot[force_stop], "o", mfc="none", color="tab:red", label="force threshold")
+    if "high_force_rotation_deg" in e:
+        rh, roth = np.asarray(e["high_force_radius"]) * 100, np.asarray(e["high_force_rotation_deg"])
+        fs = np.asarray(e["high_force_by_force"]).astype(bool)
+        ax1.plot(rh, roth, "-", color="tab:gray", lw=0.8)
+        ax1.plot(rh[~fs], roth[~fs], "s", color="tab:gray", label="from 18 N, shift reached")
+        ax1.plot(rh[fs], roth[fs], "s", mfc="none", color="tab:red", label="from 18 N, force threshold")
     ax1.set_xlabel("surface curvature radius (cm)")
     ax1.set_ylabel("rotation along theta (deg)")
     ax1.legend(fontsize=8)
@@ -203,7 +209,7 @@ def adaptation(result: RunResult, ax: Any) -> Any:
 
 
 def robustness(result: RunResult, fig: Any) -> Any:
-    """Table I and curvature classification against sensor noise and dead sites (no relearning)."""
+    """Table I (intact coordination) and curvature classification against sensor noise and dead sites."""
     rb = _s(result, "robustness")
     rows = np.asarray(rb["rows"])
     axes = fig.subplots(1, 2, sharey=True)
@@ -212,11 +218,11 @@ def robustness(result: RunResult, fig: Any) -> Any:
         lev = rows[sel, 1]
         for dof, col in (("alpha", 2), ("theta", 3), ("z", 4)):
             ax.plot(lev, rows[sel, col], "-o", color=_COLORS[dof], label=f"correct {dof}")
-        ax.plot(lev, rows[sel, 8], "-s", color="k", label="curvature accuracy")
+        ax.plot(lev, rows[sel, 8], "-s", color="k", label="curvature accuracy (intact network)")
+        if rows.shape[1] > 9:
+            ax.plot(lev, rows[sel, 9], "--s", color="gray", label="curvature accuracy (retrained)")
         ax.axhline(0.95, color="gray", ls=":", lw=0.8)
         ax.set_xlabel(lab)
-        if kind == 0:
-            ax.set_xscale("log")
     axes[0].set_ylabel("fraction")
     axes[0].legend(fontsize=7)
     fig.suptitle("how far the figures hold up on a worse sensor")
