@@ -155,6 +155,12 @@ class ProtocolConfig(Config):
         0.5, unit="s", paper=0.5, doc="period of the perceptron's learning samples (500 ms)", gt=0
     )
     babble_amplitude_rad: float = param(0.35, unit="rad", doc="largest babbling oscillation", gt=0)
+    test_approach_deg: tuple[float, ...] = param(
+        (0.0, 45.0, 60.0, 90.0, 135.0, 180.0, 225.0, 240.0, 270.0, 315.0),
+        unit="deg",
+        doc="approach directions the robot simulates when deciding hand or stick (the paper's four plus "
+        "every 45 deg: near the edge of the stick's reach none of the four is executable, paper silent)",
+    )
     n_test_targets: int = param(24, doc="test targets for hand-or-stick reaching (Fig. 15)", ge=1)
     delay_sweep_s: tuple[float, ...] = param(
         (0.0, 0.25, 0.5, 1.0, 1.5, 2.0), unit="s", doc="injected delays of the timing control"
@@ -687,7 +693,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         targets, truth = sample_targets(z, pr.n_test_targets, streams["targets"], truth=_truth)
         rest = np.radians(arm_cfg.initial_angles_deg)
         stick_eff = reaching.tool_effector(l1, l2, metrics["jc_learned"]) if incorporated else None
-        choices, success, fig15 = [], [], {}
+        choices, success, fig15, unseen = [], [], {}, 0
         with ctx.phase("4 reaching: hand or stick", total=len(targets)) as ph:
             for target, zone in zip(targets, truth, strict=True):
                 arm.hide_target()
@@ -698,9 +704,17 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                 cands = [(hand, seen["hand"])]
                 if stick_eff is not None:
                     cands.append((stick_eff, seen["stick_tip"]))
-                dec = reaching.decide(
-                    cands, arm.joint_angles(), seen["target"], limits=limits, phis_deg=pr.approach_deg
-                )
+                if not np.all(np.isfinite(seen["target"])):  # a target the camera cannot see is not reached
+                    unseen += 1
+                    dec = reaching.Decision(effector=None, plans={}, chosen=None)
+                else:
+                    dec = reaching.decide(
+                        cands,
+                        arm.joint_angles(),
+                        seen["target"],
+                        limits=limits,
+                        phis_deg=pr.test_approach_deg,
+                    )
                 choice = {"hand": "hand", "stick_tip": "stick", None: "none"}[dec.effector]
                 choices.append(choice)
                 ok = choice == "none" and zone == "none"  # a reach is graded by its touch below
@@ -719,9 +733,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                     )
                     geoms = set(rec["contact_geom"].tolist())
                     want = "fingertip" if choice == "hand" else "stick"
-                    ok = rec["touch_index"] >= 0 and (
-                        want in geoms or (want == "stick" and "tip_marker" in geoms)
-                    )
+                    ok = rec["touch_index"] >= 0 and want in geoms
                 success.append(bool(ok))
                 if zone == "stick" and not fig15 and stick_eff is not None:
                     fig15 = {
@@ -752,6 +764,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         metrics["unreachable_reported_rate"] = (
             float(np.mean(choice_a[truth_a == "none"] == "none")) if (truth_a == "none").any() else None
         )
+        metrics["test_targets_unseen"] = unseen
         series["fig15"] = fig15
         series["test"] = {
             "targets": targets,
