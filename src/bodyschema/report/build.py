@@ -51,10 +51,9 @@ def aggregate_value(values: Sequence[Any]) -> tuple[Any, str]:
     if not vals:
         return None, ""
     if all(isinstance(v, bool) for v in vals):
-        frac = sum(bool(v) for v in vals) / len(vals)
-        return (vals[0] if len(vals) == 1 else frac), (
-            f"{sum(vals)}/{len(vals)} runs" if len(vals) > 1 else ""
-        )
+        n_true = sum(bool(v) for v in vals)
+        value = vals[0] if n_true in (0, len(vals)) else n_true / len(vals)
+        return value, (f"{n_true}/{len(vals)} runs" if len(vals) > 1 else "")
     if all(isinstance(v, int | float) and not isinstance(v, bool) for v in vals):
         nums = [float(v) for v in vals if math.isfinite(float(v))]
         if not nums:
