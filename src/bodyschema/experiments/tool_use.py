@@ -43,6 +43,7 @@ from bodyschema.behaviour.recording import run_commands
 from bodyschema.behaviour.workspace import sample_targets, zones
 from bodyschema.config import Config, apply_overrides, param
 from bodyschema.embodiments.planar_arm import PlanarArm, PlanarArmConfig, calibrate_camera
+from bodyschema.errors import ConfigError
 from bodyschema.experiments import registry
 from bodyschema.experiments.results import RunResult
 from bodyschema.models import kinematics
@@ -383,16 +384,6 @@ def _tip_hit(rec: dict[str, Any], onset: int, tol: float, truth_window: int = 3)
     return bool(np.min(np.linalg.norm(tip - tgt, axis=1)) <= tol + 0.03)
 
 
-def _swing_centre(cfg: ToolUseConfig, target: np.ndarray, limits: np.ndarray) -> np.ndarray:
-    """The swing's centre posture: the stick tip at ``target``'s radius, the shoulder turned back by
-    ``swing_offset_rad`` so that the target lies near one end of the sweep and the tip approaches
-    it over most of a half swing."""
-    arm = cfg.arm
-    th = kinematics.inverse(target, arm.l1, arm.l2 + cfg.tool.length, elbow=1)
-    th = th - np.array([cfg.protocol.swing_offset_rad, 0.0])
-    return np.clip(th, limits[:, 0] + 0.05, limits[:, 1] - 0.05)
-
-
 # --------------------------------------------------------------------------------------- protocol
 def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  # noqa: C901
     """Execute the tool-use protocol (see the module docstring)."""
@@ -488,7 +479,13 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         ang = np.radians(90.0)
         rho = pr.swing_target_rho if pr.swing_target_rho is not None else float(np.mean(z.bounds["stick"]))
         swing_target = rho * np.array([np.cos(ang), np.sin(ang)])
-        centre = _swing_centre(cfg, swing_target, limits)
+        # the experimenter puts the target in the swing's path: the shoulder turned back from the
+        # posture that puts the tip on it, so swings reach it near their end, as a reach arrives
+        centre = babbling.swing_centre(l1, l2 + cfg.tool.length, swing_target, limits, -pr.swing_offset_rad)
+        if centre is None:
+            raise ConfigError(
+                f"the swing target at {rho:.3f} m is out of the stick's reach; set protocol.swing_target_rho"
+            )
         swing_kw = {"amplitude_rad": pr.swing_amplitude_rad, "period_s": pr.swing_period_s}
         with ctx.phase("2 stick swinging", total=1) as ph:
             arm.hold_stick(True)
