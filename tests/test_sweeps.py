@@ -188,6 +188,9 @@ def test_report_on_sweep_shows_ci_beside_paper(ci_sweep: Path) -> None:
     expected = f"{fmt(float(row['mean']))} [{lo}, {hi}] 95% CI, n=20"
     line = next(ln for ln in md.splitlines() if ln.startswith("| the value | ") and expected in ln)
     assert "| 1 |" in line  # the paper's value beside ours
+    # the overview: one row per value, the paper's value in the column header
+    assert "| noise.noise_std | seeds | the value (paper: 1) |" in md
+    assert f"| 0.5 | 20/20 | {fmt(float(row['mean']))} [{lo}, {hi}] |" in md
     assert "figures/synthetic-noise.noise_std.png" in md and "data:image/png;base64," in html
 
 

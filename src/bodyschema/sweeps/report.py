@@ -1,12 +1,13 @@
 """Report sections of the sweeps in a folder: means with 95% confidence intervals beside the paper.
 
 :func:`sweep_sections` is called by :func:`bodyschema.report.build_report` for every
-``<experiment>/sweep*.json`` in the folder: one section per sweep, one table per parameter
-combination (a single table for a seeds-only sweep such as ``reproduce --seeds N``) whose "ours"
-column is ``mean [95% CI low, high] (n)`` over the complete seeds, then the figure of each varied
-parameter and the failed cells with their error lines.  The rows, paper values, targets and pass
-marks come from :func:`bodyschema.report.build.comparison_rows`, so they read like the single-run
-report.
+``<experiment>/sweep*.json`` in the folder, one section per sweep: an overview row per parameter
+value with the main quantities as ``mean [95% CI]`` (the paper's value in the column header), the
+figure of each varied parameter, the failed cells with their error lines, then one full table per
+parameter combination (a single table for a seeds-only sweep such as ``reproduce --seeds N``) whose
+"ours" column is ``mean [95% CI low, high] (n)`` over the complete seeds.  The rows, paper values,
+targets and pass marks come from :func:`bodyschema.report.build.comparison_rows`, so they read like
+the single-run report.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ from bodyschema.sweeps.figures import figure_path
 from bodyschema.sweeps.grid import value_text
 
 __all__ = ["SweepSection", "sweep_sections", "ci_text"]
+
+OVERVIEW_COLUMNS = 4  # main quantities in a sweep's overview table
 
 
 @dataclass(frozen=True)
@@ -103,16 +106,75 @@ def _header(record: SweepRecord) -> list[str]:
     return lines
 
 
+def _overview(record: SweepRecord) -> tuple[list[str], list[list[str]]]:
+    """Header and rows of the overview: one row per parameter value, the main quantities as
+    ``mean [95% CI]`` with the paper's value in the column header."""
+    from bodyschema.report.format import fmt
+    from bodyschema.sweeps.aggregate import aggregate
+    from bodyschema.sweeps.figures import _label, _paper, figure_metrics
+
+    rows = summary_rows(record)
+    metrics = figure_metrics(record.experiment, rows)[:OVERVIEW_COLUMNS]
+    stats = {(c.label, k): st for c, k, st in aggregate(rows)}
+    spec = _spec(record.experiment)
+    papers = {c.key: c.paper for c in spec.comparisons} if spec else {}
+    head = list(record.keys) + ["seeds"]
+    for m in metrics:
+        paper = papers.get(m)
+        if paper is None:
+            paper = _paper(record.experiment, m, rows)
+        head.append(_label(record.experiment, m) + (f" (paper: {fmt(paper)})" if paper is not None else ""))
+    body: list[list[str]] = []
+    seen: dict[str, list[str]] = {}
+    for r in rows:
+        if r.cell.label in seen:
+            continue
+        members = [x for x in rows if x.cell.label == r.cell.label]
+        done = sum(x.status == "ok" for x in members)
+        line = [value_text(v) for _, v in r.cell.params] + [f"{done}/{len(members)}"]
+        for m in metrics:
+            st = stats.get((r.cell.label, m))
+            if st is None:
+                line.append("—")
+            elif st.n < 2:
+                line.append(fmt(st.mean))
+            else:
+                line.append(f"{fmt(st.mean)} [{fmt(st.low)}, {fmt(st.high)}]")
+        seen[r.cell.label] = line
+        body.append(line)
+    return head, body
+
+
+def _title(record: SweepRecord) -> str:
+    spec = _spec(record.experiment)
+    what = f"sweep over {', '.join(record.keys)}" if record.keys else f"{len(record.seeds)} seeds"
+    return f"{record.experiment}" + (f": {spec.title}" if spec else "") + f" ({what})"
+
+
 def _md(record: SweepRecord, root: Path) -> str:
     from bodyschema.report.format import fmt, status_text
 
     spec = _spec(record.experiment)
-    lines = [f"## {record.experiment}" + (f": {spec.title}" if spec else ""), ""]
+    lines = [f"## {_title(record)}", ""]
     if spec:
         lines += [spec.summary, ""]
     tables = _tables(record)
     for line in _header(record):
         lines += [line, ""]
+    if record.keys:
+        head, body = _overview(record)
+        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines += ["| " + " | ".join(row) + " |" for row in body]
+        lines.append("")
+    for key, _ in record.vary:
+        fig = figure_path(record.root, record.experiment, key)
+        if fig.is_file():
+            lines += [f"![{record.experiment} against {key}]({os.path.relpath(fig, root)})", ""]
+    if record.failures:
+        lines += ["Failed cells:", ""]
+        for (label, seed), err in record.failures.items():
+            lines.append(f"- `{label or record.experiment}` seed {seed}: {err}")
+        lines.append("")
     for title, rows, _runs in tables:
         if title:
             lines += [f"### {title}", ""]
@@ -126,15 +188,6 @@ def _md(record: SweepRecord, root: Path) -> str:
                 f"| {status_text(r['status'])} |"
             )
         lines.append("")
-    for key, _ in record.vary:
-        fig = figure_path(record.root, record.experiment, key)
-        if fig.is_file():
-            lines += [f"![{record.experiment} against {key}]({os.path.relpath(fig, root)})", ""]
-    if record.failures:
-        lines += ["Failed cells:", ""]
-        for (label, seed), err in record.failures.items():
-            lines.append(f"- `{label or record.experiment}` seed {seed}: {err}")
-        lines.append("")
     return "\n".join(lines) + "\n"
 
 
@@ -143,24 +196,15 @@ def _html(record: SweepRecord) -> str:
 
     e = html.escape
     spec = _spec(record.experiment)
-    out = [f"<h2>{e(record.experiment)}{': ' + e(spec.title) if spec else ''}</h2>"]
+    out = [f"<h2>{e(_title(record))}</h2>"]
     if spec:
         out.append(f"<p>{e(spec.summary)}</p>")
     tables = _tables(record)
     out += [f"<p>{e(line)}</p>" for line in _header(record)]
-    for title, rows, _runs in tables:
-        if title:
-            out.append(f"<h3>{e(title)}</h3>")
-        if not rows:
-            out.append("<p>No complete run.</p>")
-            continue
-        out.append("<table><tr><th>quantity</th><th>ours</th><th>paper</th><th>target</th><th></th></tr>")
-        for r in rows:
-            st = status_text(r["status"])
-            out.append(
-                f"<tr><td>{e(r['label'])}</td><td>{e(_ours(r))}</td><td>{e(fmt(r['paper']))}</td>"
-                f"<td>{e(r['target'])}</td><td class='{st}'>{st}</td></tr>"
-            )
+    if record.keys:
+        head, body = _overview(record)
+        out.append("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>")
+        out += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in row) + "</tr>" for row in body]
         out.append("</table>")
     for key, _ in record.vary:
         fig = figure_path(record.root, record.experiment, key)
@@ -177,6 +221,20 @@ def _html(record: SweepRecord) -> str:
             for (label, seed), err in record.failures.items()
         ]
         out.append("</ul>")
+    for title, rows, _runs in tables:
+        if title:
+            out.append(f"<h3>{e(title)}</h3>")
+        if not rows:
+            out.append("<p>No complete run.</p>")
+            continue
+        out.append("<table><tr><th>quantity</th><th>ours</th><th>paper</th><th>target</th><th></th></tr>")
+        for r in rows:
+            st = status_text(r["status"])
+            out.append(
+                f"<tr><td>{e(r['label'])}</td><td>{e(_ours(r))}</td><td>{e(fmt(r['paper']))}</td>"
+                f"<td>{e(r['target'])}</td><td class='{st}'>{st}</td></tr>"
+            )
+        out.append("</table>")
     return "\n".join(out)
 
 
