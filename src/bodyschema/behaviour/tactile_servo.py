@@ -71,6 +71,8 @@ def servo_to_pattern(
     z_step: float = 0.0001,
     reselect: bool = True,
     select_by_shape: bool = False,
+    move: tuple[bool, bool, bool] = (True, True, True),
+    tau: float | None = None,
 ) -> ServoResult:
     """Move by learned micro-movements until the sensed pattern is within ``threshold`` of a target.
 
@@ -97,6 +99,10 @@ def servo_to_pattern(
         select_by_shape: Choose the target by the distance of the patterns divided by their sums
             (their shape, which the pressing force changes less than the curvature does); the stop
             test still uses the plain distance.
+        move: Which of (alpha, theta, z) may move (e.g. only the rotations, to centre the contact
+            while the force is held by other means).
+        tau: Threshold on the output units for acting (default: the maps' own tau); a lower one
+            lets the servo act on small changes, its shrinking steps keep it from oscillating.
 
     Returns:
         Distances, number of moves, whether the threshold was reached and the final touch.
@@ -128,7 +134,13 @@ def servo_to_pattern(
         tf = target_features[k]
         if cur.features is None or tf is None:
             break
-        dirs = coord.directions(_desired_change(cur.features, tf))
+        want = _desired_change(cur.features, tf)
+        if tau is None:
+            dirs = coord.directions(want)
+        else:
+            u = coord.outputs(want)
+            dirs = np.where(np.abs(u) > tau, np.sign(u), 0.0)
+        dirs = dirs * np.asarray(move, dtype=float)
         if not np.any(dirs):
             break
         flip = (dirs != 0) & (dirs == -last)

@@ -177,6 +177,22 @@ class ServoConfig(Config):
         "force loop before classifying: a pattern's intensity confounds force with curvature, so "
         "matching a prototype's intensity alone can settle at the wrong force",
     )
+    rounds: int = param(
+        3,
+        ge=1,
+        doc="servo-and-press rounds (with restore_force): after the force is restored the tactile servo "
+        "centres the contact again with the rotations only (to refine_threshold, or until the maps "
+        "can resolve no further change), then the force is restored once more",
+    )
+    refine_tau: float = param(
+        0.15,
+        gt=0,
+        doc="output threshold the later rounds act on (below the maps' tau: centring needs the "
+        "small changes the maps call undetermined; the shrinking steps stop oscillation)",
+    )
+    refine_threshold: float = param(
+        0.02, gt=0, unit="full scale", doc="stop distance of the later rounds (small: run to the maps' limit)"
+    )
     start_force_min_n: float = param(7.0, unit="N", gt=0, doc="smallest force of a start")
     start_force_max_n: float = param(18.0, unit="N", gt=0, le=20, doc="largest force of a start")
 
@@ -468,14 +484,31 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                     rig, coord, protos_arr[k], [proto_feats[k]], t0, reselect=False, **servo_kw
                 )
             tactile_ok.append(int(clf.predict(res.final.pattern[None])[0]) == label)
+            final, n_moves = res.final, res.moves
             if sv.restore_force:
-                rig.finger.press(cfg.contact.force_n)
-                final = rig.sense()
-            else:
-                final = res.final
+                for rnd in range(sv.rounds):
+                    rig.finger.press(cfg.contact.force_n)
+                    final = rig.sense()
+                    if rnd == sv.rounds - 1:
+                        break
+                    again = servo_to_pattern(
+                        rig,
+                        coord,
+                        protos_arr,
+                        proto_feats,
+                        final,
+                        select_by_shape=True,
+                        move=(True, True, False),
+                        tau=sv.refine_tau,
+                        **{**servo_kw, "threshold": sv.refine_threshold},
+                    )
+                    n_moves += again.moves
+                    if again.moves == 0:
+                        break
+                    final = again.final
             ok.append(int(clf.predict(final.pattern[None])[0]) == label)
             conv.append(res.converged)
-            moves_used.append(res.moves)
+            moves_used.append(n_moves)
             trace = np.full(sv.max_moves + 1, np.nan)
             trace[: len(res.distances)] = res.distances
             dist_traces.append(trace)
@@ -579,11 +612,8 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                 deg = TactileArray(finger.grid_u, finger.grid_v, spec, streams.fresh("sensor"))
                 s = _score_resensed(rig, deg, coord, rec)
                 acc = clf.accuracy(_resense(deg, te["fields"]), te["labels"])
-                # the same network trained anew on the degraded sensor (it knows no better sensor)
-                c2 = CurvatureClassifier(
-                    seed=int(streams.fresh("classifier").integers(2**31 - 1)), l2=cfg.curvature.l2
-                )
-                c2.fit(_resense(deg, tr["fields"]), tr["labels"])
+                # the network adapted to the degraded sensor: training continues from its weights
+                c2 = clf.adapted(_resense(deg, tr["fields"]), tr["labels"])
                 acc2 = c2.accuracy(_resense(deg, te["fields"]), te["labels"])
                 rows.append([0 if kind == "noise" else 1, lev, *s["correct"], *s["wrong"], acc, acc2])
         series["robustness"] = {

@@ -10,6 +10,7 @@ noise).  Ten classes split 10-30 mm evenly (2 mm per class).
 
 from __future__ import annotations
 
+import copy
 import warnings
 
 import numpy as np
@@ -81,6 +82,18 @@ class CurvatureClassifier:
             self.net.fit(x * self.scale, np.asarray(labels))
         self.fitted = True
         return self
+
+    def adapted(self, patterns: np.ndarray, labels: np.ndarray, max_iter: int = 300) -> CurvatureClassifier:
+        """A copy trained further on new patterns, starting from this network's weights."""
+        if not self.fitted:
+            raise InputError("the curvature classifier is not trained; call fit() first")
+        other = copy.deepcopy(self)
+        other.net.set_params(warm_start=True, max_iter=max_iter)
+        x = other._x(patterns)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            other.net.fit(x * other.scale, np.asarray(labels))
+        return other
 
     def predict(self, patterns: np.ndarray) -> np.ndarray:
         """Class labels of patterns (B, 16, 16), shape (B,)."""
