@@ -87,7 +87,9 @@ def parse_code(code: Sequence[Sequence[str]]) -> Code:
     out = []
     for k, step in enumerate(code):
         if len(step) != 2:
-            raise InputError(f"action code step {k} = {step!r}: expected a (unit, state) pair like ('LA', 'TA')")
+            raise InputError(
+                f"action code step {k} = {step!r}: expected a (unit, state) pair like ('LA', 'TA')"
+            )
         unit, state = str(step[0]), str(step[1])
         if unit not in UNITS:
             raise InputError(f"action code step {k}: unknown synergy unit {unit!r}; expected one of {UNITS}")
@@ -116,9 +118,11 @@ def decode_code(bits: np.ndarray) -> Code:
     """Inverse of :func:`encode_code`."""
     b = np.asarray(bits)
     if b.ndim != 2 or b.shape[1] != len(UNITS) + len(STATES):
-        raise InputError(f"binary action code of shape {b.shape}: expected (n_steps, {len(UNITS) + len(STATES)})")
+        raise InputError(
+            f"binary action code of shape {b.shape}: expected (n_steps, {len(UNITS) + len(STATES)})"
+        )
     return parse_code(
-        [(UNITS[int(np.argmax(r[: len(UNITS)]))], STATES[int(np.argmax(r[len(UNITS):]))]) for r in b]
+        [(UNITS[int(np.argmax(r[: len(UNITS)]))], STATES[int(np.argmax(r[len(UNITS) :]))]) for r in b]
     )
 
 
@@ -342,7 +346,9 @@ class SynergyController:
             elif seg.fingers == "open":
                 self._lock = None
                 self.holding = False
-                self._finger_cmd = self._finger_cmd + (self.timing.open_width - self._finger_cmd) * min(1.0, s * 2)
+                self._finger_cmd = self._finger_cmd + (self.timing.open_width - self._finger_cmd) * min(
+                    1.0, s * 2
+                )
             if self._t >= seg.duration:
                 self._current = None
                 label, t0, _ = self.log[-1]

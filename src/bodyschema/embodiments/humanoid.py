@@ -55,9 +55,9 @@ TABLE_Z = 0.0  # table top height [m]
 
 # Where each arm rests (its grasp point), world [m]: raised and to the arm's own left, in view.
 HOME_POINTS = {
-    "left": np.array([-0.11, 0.22, 0.11]),
+    "left": np.array([-0.10, 0.34, 0.10]),
     "right": np.array([-0.24, -0.20, 0.16]),
-    "human": np.array([-0.04, -0.24, 0.13]),
+    "human": np.array([0.12, -0.40, 0.14]),
 }
 
 
@@ -98,8 +98,15 @@ _OBJECT_XML = {
 OBJECT_HALF_HEIGHT = {"ball": 0.025, "box": 0.021, "bottle": 0.04}  # [m]
 
 
-def _arm_xml(prefix: str, geo: ArmGeometry, pos: np.ndarray, link_cls: str, finger_cls: str,
-             arm_rgba: str | None, hand_rgba: str | None) -> str:
+def _arm_xml(
+    prefix: str,
+    geo: ArmGeometry,
+    pos: np.ndarray,
+    link_cls: str,
+    finger_cls: str,
+    arm_rgba: str | None,
+    hand_rgba: str | None,
+) -> str:
     arm_c = f' rgba="{arm_rgba}"' if arm_rgba else ""
     hand_c = f' rgba="{hand_rgba}"' if hand_rgba else ""
     fl = geo.finger
@@ -112,7 +119,8 @@ def _arm_xml(prefix: str, geo: ArmGeometry, pos: np.ndarray, link_cls: str, fing
     def finger(side: str, sgn: int) -> str:
         sites = "".join(
             f'<site name="{prefix}_t{side}{j}" class="taxel" pos="{x:.4f} {-sgn * 0.006:.4f} 0"/>'
-            for s, _, j, x in taxels if s == side
+            for s, _, j, x in taxels
+            if s == side
         )
         return (
             f'<body name="{prefix}_finger_{side}" pos="{geo.palm:.4f} 0 0">'
@@ -146,17 +154,23 @@ def _arm_xml(prefix: str, geo: ArmGeometry, pos: np.ndarray, link_cls: str, fing
 def _actuators(prefix: str) -> str:
     out = []
     for j, kp in (("yaw", 120), ("pitch", 200), ("elbow", 150), ("wrist", 60)):
-        out.append(f'<position name="{prefix}_{j}_servo" joint="{prefix}_{j}" kp="{kp}" kv="{kp * 0.12:.1f}" '
-                   'forcerange="-40 40"/>')
+        out.append(
+            f'<position name="{prefix}_{j}_servo" joint="{prefix}_{j}" kp="{kp}" kv="{kp * 0.12:.1f}" '
+            'forcerange="-40 40"/>'
+        )
     for s in ("a", "b"):
-        out.append(f'<position name="{prefix}_f{s}_servo" joint="{prefix}_f{s}" kp="300" kv="6" '
-                   'forcerange="-6 6" ctrlrange="-0.02 0.07"/>')
+        out.append(
+            f'<position name="{prefix}_f{s}_servo" joint="{prefix}_f{s}" kp="300" kv="6" '
+            'forcerange="-6 6" ctrlrange="-0.02 0.07"/>'
+        )
     return "\n    ".join(out)
 
 
 def _sensors(prefix: str) -> str:
     return "\n    ".join(
-        f'<touch name="{prefix}_T{i}{j}" site="{prefix}_t{s}{j}"/>' for i, s in enumerate("ab") for j in range(3)
+        f'<touch name="{prefix}_T{i}{j}" site="{prefix}_t{s}{j}"/>'
+        for i, s in enumerate("ab")
+        for j in range(3)
     )
 
 
@@ -222,7 +236,8 @@ class Humanoid:
         cam_pos = _ROBOT_BASE + _HEAD + np.array([0.04, 0.0, 0.0])
         cam_target = np.array([-0.02, 0.0, 0.0])
         arms = "".join(
-            _arm_xml(a, ROBOT_ARM, _SHOULDER_OFFSET[a], "link", "finger", None, None) for a in ("left", "right")
+            _arm_xml(a, ROBOT_ARM, _SHOULDER_OFFSET[a], "link", "finger", None, None)
+            for a in ("left", "right")
         )
         hand = _rgba(human_rgba)
         sleeve = _rgba(sleeve_rgba)
@@ -255,11 +270,15 @@ class Humanoid:
         self._dadr = {a: np.array([m.jnt_dofadr[j] for j in ids]) for a, ids in self._jnt.items()}
         self._fq = {a: np.array([m.jnt_qposadr[m.joint(f"{a}_f{s}").id] for s in "ab"]) for a in ARMS}
         self._fd = {a: np.array([m.jnt_dofadr[m.joint(f"{a}_f{s}").id] for s in "ab"]) for a in ARMS}
-        self._act = {a: np.array([m.actuator(f"{a}_{j}_servo").id for j in ("yaw", "pitch", "elbow", "wrist")])
-                     for a in ARMS}
+        self._act = {
+            a: np.array([m.actuator(f"{a}_{j}_servo").id for j in ("yaw", "pitch", "elbow", "wrist")])
+            for a in ARMS
+        }
         self._fact = {a: np.array([m.actuator(f"{a}_f{s}_servo").id for s in "ab"]) for a in ARMS}
-        self._touch = {a: np.array([m.sensor_adr[m.sensor(f"{a}_T{i}{j}").id] for i in range(2) for j in range(3)])
-                       for a in ARMS}
+        self._touch = {
+            a: np.array([m.sensor_adr[m.sensor(f"{a}_T{i}{j}").id] for i in range(2) for j in range(3)])
+            for a in ARMS
+        }
         self._grasp_site = {a: m.site(f"{a}_grasp").id for a in ARMS}
         self._obj_body = {k: m.body(f"{k}_body").id for k in OBJECTS}
         self._obj_geom = {k: m.geom(k).id for k in OBJECTS}
@@ -348,8 +367,12 @@ class Humanoid:
         return self.posture(arm, yaw, float(np.hypot(*rel)), float(point[2]), tilt)
 
     # ------------------------------------------------------------------ state
-    def reset(self, objects: dict[str, np.ndarray] | None = None, arms: dict[str, np.ndarray] | None = None,
-              fingers: dict[str, float] | None = None) -> None:
+    def reset(
+        self,
+        objects: dict[str, np.ndarray] | None = None,
+        arms: dict[str, np.ndarray] | None = None,
+        fingers: dict[str, float] | None = None,
+    ) -> None:
         """Put the scene in a given state (objects at rest, arms at postures) and zero velocities.
 
         Args:
@@ -379,16 +402,16 @@ class Humanoid:
     def parking(name: str, index: int | None = None) -> np.ndarray:
         """A resting place for an object that is not in play (on the table, off the action paths)."""
         i = OBJECTS.index(name) if index is None else index
-        spots = [(0.18, 0.31), (0.10, 0.20), (0.02, 0.34)]
+        spots = [(0.17, 0.28), (0.24, 0.14), (0.09, 0.36)]
         x, y = spots[i]
         return np.array([x, y, TABLE_Z + OBJECT_HALF_HEIGHT[name] + 0.0005])
 
     def place_object(self, name: str, pos: np.ndarray) -> None:
         """Teleport object ``name`` to ``pos`` (x, y, z) [m], upright and at rest."""
         a = self._obj_qadr[self._check_obj(name)]
-        self.data.qpos[a:a + 3] = pos
-        self.data.qpos[a + 3:a + 7] = (1, 0, 0, 0)
-        self.data.qvel[self._obj_dadr[name]:self._obj_dadr[name] + 6] = 0.0
+        self.data.qpos[a : a + 3] = pos
+        self.data.qpos[a + 3 : a + 7] = (1, 0, 0, 0)
+        self.data.qvel[self._obj_dadr[name] : self._obj_dadr[name] + 6] = 0.0
 
     def home(self, arm: str) -> np.ndarray:
         """The arm's home posture: hand raised and retracted to the arm's own left [rad]."""

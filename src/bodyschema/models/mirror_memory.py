@@ -51,7 +51,9 @@ class MirrorMemory:
         """Store one pair from a self-executed action."""
         v = np.asarray(vision_code, float).ravel()
         if self.codes and v.shape != self.codes[0].shape:
-            raise InputError(f"vision code of {v.size} values: expected {self.codes[0].size}, like those stored")
+            raise InputError(
+                f"vision code of {v.size} values: expected {self.codes[0].size}, like those stored"
+            )
         self.codes.append(v)
         self.actions.append((str(label), action_code))
 
@@ -84,6 +86,8 @@ class MirrorMemory:
         """The modal stored vision code of every action label."""
         out: dict[str, np.ndarray] = {}
         for label in dict.fromkeys(a[0] for a in self.actions):
-            rows = [tuple(c.astype(int)) for c, a in zip(self.codes, self.actions, strict=True) if a[0] == label]
+            rows = [
+                tuple(c.astype(int)) for c, a in zip(self.codes, self.actions, strict=True) if a[0] == label
+            ]
             out[label] = np.array(Counter(rows).most_common(1)[0][0])
         return out

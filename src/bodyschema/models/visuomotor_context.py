@@ -5,7 +5,8 @@ then sees its hand (section IV-C: "the robot previously built a correspondence b
 joint angles and the visual location of the hand").  The target state of an arm synergy is then
 decoded from a seen location: the posture whose hand appears there.  Both directions are local
 linear regressions on the ``k`` nearest stored samples (distance-weighted least squares), which
-interpolate between babbled postures instead of snapping to one.
+interpolate between babbled postures instead of snapping to one; outside the babbled range the
+result is kept within the neighbours' range rather than extrapolated.
 """
 
 from __future__ import annotations
@@ -35,7 +36,9 @@ class VisuomotorContext:
         """Store one sample: motor coordinates (m,) and the hand's visual location (2,)."""
         m, v = np.asarray(motor, float).ravel(), np.asarray(visual, float).ravel()
         if v.size != 2 or not np.all(np.isfinite(v)) or not np.all(np.isfinite(m)):
-            raise InputError(f"visuo-motor sample motor={m}, visual={v}: expected finite values, visual (x, y)")
+            raise InputError(
+                f"visuo-motor sample motor={m}, visual={v}: expected finite values, visual (x, y)"
+            )
         self.motor.append(m)
         self.visual.append(v)
 
@@ -50,7 +53,10 @@ class VisuomotorContext:
         a = np.hstack([xs[idx] - x, np.ones((len(idx), 1))])
         sw = np.sqrt(w)[:, None]
         sol, *_ = np.linalg.lstsq(a * sw, ys[idx] * sw, rcond=None)
-        return sol[-1]
+        # no wild extrapolation: stay within the neighbours' range (widened by a fifth)
+        lo, hi = ys[idx].min(axis=0), ys[idx].max(axis=0)
+        pad = 0.2 * (hi - lo)
+        return np.clip(sol[-1], lo - pad, hi + pad)
 
     def _check(self) -> None:
         if len(self.motor) < 3:
@@ -59,12 +65,16 @@ class VisuomotorContext:
     def forward(self, motor: np.ndarray) -> np.ndarray:
         """Expected visual location (2,) of the hand at motor coordinates (m,)."""
         self._check()
-        return self._local_linear(np.asarray(motor, float), np.stack(self.motor), np.stack(self.visual), self.k)
+        return self._local_linear(
+            np.asarray(motor, float), np.stack(self.motor), np.stack(self.visual), self.k
+        )
 
     def inverse(self, visual: np.ndarray) -> np.ndarray:
         """Motor coordinates (m,) whose hand appears at ``visual`` (2,)."""
         self._check()
-        return self._local_linear(np.asarray(visual, float), np.stack(self.visual), np.stack(self.motor), self.k)
+        return self._local_linear(
+            np.asarray(visual, float), np.stack(self.visual), np.stack(self.motor), self.k
+        )
 
     def nearest_reachable(self, visual: np.ndarray) -> np.ndarray:
         """The stored visual location (2,) nearest to ``visual`` (for targets outside the babbled area)."""

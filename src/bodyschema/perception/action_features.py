@@ -102,7 +102,9 @@ class FeatureProfile:
         return np.stack([self.d_e, self.d_n, self.d_f, self.v_t, self.v_e], axis=1)
 
 
-def features(t: np.ndarray, x_t: np.ndarray, x_e: np.ndarray, side: str, side_radius: float = 1.0) -> FeatureProfile:
+def features(
+    t: np.ndarray, x_t: np.ndarray, x_e: np.ndarray, side: str, side_radius: float = 1.0
+) -> FeatureProfile:
     """Eqs. (7)-(11) from normalised target and effector tracks.
 
     Args:
@@ -130,8 +132,12 @@ def features(t: np.ndarray, x_t: np.ndarray, x_e: np.ndarray, side: str, side_ra
     )
 
 
-def vision_code(profile: FeatureProfile, fraction: float = 0.1, effector_threshold: float = 0.5,
-                side_threshold: float = 0.85) -> np.ndarray:
+def vision_code(
+    profile: FeatureProfile,
+    fraction: float = 0.1,
+    effector_threshold: float = 0.5,
+    side_threshold: float = 0.85,
+) -> np.ndarray:
     """Table III's code: (initial, final) x (target-effector, target-near, target-far), shape (2, 3) uint8.
 
     Each entry is the step function of the mean over the initial / final ``fraction`` of the
@@ -143,16 +149,23 @@ def vision_code(profile: FeatureProfile, fraction: float = 0.1, effector_thresho
     k = max(1, int(round(fraction * n)))
     rows = []
     for sl in (slice(0, k), slice(n - k, n)):
-        rows.append([
-            float(np.mean(profile.d_e[sl])) > effector_threshold,
-            float(np.mean(profile.d_n[sl])) > side_threshold,
-            float(np.mean(profile.d_f[sl])) > side_threshold,
-        ])
+        rows.append(
+            [
+                float(np.mean(profile.d_e[sl])) > effector_threshold,
+                float(np.mean(profile.d_n[sl])) > side_threshold,
+                float(np.mean(profile.d_f[sl])) > side_threshold,
+            ]
+        )
     return np.asarray(rows, dtype=np.uint8)
 
 
-def observation_window(d_e: np.ndarray, activity: np.ndarray, start_distance: float, still_samples: int,
-                       valid: np.ndarray | None = None) -> tuple[int, int] | None:
+def observation_window(
+    d_e: np.ndarray,
+    activity: np.ndarray,
+    start_distance: float,
+    still_samples: int,
+    valid: np.ndarray | None = None,
+) -> tuple[int, int] | None:
     """Start and end sample of an observed action, detected from the features.
 
     The action starts at the first sample where an effector is seen (``valid``) within

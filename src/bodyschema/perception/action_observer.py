@@ -5,9 +5,10 @@ The observer assembles the perception parts for one observed action (section IV-
 - the *target* is found in every frame by the object memory's binary search;
 - the *own body* is segmented by its learned appearance (no motion cue), and the own hand is the
   body-mask centroid around where the visuo-motor context expects it for the current posture;
-- the *other's effector* is what moves towards the target: the moving segment (flicker, disks,
-  merging) outside the own body and the target that comes nearest to the target; its point
-  nearest to the target is the effector position;
+- the *other's effector* is what moves towards the target: of the accumulated motion area
+  (flicker, disks, merging, eq. 4-5) outside the own body and the target, the part nearest to the
+  target is the other's arm, and its distal end (farthest along the arm from where it enters the
+  image) is the effector position;
 - the action starts when an effector is within ``start_distance`` of the target (detected from
   ``d_e``, not given) and ends when the scene has been still for ``still_time``;
 - the near side is the robot's own side when the robot acts (it knows its own body) and the image
@@ -32,8 +33,8 @@ from bodyschema.perception.action_features import (
     observation_window,
     vision_code,
 )
-from bodyschema.perception.body_filter import BodyAppearance
-from bodyschema.perception.motion import MotionParams, segment_motion
+from bodyschema.perception.body_filter import BodyAppearance, components, hand_point
+from bodyschema.perception.motion import MotionImage, MotionParams, segment_motion
 from bodyschema.perception.objects import ObjectMemory, cue_channels
 
 __all__ = ["ObserverParams", "Observation", "ActionObserver"]
@@ -54,7 +55,7 @@ class ObserverParams:
         body_dilate: Dilation of the own-body mask before it hides motion [px].
         hand_radius: Radius round the expected hand location used to refine it on the body mask [px].
         target_move: Target displacement per frame that counts as activity [px].
-        nearest_points: Points of the effector segment averaged for its position.
+        motion_level: Accumulated motion ``I_v`` that makes a pixel part of the other's moving arm.
     """
 
     start_distance: float = 0.9
@@ -67,7 +68,7 @@ class ObserverParams:
     body_dilate: int = 5
     hand_radius: float = 14.0
     target_move: float = 1.0
-    nearest_points: int = 8
+    motion_level: float = 20.0
 
 
 @dataclass
@@ -127,9 +128,12 @@ class ActionObserver:
         self._xe: list[np.ndarray] = []
         self._act: list[bool] = []
         self._side_mask = np.zeros(self.shape, bool)
+        self._other = MotionImage(tuple(self.shape), self.motion)
         self.last_body: np.ndarray | None = None
 
-    def add(self, frame: np.ndarray, t: float, own_hand: np.ndarray | None = None, joint_speed: float = 0.0) -> None:
+    def add(
+        self, frame: np.ndarray, t: float, own_hand: np.ndarray | None = None, joint_speed: float = 0.0
+    ) -> None:
         """Process one frame.
 
         Args:
@@ -151,24 +155,35 @@ class ActionObserver:
         hide = cv2.dilate(body.astype(np.uint8), np.ones((k, k), np.uint8)) > 0
         if det is not None:
             x0, y0, x1, y1 = det.box
-            hide[max(0, y0 - 2):max(0, y1 + 2), max(0, x0 - 2):max(0, x1 + 2)] = True
+            hide[max(0, y0 - 2) : max(0, y1 + 2), max(0, x0 - 2) : max(0, x1 + 2)] = True
         xe = np.full(2, np.nan)
         moving = False
         if self._prev is not None:
             seg = segment_motion(f, self._prev, self.rng, self.motion, mask=~hide)
             moving = seg.count > 0
-            if self.agent == "other" and seg.count > 0 and det is not None:
-                best, best_d = -1, np.inf
-                for c in range(seg.count):
-                    mem = seg.points[seg.labels == c]
-                    dmin = float(np.min(np.linalg.norm(mem - xt, axis=1)))
-                    if dmin < best_d:
-                        best, best_d = c, dmin
-                mem = seg.points[seg.labels == best]
-                order = np.argsort(np.linalg.norm(mem - xt, axis=1))[: p.nearest_points]
-                xe = mem[order].mean(axis=0)
-                pts = seg.points.astype(int)
-                self._side_mask[pts[:, 1], pts[:, 0]] = True
+            if self.agent == "other":
+                # the other's moving arm: the accumulated motion area outside the own body and the
+                # target; its hand is the arm's distal end seen from where it enters the image
+                area = self._other.update(seg, self.rng) > self.params.motion_level
+                area &= ~hide
+                comps = []
+                if seg.count > 0 and det is not None and area.any():
+                    h, w = self.shape
+                    comps = [c for c in components(area) if len(c) >= 20]
+                    entering = [
+                        c
+                        for c in comps
+                        if np.any((c[:, 0] <= 1) | (c[:, 0] >= w - 2) | (c[:, 1] <= 1) | (c[:, 1] >= h - 2))
+                    ]
+                    comps = entering or comps
+                if seg.count > 0 and det is not None and area.any() and comps:
+                    arm = min(comps, key=lambda c: float(np.min(np.sum((c - xt) ** 2, axis=1))))
+                    sub = np.zeros(self.shape, bool)
+                    sub[arm[:, 1].astype(int), arm[:, 0].astype(int)] = True
+                    tip = hand_point(sub, root="border")
+                    if tip is not None:
+                        xe = tip
+                    self._side_mask |= sub
         if self.agent == "self" and own_hand is not None:
             xe = self._refine_hand(body, np.asarray(own_hand, float))
             moving = moving or joint_speed > 0.05
@@ -210,14 +225,21 @@ class ActionObserver:
         xe_f = _fill_forward(xe)
         valid = np.all(np.isfinite(xt_f), axis=1) & np.all(np.isfinite(xe_f), axis=1)
         if not valid.any():
-            empty.reason = "no effector seen near the target" if np.isfinite(xt_f).any() else "target not found"
+            empty.reason = (
+                "no effector seen near the target" if np.isfinite(xt_f).any() else "target not found"
+            )
             return empty
         nt = normalise(xt_f, self.shape)
         ne = normalise(xe_f, self.shape)
         de = np.where(valid, np.linalg.norm(nt - ne, axis=1), np.inf)
         dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
-        win = observation_window(de, np.asarray(self._act), p.start_distance,
-                                 max(1, int(round(p.still_time / max(dt, 1e-6)))), valid)
+        win = observation_window(
+            de,
+            np.asarray(self._act),
+            p.start_distance,
+            max(1, int(round(p.still_time / max(dt, 1e-6)))),
+            valid,
+        )
         if win is None or win[1] - win[0] < 3:
             empty.reason = "nothing moved near the target"
             return empty

@@ -240,7 +240,9 @@ def geodesic_distance(mask: np.ndarray, seed: np.ndarray, limit: int = 2000) -> 
     return dist
 
 
-def hand_point(mask: np.ndarray, near: np.ndarray | None = None, distal_fraction: float = 0.12) -> np.ndarray | None:
+def hand_point(
+    mask: np.ndarray, near: np.ndarray | None = None, distal_fraction: float = 0.12, root: str = "lowest"
+) -> np.ndarray | None:
     """The hand's visual location: the distal end of the arm component of a body mask.
 
     The arm's root is where it enters the image (its lowest pixel, the robot's side of the view,
@@ -252,6 +254,8 @@ def hand_point(mask: np.ndarray, near: np.ndarray | None = None, distal_fraction
         mask: Body mask (H, W) bool.
         near: Optional expected location (2,) [px]; the component closest to it is the arm.
         distal_fraction: Fraction of the distance range counted as the distal end.
+        root: ``"lowest"``: the arm enters at its lowest pixel (the robot's own arm, whose body is
+            below the view); ``"border"``: at its pixel nearest the image border (another agent).
 
     Returns:
         (x, y) [px], or None if the mask is empty.
@@ -269,8 +273,13 @@ def hand_point(mask: np.ndarray, near: np.ndarray | None = None, distal_fraction
     x1, y1 = comp.max(axis=0).astype(int)
     sub = np.zeros((y1 - y0 + 1, x1 - x0 + 1), bool)
     sub[comp[:, 1].astype(int) - y0, comp[:, 0].astype(int) - x0] = True
-    root = comp[np.argmax(comp[:, 1])] - (x0, y0)
-    dist = geodesic_distance(sub, root)
+    if root == "border":
+        gap = np.minimum.reduce([comp[:, 0], w - 1 - comp[:, 0], comp[:, 1], h - 1 - comp[:, 1]])
+        start = comp[int(np.argmin(gap))]
+    else:
+        start = comp[np.argmax(comp[:, 1])]
+    root_px = start - (x0, y0)
+    dist = geodesic_distance(sub, root_px)
     ys, xs = np.nonzero(dist >= 0)
     d = dist[ys, xs].astype(float)
     hi = float(d.max())

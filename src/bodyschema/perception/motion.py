@@ -25,6 +25,8 @@ from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 from bodyschema.errors import InputError
 
@@ -82,7 +84,9 @@ def flicker_image(frame: np.ndarray, previous: np.ndarray) -> np.ndarray:
     return np.abs(a - b)
 
 
-def merge_disks(points: np.ndarray, r0: float, max_rounds: int = 50) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def merge_disks(
+    points: np.ndarray, r0: float, max_rounds: int = 50
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Iteratively merge intersecting disks, eqs. (2)-(3).
 
     Args:
@@ -101,36 +105,21 @@ def merge_disks(points: np.ndarray, r0: float, max_rounds: int = 50) -> tuple[np
     centres = pts.copy()
     radii = np.full(n, float(r0))
     for _ in range(max_rounds):
-        k = len(centres)
         d = np.linalg.norm(centres[:, None, :] - centres[None, :, :], axis=2)
         touch = d < np.abs(radii[:, None] + radii[None, :])
         np.fill_diagonal(touch, False)
         if not touch.any():
             break
-        # connected components of the intersection graph (union-find)
-        parent = np.arange(k)
-
-        def find(i: int) -> int:
-            while parent[i] != i:
-                parent[i] = parent[parent[i]]
-                i = parent[i]
-            return i
-
-        for i, j in zip(*np.nonzero(np.triu(touch)), strict=False):
-            ri, rj = find(int(i)), find(int(j))
-            if ri != rj:
-                parent[max(ri, rj)] = min(ri, rj)
-        roots = np.array([find(i) for i in range(k)])
-        _, comp = np.unique(roots, return_inverse=True)
+        # connected components of the intersection graph: each becomes one disk
+        m, comp = connected_components(csr_matrix(touch), directed=False)
         labels = comp[labels]
-        m = comp.max() + 1
-        centres = np.zeros((m, 2))
-        radii = np.zeros(m)
-        for c in range(m):
-            mem = pts[labels == c]
-            centres[c] = mem.mean(axis=0)
-            dev = np.sqrt(np.mean(np.sum((mem - centres[c]) ** 2, axis=1)))
-            radii[c] = dev + r0
+        counts = np.bincount(labels, minlength=m).astype(float)
+        centres = (
+            np.stack([np.bincount(labels, pts[:, 0], m), np.bincount(labels, pts[:, 1], m)], 1)
+            / counts[:, None]
+        )
+        sq = np.sum((pts - centres[labels]) ** 2, axis=1)
+        radii = np.sqrt(np.bincount(labels, sq, m) / counts) + r0
     return centres, radii, labels
 
 
@@ -230,13 +219,12 @@ class MotionImage:
             mem = seg.points[seg.labels == c]
             if len(mem) < 3:
                 continue
-            hull = cv2.convexHull(mem.astype(np.float32))
-            x0, y0 = mem.min(axis=0)
-            x1, y1 = mem.max(axis=0)
-            n = p.fill_points
-            cand = np.stack([rng.uniform(x0, x1 + 1, n), rng.uniform(y0, y1 + 1, n)], axis=1)
-            inside = np.array([cv2.pointPolygonTest(hull, (float(a), float(b)), False) >= 0 for a, b in cand])
-            pts.append(cand[inside])
+            hull = cv2.convexHull(mem.astype(np.int32))
+            area = np.zeros(self.shape, np.uint8)
+            cv2.fillConvexPoly(area, hull, 1)
+            ys, xs = np.nonzero(area)
+            take = rng.choice(len(xs), size=min(p.fill_points, len(xs)), replace=False)
+            pts.append(np.stack([xs[take], ys[take]], axis=1).astype(float))
         allp = np.concatenate(pts) if pts else np.zeros((0, 2))
         if len(allp):
             xi = np.clip(allp[:, 0].astype(int), 0, w - 1)

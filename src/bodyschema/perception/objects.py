@@ -37,8 +37,9 @@ __all__ = [
 
 N_CUES = 8
 
-# Four UV prototypes: neutral, red, green, blue (chroma 0.3 in the directions of the primaries).
-_DEFAULT_UV = ((0.0, 0.0), (-0.07, 0.29), (-0.15, -0.26), (0.29, -0.07))
+# Four UV prototypes: grey, and saturated red, green and blue (the chroma of strongly coloured
+# things; pale colours such as skin stay nearer grey).
+_DEFAULT_UV = ((0.0, 0.0), (-0.10, 0.42), (-0.12, -0.30), (0.26, -0.12))
 
 
 @dataclass(frozen=True)
@@ -117,8 +118,13 @@ def cue_channels(frame: np.ndarray, params: CueParams | None = None) -> CueChann
     proto = np.asarray(p.uv_prototypes, np.float32)
     if proto.shape != (4, 2):
         raise InputError(f"uv_prototypes of shape {proto.shape}: expected four (U, V) points")
-    d = (u[..., None] - proto[:, 0]) ** 2 + (v[..., None] - proto[:, 1]) ** 2
-    colour = np.argmin(d, axis=2)
+    best = np.full(u.shape, np.inf, np.float32)
+    colour = np.zeros(u.shape, np.int64)
+    for k in range(4):
+        dk = (u - proto[k, 0]) ** 2 + (v - proto[k, 1]) ** 2
+        closer = dk < best
+        colour[closer] = k
+        best = np.minimum(best, dk)
     grey = cv2.cvtColor(f.astype(np.uint8), cv2.COLOR_RGB2GRAY).astype(np.float32)
     gx = cv2.Sobel(grey, cv2.CV_32F, 1, 0, ksize=3)
     gy = cv2.Sobel(grey, cv2.CV_32F, 0, 1, ksize=3)
@@ -126,13 +132,11 @@ def cue_channels(frame: np.ndarray, params: CueParams | None = None) -> CueChann
     ang = (np.degrees(np.arctan2(gy, gx)) + 180.0) % 180.0
     edge = np.round(ang / 45.0).astype(int) % 4
     edge[mag < p.edge_threshold] = -1
-    chans = np.zeros((N_CUES, *colour.shape), np.float64)
+    integral = np.empty((N_CUES, colour.shape[0] + 1, colour.shape[1] + 1), np.int32)
     for k in range(4):
-        chans[k] = colour == k
-        chans[4 + k] = edge == k
-    integral = np.zeros((N_CUES, colour.shape[0] + 1, colour.shape[1] + 1))
-    integral[:, 1:, 1:] = chans.cumsum(axis=1).cumsum(axis=2)
-    density = chans.reshape(N_CUES, -1).mean(axis=1)
+        integral[k] = cv2.integral((colour == k).astype(np.uint8))
+        integral[4 + k] = cv2.integral((edge == k).astype(np.uint8))
+    density = integral[:, -1, -1] / float(colour.size)
     return CueChannels(colour=colour, edge=edge, integral=integral, density=density)
 
 
@@ -213,7 +217,9 @@ class ObjectMemory:
     params: CueParams = field(default_factory=CueParams)
     templates: dict[str, ObjectTemplate] = field(default_factory=dict)
 
-    def memorise(self, name: str, hists: np.ndarray, size: tuple[int, int], rng: np.random.Generator) -> ObjectTemplate:
+    def memorise(
+        self, name: str, hists: np.ndarray, size: tuple[int, int], rng: np.random.Generator
+    ) -> ObjectTemplate:
         """Store the principal cluster of voted histograms (N, 8) as object ``name``."""
         t = ObjectTemplate(name, principal_cluster(hists, rng), (max(4, int(size[0])), max(4, int(size[1]))))
         self.templates[name] = t
@@ -236,8 +242,12 @@ class ObjectMemory:
             raise UnknownNameError(f"unknown object {name!r}; memorised: {sorted(self.templates)}")
         return self.templates[name]
 
-    def locate(self, frame_or_channels: np.ndarray | CueChannels, name: str,
-               region: tuple[int, int, int, int] | None = None) -> Detection | None:
+    def locate(
+        self,
+        frame_or_channels: np.ndarray | CueChannels,
+        name: str,
+        region: tuple[int, int, int, int] | None = None,
+    ) -> Detection | None:
         """Find object ``name`` by recursive binary search with channel-based matching.
 
         Args:
@@ -248,8 +258,11 @@ class ObjectMemory:
         Returns:
             The detection, or None when the best final score is below ``min_score``.
         """
-        ch = frame_or_channels if isinstance(frame_or_channels, CueChannels) else cue_channels(
-            frame_or_channels, self.params)
+        ch = (
+            frame_or_channels
+            if isinstance(frame_or_channels, CueChannels)
+            else cue_channels(frame_or_channels, self.params)
+        )
         t = self.template(name)
         p = self.params
         h, w = ch.shape
@@ -291,10 +304,15 @@ class ObjectMemory:
             return np.array([(x0 + x1) / 2.0, (y0 + y1) / 2.0])
         return np.array([xs.mean() + x0, ys.mean() + y0])
 
-    def identify(self, frame_or_channels: np.ndarray | CueChannels, point: np.ndarray, radius: float = 12.0) -> str | None:
+    def identify(
+        self, frame_or_channels: np.ndarray | CueChannels, point: np.ndarray, radius: float = 12.0
+    ) -> str | None:
         """Which memorised object is at ``point`` (x, y) [px] (best score in a window), or None."""
-        ch = frame_or_channels if isinstance(frame_or_channels, CueChannels) else cue_channels(
-            frame_or_channels, self.params)
+        ch = (
+            frame_or_channels
+            if isinstance(frame_or_channels, CueChannels)
+            else cue_channels(frame_or_channels, self.params)
+        )
         x, y = (int(round(v)) for v in point)
         best, arg = self.params.min_score, None
         for name, t in self.templates.items():
