@@ -115,7 +115,7 @@ class _NullProgress:
         pass
 
 
-def _progress(console: Any, total: int) -> tuple[Any, Callable[..., None]]:
+def _progress(console: Any, total: int, done: int) -> tuple[Any, Callable[..., None]]:
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -136,7 +136,8 @@ def _progress(console: Any, total: int) -> tuple[Any, Callable[..., None]]:
         console=console,
         transient=False,
     )
-    task = prog.add_task("sweep", total=total, running=0, failed=0)
+    # Cells already complete start the bar, so they do not count as speed for the time left.
+    task = prog.add_task("sweep", total=total, completed=done, running=0, failed=0)
 
     def update(**kw: Any) -> None:
         prog.update(task, **kw)
@@ -194,7 +195,7 @@ def run_sweep(
             )
         _write_manifest(plan, [], be.name, "running")
         if progress and console is not None:
-            prog, update = _progress(console, len(plan.cells))
+            prog, update = _progress(console, len(plan.cells), len(outcome.skipped))
         else:
             prog, update = contextlib.nullcontext(), _NullProgress().update
         inflight: dict[Any, CellTask] = {}
@@ -203,7 +204,6 @@ def run_sweep(
         try:
             # Nothing to run: do not start a pool or a Ray for it.
             with prog, (be if todo else contextlib.nullcontext()):
-                update(completed=len(outcome.skipped))
                 queue = deque(todo)
                 while queue or inflight:
                     while queue and len(inflight) < be.workers:
