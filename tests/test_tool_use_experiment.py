@@ -15,9 +15,17 @@ from bodyschema.models import kinematics
 from bodyschema.sensors.delay import TouchDelay
 
 REQUIRED = {
-    "stick_incorporated", "incorporation_sim_time_s", "recall_correlation", "jc_learned", "jc_theory",
-    "jc_relative_error", "hand_reach_success_rate", "tool_reach_success_rate", "reach_decision_accuracy",
-    "decoy_rejection_rate", "vision_error_mm",
+    "stick_incorporated",
+    "incorporation_sim_time_s",
+    "recall_correlation",
+    "jc_learned",
+    "jc_theory",
+    "jc_relative_error",
+    "hand_reach_success_rate",
+    "tool_reach_success_rate",
+    "reach_decision_accuracy",
+    "decoy_rejection_rate",
+    "vision_error_mm",
 }
 
 
@@ -36,8 +44,13 @@ def test_quick_run_writes_every_metric_and_figure(quick_run: tuple[dict, Path]) 
     assert REQUIRED <= set(doc["metrics"])
     assert doc["sim_time_s"] > 0 and doc["wall_time_s"] > 0
     names = {p.name for p in (folder / "figures").glob("*.png")}
-    assert {"fig11_visuotactile_patterns.png", "fig12_recall.png", "fig13_jacobian.png",
-            "fig15_tool_reaching.png", "timing_control.png"} <= names
+    assert {
+        "fig11_visuotactile_patterns.png",
+        "fig12_recall.png",
+        "fig13_jacobian.png",
+        "fig15_tool_reaching.png",
+        "timing_control.png",
+    } <= names
 
 
 def test_quick_run_incorporates_the_stick_by_timing(quick_run: tuple[dict, Path]) -> None:
@@ -71,9 +84,12 @@ def test_series_hold_the_figure_data(quick_run: tuple[dict, Path]) -> None:
 def test_touch_delayed_behind_vision_is_not_incorporated(tmp_path: Path) -> None:
     """The paper's claim: with touch 1.5 s late against vision, no hit extends the body schema."""
     result, _ = execute(
-        "tool-use", 1, ["timing.visuotactile_delay_s=1.5", "protocol.swing_max_s=30",
-                        "protocol.delay_sweep_s=[1.5]"],
-        quick=True, out=tmp_path, figures=False,
+        "tool-use",
+        1,
+        ["timing.visuotactile_delay_s=1.5", "protocol.swing_max_s=30", "protocol.delay_sweep_s=[1.5]"],
+        quick=True,
+        out=tmp_path,
+        figures=False,
     )
     m = result.metrics
     assert m["stick_incorporated"] is False
@@ -104,13 +120,40 @@ def test_touch_delay_line_shifts_by_whole_periods() -> None:
 
 @pytest.mark.parametrize(
     "override",
-    ["tool.length=0", "tool.length=-0.1", "arm.shoulder_limits_deg=[-90,210]", "arm.stick_length=0.2",
-     "timing.visuotactile_delay_s=-1", "tool.lenght=0.1"],
+    [
+        "tool.length=0",
+        "tool.length=-0.1",
+        "arm.shoulder_limits_deg=[-90,210]",
+        "arm.stick_length=0.2",
+        "timing.visuotactile_delay_s=-1",
+        "tool.lenght=0.1",
+    ],
 )
-def test_bad_config_exits_2_with_one_line(override: str, tmp_path: Path,
-                                          capsys: pytest.CaptureFixture[str]) -> None:
+def test_bad_config_exits_2_with_one_line(
+    override: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     """A stick length <= 0, a joint limit outside the servo range, an unknown key: one line, exit 2."""
     code = main(["run", "tool-use", "--quick", "--set", override, "--out", str(tmp_path)])
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err
     assert not any(tmp_path.iterdir())
+
+
+def test_non_finite_sensor_stream_names_step_and_sensor(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A NaN in a sensor stream stops the run with one line naming the sensor and the step (exit 2)."""
+    from bodyschema.embodiments import planar_arm
+
+    original = planar_arm.PlanarArm.step
+
+    def corrupt(self: planar_arm.PlanarArm, *args: object, **kwargs: object) -> None:
+        if self.time > 3.0:
+            self.data.qpos[0] = np.nan  # a diverged simulation / a broken encoder
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(planar_arm.PlanarArm, "step", corrupt)
+    code = main(["run", "tool-use", "--quick", "--out", str(tmp_path)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "joint_positions" in err and "step" in err

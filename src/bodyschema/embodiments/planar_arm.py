@@ -111,7 +111,7 @@ from pydantic import ValidationInfo, field_validator
 
 from bodyschema._mujoco import load_model, mujoco
 from bodyschema.config import Config, apply_overrides, param
-from bodyschema.errors import ConfigError, InputError
+from bodyschema.errors import ConfigError, InputError, SensorError
 from bodyschema.perception.markers import MARKER_RGB, Calibration, calibrate
 from bodyschema.sensors import check_finite
 from bodyschema.sensors.camera import Camera
@@ -133,6 +133,12 @@ __all__ = [
 ]
 
 TEMPLATE = Path(__file__).with_name("planar_arm.xml")
+
+_BAD_STATE_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQACC,
+)
 
 BODY_NAMES = ("upper_arm", "forearm", "palm", "target", "calibration")
 GEOM_NAMES = (
@@ -472,6 +478,7 @@ class PlanarArm:
         self._forces = np.zeros(2)
         self._events: list[ContactEvent] = []
         self._step_count = 0
+        self._bad_state_warnings = sum(int(self.data.warning[w].number) for w in _BAD_STATE_WARNINGS)
 
     def _clip(self, q: np.ndarray) -> np.ndarray:
         if q.shape != (2,):
@@ -523,6 +530,13 @@ class PlanarArm:
         self.physics_wall_s += _time.perf_counter() - t0
         self.physics_steps += n
         self._step_count += 1
+        bad = sum(int(d.warning[w].number) for w in _BAD_STATE_WARNINGS)
+        if bad > self._bad_state_warnings:
+            # MuJoCo found NaN/inf or huge values in the state and reset it: the stream is broken
+            raise SensorError(
+                f"sensor 'joint_positions' returned non-finite or huge values at step {self._step_count}; "
+                "the simulation diverged (MuJoCo reset its state)"
+            )
         check_finite("joint_positions", self._step_count, d.qpos)
         check_finite("switch_forces", self._step_count, peak)
         self._forces = peak
