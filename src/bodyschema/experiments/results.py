@@ -44,6 +44,9 @@ __all__ = [
 
 Series = dict[str, Any]  # nested: str -> np.ndarray | Series
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
 
 @dataclass
 class RunResult:
@@ -135,6 +138,7 @@ def atomic_path(target: str | os.PathLike[str]) -> Iterator[Path]:
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     os.close(fd)
     tmp_path = Path(tmp)
+    os.chmod(tmp_path, 0o666 & ~_UMASK)  # mkstemp makes 0600; a result file is as readable as any other
     try:
         yield tmp_path
         os.replace(tmp_path, target)
