@@ -485,6 +485,27 @@ class Fingertip:
                 out[k] = depth - dist
         return out
 
+    # ------------------------------------------------------------------ camera
+    def camera_frame(self, width: int = 320, height: int = 240) -> np.ndarray:
+        """RGB frame of the side camera, shape (height, width, 3), uint8 (for videos)."""
+        renderer = getattr(self, "_renderer", None)
+        if renderer is None or (renderer.width, renderer.height) != (width, height):
+            if renderer is not None:
+                renderer.close()
+            renderer = mujoco.Renderer(self.model, height, width)
+            self._renderer = renderer
+        opt = mujoco.MjvOption()
+        opt.geomgroup[3] = 1  # the finger's geoms (group 3, kept out of the touch rays) are shown
+        renderer.update_scene(self.data, camera="side", scene_option=opt)
+        return renderer.render().copy()
+
+    def close(self) -> None:
+        """Release the renderer, if one was made."""
+        renderer = getattr(self, "_renderer", None)
+        if renderer is not None:
+            renderer.close()
+            self._renderer = None
+
     # ------------------------------------------------------------------ ground truth
     def contact_depth(self) -> float:
         """MuJoCo's deepest pad contact penetration, m (0 without contact); ground truth only."""

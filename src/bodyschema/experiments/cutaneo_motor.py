@@ -391,6 +391,18 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     series["weights_before"] = coord.weights()
     with ctx.phase("test set", cfg.training.n_test) as ph:
         test = collect_movements(rig, streams["test"], cfg.training.n_test, moves, starts, ph.advance)
+
+    def with_video(advance: Any, every: int) -> Any:
+        count = [0]
+
+        def step() -> None:
+            advance()
+            count[0] += 1
+            if ctx.video and count[0] % every == 0:
+                ctx.add_frame(finger.camera_frame())
+
+        return step
+
     with ctx.phase("circular reaction", cfg.training.iterations) as ph:
         curve = train_coordination(
             coord,
@@ -401,7 +413,7 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
             cfg.training.eval_every,
             moves,
             starts,
-            ph.advance,
+            with_video(ph.advance, 40),
         )
     series["learning_curve"] = curve
     series["weights_after"] = coord.weights()
@@ -507,6 +519,8 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                         break
                     final = again.final
             ok.append(int(clf.predict(final.pattern[None])[0]) == label)
+            if ctx.video:
+                ctx.add_frame(finger.camera_frame())
             conv.append(res.converged)
             moves_used.append(n_moves)
             trace = np.full(sv.max_moves + 1, np.nan)
@@ -673,6 +687,7 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     metrics["force_consistency_error_p90"] = float(np.percentile(rel, 90))
     step = max(1, len(fl) // 2000)
     series["force"] = {"force_ft": fl[::step, 0], "force_ef": fl[::step, 1]}
+    finger.close()
     metrics["foundation_modulus_pa_per_m"] = float(array.spec.foundation_modulus)
     metrics["frames"] = int(array.frames_read)
     metrics["robot_time_per_movement_s"] = float(cfg.movement.settle_s + 1.0 / FRAME_RATE_HZ)

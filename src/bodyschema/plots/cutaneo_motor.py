@@ -144,24 +144,23 @@ def servoing(result: RunResult, fig: Any) -> Any:
         ax.set_ylabel("pattern distance (full scale)")
         ax.set_title(title, fontsize=9)
         ax.legend(fontsize=7)
-    vals = [
-        np.mean(sv["success_before"]),
-        np.mean(sv["success"]),
-        np.mean(sv["prototype_class_right"]),
-        np.mean(sv["converged"]),
-        np.mean(sv["link_success"]),
+    rows = [
+        ("classified\nat start", "success_before", "tab:gray"),
+        ("after tactile\nservo", "success_tactile_only", "tab:cyan"),
+        ("after servo\nrounds, 13 N", "success", "tab:blue"),
+        ("prototype at\nstart right", "prototype_class_right", "tab:olive"),
+        ("servo\nconverged", "converged", "tab:green"),
+        ("linking", "link_success", "tab:purple"),
     ]
-    labels = [
-        "classified\nat start",
-        "classified\nafter servo",
-        "prototype\nclass right",
-        "servo\nconverged",
-        "linking",
-    ]
-    ax3.bar(range(len(vals)), vals, color=["tab:gray", "tab:blue", "tab:cyan", "tab:olive", "tab:purple"])
+    rows = [r for r in rows if r[1] in sv]
+    vals = [float(np.mean(sv[key])) for _, key, _ in rows]
+    labels = [lab for lab, _, _ in rows]
+    ax3.bar(range(len(vals)), vals, color=[c for _, _, c in rows])
+    for i, v in enumerate(vals):
+        ax3.text(i, v + 0.01, f"{v:.2f}", ha="center", fontsize=7)
     ax3.axhline(0.74, color="tab:blue", ls=":", lw=1, label="paper servo 74 %")
     ax3.axhline(0.96, color="tab:purple", ls=":", lw=1, label="paper linking 96 %")
-    ax3.set_xticks(range(len(vals)), labels, fontsize=7)
+    ax3.set_xticks(range(len(vals)), labels, fontsize=6, rotation=25)
     ax3.set_ylim(0, 1.05)
     ax3.legend(fontsize=7)
     fig.suptitle("tactile servoing through the learned coordination (Fig. 14)")
