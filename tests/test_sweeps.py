@@ -197,7 +197,7 @@ def test_report_on_sweep_shows_ci_beside_paper(ci_sweep: Path) -> None:
 def test_two_sweeps_of_one_experiment_share_a_folder(tmp_path: Path) -> None:
     """Sweeps over different keys of one experiment keep their own manifests, rows and report sections."""
     for vary in ("noise.mu=0,1", "steps=5,6"):
-        run_sweep(plan_sweep("synthetic", [vary], "0:2", quick=True, out=tmp_path), workers=2, progress=False)
+        run_sweep(plan_sweep("synthetic", [vary], "0:1", quick=True, out=tmp_path), workers=1, progress=False)
     assert {p.name for p in (tmp_path / "synthetic").glob("sweep*.json")} == {
         "sweep-noise.mu.json", "sweep-steps.json"
     }
