@@ -175,7 +175,7 @@ class SynergyTiming:
     release_time: float = 0.35
     settle: float = 0.15
     open_width: float = 0.05
-    squeeze: float = 0.012
+    squeeze: float = 0.02
     touch_threshold: float = 0.05
     push_offset: float = 0.055
 

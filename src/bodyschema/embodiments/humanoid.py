@@ -126,7 +126,7 @@ def _arm_xml(
             f'<body name="{prefix}_finger_{side}" pos="{geo.palm:.4f} 0 0">'
             f'<joint name="{prefix}_f{side}" class="{finger_cls}" axis="0 {sgn} 0"/>'
             f'<geom name="{prefix}_fg{side}" class="{finger_cls}" pos="{fl / 2:.4f} {sgn * 0.006:.4f} 0" '
-            f'size="{fl / 2:.4f} 0.006 0.013"{hand_c} mass="0.03"/>{sites}</body>'
+            f'size="{fl / 2:.4f} 0.006 0.02"{hand_c} mass="0.03"/>{sites}</body>'
         )
 
     return f"""
@@ -313,6 +313,11 @@ class Humanoid:
         if arm == "human":
             return self._human_base.copy(), self.human_yaw
         return _ROBOT_BASE + _SHOULDER_OFFSET[arm], 0.0
+
+    def body_position(self, arm: str) -> np.ndarray:
+        """World position of the body ``arm`` belongs to [m]: the robot's base or the demonstrator's shoulder."""
+        self._check_arm(arm)
+        return self._human_base.copy() if arm == "human" else _ROBOT_BASE.copy()
 
     def geometry(self, arm: str) -> ArmGeometry:
         """Link lengths of ``arm``."""

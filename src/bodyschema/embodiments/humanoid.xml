@@ -19,15 +19,15 @@
       <joint type="hinge" damping="2" armature="0.02"/>
     </default>
     <default class="finger">
-      <geom type="box" rgba="0.88 0.88 0.9 1" friction="1.5 0.01 0.001" condim="4" solref="0.01 1"/>
+      <geom type="box" rgba="0.88 0.88 0.9 1" friction="2 0.05 0.001" condim="4" solref="0.01 1"/>
       <joint type="slide" damping="5" armature="0.01" range="0 0.06"/>
     </default>
     <default class="hfinger">
-      <geom type="box" rgba="{hand_rgba}" friction="1.5 0.01 0.001" condim="4" solref="0.01 1"/>
+      <geom type="box" rgba="{hand_rgba}" friction="2 0.05 0.001" condim="4" solref="0.01 1"/>
       <joint type="slide" damping="5" armature="0.01" range="0 0.07"/>
     </default>
     <default class="taxel">
-      <site type="box" size="0.004 0.012 0.006" rgba="0 0 0 0"/>
+      <site type="box" size="0.0085 0.012 0.021" rgba="0 0 0 0"/>
     </default>
   </default>
 

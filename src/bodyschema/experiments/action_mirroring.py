@@ -82,6 +82,7 @@ PAPER_SUCCESS = {"hold": 0.6, "place": 0.6, "take": 0.8}
 
 WORKSPACE = np.array([-0.06, 0.0])  # centre of the action workspace on the table, world [m]
 CONTROL_DT = 0.02  # control tick [s]
+TAKE_DISTANCE = 0.04  # an object moved this far towards an agent's body was taken by it [m]
 
 
 # ---------------------------------------------------------------------------------------------- config
@@ -96,10 +97,10 @@ class CameraConfig(Config):
         50.0, unit="deg", doc="vertical field of view (chosen to frame the table)", gt=10, lt=120
     )
     frame_interval: float = param(
-        0.08,
+        0.1,
         unit="s",
         symbol="tau",
-        doc="sampling interval of frames, eq. (1); 12.5 frames/s (paper silent)",
+        doc="sampling interval of frames, eq. (1); 10 frames/s (paper silent)",
         gt=0.01,
         le=0.5,
     )
@@ -111,7 +112,7 @@ class BodyConfig(Config):
     babbling_moves: int = param(60, doc="random arm movements; the paper babbles 'a few seconds'", ge=8)
     move_time: float = param(0.6, unit="s", doc="duration of one random movement", gt=0.1)
     pause_time: float = param(
-        1.2, unit="s", doc="pause after each movement (the body must also be seen still)", gt=0.1
+        1.6, unit="s", doc="pause after each movement (the body must also be seen still)", gt=0.1
     )
     train_fraction: float = param(
         0.4, doc="part of the babbling after which the body appearance is extracted", gt=0.05, lt=1.0
@@ -369,7 +370,7 @@ class _Session:
         iv = MotionImage(self.shape, self.motion_params)
         vp = CorrelationMap(self.shape, self.filter_params)
         grasp_h = self.timing.grasp_height
-        yaw_rng, reach_rng = (-1.0, 0.15), (0.18, 0.35)
+        yaw_rng, reach_rng = (-1.0, 0.15), (0.13, 0.35)
         cur = body.synergy_coords("left", HOME_POINTS["left"])
         hcur = HOME_POINTS["human"].copy()
         n = cfg.body.babbling_moves
@@ -401,7 +402,7 @@ class _Session:
                 t = 0.0
                 tick = 0
                 wiggle: list[np.ndarray] = []  # frames before and after the fingers close
-                t_wig = t_move + cfg.body.pause_time - 0.55
+                t_wig = t_move + 0.3  # right after the arm stops, so the after-images of both overlap
                 while t < total - 1e-9:
                     t += CONTROL_DT
                     clock += CONTROL_DT
@@ -494,15 +495,35 @@ class _Session:
         def decode(state: str, cur: np.ndarray, holding: bool) -> np.ndarray:
             if state == "TA":
                 goal = place if holding or target_px is None else target_px
-            elif state == "NE":
-                goal = self.reach.nearest_reachable(to_px(near))
-            elif state == "FA":
-                goal = self.reach.nearest_reachable(to_px(far))
+            elif state in ("NE", "FA"):
+                side = to_px(near if state == "NE" else far)
+                origin = target_px if target_px is not None else self.reach.forward(cur[:2])
+                goal = self._towards(np.asarray(origin, float), side)
             else:
                 goal = self.reach.forward(cur[:2])
             return self.reach.inverse(goal)
 
         return decode
+
+    def _towards(self, origin: np.ndarray, side: np.ndarray, max_px: float = 90.0) -> np.ndarray:
+        """The farthest point from ``origin`` towards ``side`` inside the babbled area [px].
+
+        The babbled area is the convex hull of the hand locations stored at grasp height (where
+        the visuo-motor context interpolates rather than extrapolates).
+        """
+        hull = cv2.convexHull(np.stack(self.reach.visual).astype(np.float32))
+        d = side - origin
+        n = float(np.linalg.norm(d))
+        if n < 1e-9:
+            return origin
+        d /= n
+        best = origin
+        for step in np.arange(2.0, min(max_px, n), 2.0):
+            p = origin + d * step
+            if cv2.pointPolygonTest(hull, (float(p[0]), float(p[1])), False) < 0:
+                break
+            best = p
+        return best
 
     def execute_robot(
         self,
@@ -674,10 +695,10 @@ class _Session:
         if started_holding:
             return "place" if on_table and free else "none"
         if on_table and free:
-            base, _ = body.shoulder(actor)
+            base = body.body_position(actor)
             toward = base[:2] - start[:2]
             toward /= np.linalg.norm(toward)
-            if float(np.dot(p[:2] - start[:2], toward)) > 0.05:
+            if float(np.dot(p[:2] - start[:2], toward)) > TAKE_DISTANCE:
                 return "take"
         return "none"
 
@@ -1032,7 +1053,7 @@ SPEC = register(
             "visual_codes": PAPER_CODES,
         },
         quick={
-            "body.babbling_moves": 30,
+            "body.babbling_moves": 40,
             "objects.presentations": 1,
             "objects.queries": 4,
             "robot.trials_per_action": 2,

@@ -65,7 +65,7 @@ class BodyFilterParams:
     bins: int = 8
     ratio: float = 1.5
     min_area: int = 30
-    still_frames: int = 4
+    still_frames: int = 5
 
 
 class CorrelationMap:

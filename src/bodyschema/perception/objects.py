@@ -17,6 +17,7 @@ below a threshold means "not found" (e.g. an object outside the view).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import cv2
@@ -106,31 +107,32 @@ class CueChannels:
         return out / len(p)
 
 
+@functools.lru_cache(maxsize=8)
+def _nearest_lut(proto: tuple[tuple[float, float], ...]) -> np.ndarray:
+    """Nearest colour cue for every (U, V) cell of 4x4 grey levels: a (64, 64) table."""
+    centres = (np.arange(64) * 4 + 1.5 - 128.0) / 255.0
+    u, v = np.meshgrid(centres, centres, indexing="ij")
+    pr = np.asarray(proto)
+    d = (u[..., None] - pr[:, 0]) ** 2 + (v[..., None] - pr[:, 1]) ** 2
+    return np.argmin(d, axis=2).astype(np.int64)
+
+
 def cue_channels(frame: np.ndarray, params: CueParams | None = None) -> CueChannels:
     """Decompose an RGB frame (H, W, 3) uint8 into the eight cue channels."""
     p = params or CueParams()
     f = np.asarray(frame)
     if f.ndim != 3 or f.shape[2] != 3:
         raise InputError(f"frame of shape {f.shape}: expected (H, W, 3) RGB")
-    rgb = f.astype(np.float32) / 255.0
-    u = -0.147 * rgb[..., 0] - 0.289 * rgb[..., 1] + 0.436 * rgb[..., 2]
-    v = 0.615 * rgb[..., 0] - 0.515 * rgb[..., 1] - 0.100 * rgb[..., 2]
     proto = np.asarray(p.uv_prototypes, np.float32)
     if proto.shape != (4, 2):
         raise InputError(f"uv_prototypes of shape {proto.shape}: expected four (U, V) points")
-    best = np.full(u.shape, np.inf, np.float32)
-    colour = np.zeros(u.shape, np.int64)
-    for k in range(4):
-        dk = (u - proto[k, 0]) ** 2 + (v - proto[k, 1]) ** 2
-        closer = dk < best
-        colour[closer] = k
-        best = np.minimum(best, dk)
+    yuv = cv2.cvtColor(f.astype(np.uint8), cv2.COLOR_RGB2YUV)  # U, V offset by 128, scaled by 255
+    colour = _nearest_lut(tuple(map(tuple, proto.tolist())))[yuv[..., 1] >> 2, yuv[..., 2] >> 2]
     grey = cv2.cvtColor(f.astype(np.uint8), cv2.COLOR_RGB2GRAY).astype(np.float32)
     gx = cv2.Sobel(grey, cv2.CV_32F, 1, 0, ksize=3)
     gy = cv2.Sobel(grey, cv2.CV_32F, 0, 1, ksize=3)
-    mag = np.hypot(gx, gy)
-    ang = (np.degrees(np.arctan2(gy, gx)) + 180.0) % 180.0
-    edge = np.round(ang / 45.0).astype(int) % 4
+    mag, ang = cv2.cartToPolar(gx, gy, angleInDegrees=True)
+    edge = (((ang + 22.5) // 45.0).astype(np.int64)) % 4  # 0, 45, 90, 135 degrees (mod 180)
     edge[mag < p.edge_threshold] = -1
     integral = np.empty((N_CUES, colour.shape[0] + 1, colour.shape[1] + 1), np.int32)
     for k in range(4):
