@@ -643,6 +643,7 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                     "wrong_theta",
                     "wrong_z",
                     "curvature_accuracy",
+                    "curvature_accuracy_adapted",
                 ]
             ),
         }

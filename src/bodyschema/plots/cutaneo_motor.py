@@ -219,7 +219,7 @@ def robustness(result: RunResult, fig: Any) -> Any:
             ax.plot(lev, rows[sel, col], "-o", color=_COLORS[dof], label=f"correct {dof}")
         ax.plot(lev, rows[sel, 8], "-s", color="k", label="curvature accuracy (intact network)")
         if rows.shape[1] > 9:
-            ax.plot(lev, rows[sel, 9], "--s", color="gray", label="curvature accuracy (retrained)")
+            ax.plot(lev, rows[sel, 9], "--s", color="gray", label="curvature accuracy (network adapted)")
         ax.axhline(0.95, color="gray", ls=":", lw=0.8)
         ax.set_xlabel(lab)
     axes[0].set_ylabel("fraction")
