@@ -153,6 +153,7 @@ def test_non_finite_sensor_stream_names_step_and_sensor(
         original(self, *args, **kwargs)
 
     monkeypatch.setattr(planar_arm.PlanarArm, "step", corrupt)
+    monkeypatch.chdir(tmp_path)  # MuJoCo logs its warning to ./MUJOCO_LOG.TXT
     code = main(["run", "tool-use", "--quick", "--out", str(tmp_path)])
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1
