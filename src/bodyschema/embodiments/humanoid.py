@@ -406,7 +406,7 @@ class Humanoid:
     @staticmethod
     def parking(name: str, index: int | None = None) -> np.ndarray:
         """A resting place for an object that is not in play (on the table, off the action paths)."""
-        i = OBJECTS.index(name) if index is None else index
+        i = OBJECTS.index(Humanoid._check_obj(name)) if index is None else index
         spots = [(0.17, 0.28), (0.24, 0.14), (0.09, 0.36)]
         x, y = spots[i]
         return np.array([x, y, TABLE_Z + OBJECT_HALF_HEIGHT[name] + 0.0005])

@@ -1,0 +1,101 @@
+"""Contract tests of the humanoid embodiment and its Gymnasium environment."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bodyschema.behaviour.synergies import SynergyController, action_code
+from bodyschema.embodiments.humanoid import ARMS, HOME_POINTS, OBJECTS, Humanoid
+from bodyschema.errors import ConfigError, UnknownNameError
+
+
+@pytest.fixture(scope="module")
+def body():
+    b = Humanoid(width=160, height=120)
+    yield b
+    b.close()
+
+
+def test_readings_have_shapes_and_are_finite(body):
+    """Every named reading exists with its documented shape and finite values."""
+    body.reset(objects={"ball": (-0.06, 0.0)})
+    body.step(50)
+    for arm in ARMS:
+        assert body.joint_angles(arm).shape == (4,) and np.all(np.isfinite(body.joint_angles(arm)))
+        assert body.joint_velocities(arm).shape == (4,)
+        assert body.finger_touch(arm).shape == (2, 3)
+        assert body.finger_opening(arm).shape == (2,)
+    frame = body.camera_frame()
+    assert frame.shape == (120, 160, 3) and frame.dtype == np.uint8
+    seg = body.segmentation()
+    assert set(np.unique(seg)) <= {0, 1, 2, 3, 4, 5} and (seg == 1).any() and (seg == 3).any()
+
+
+def test_posture_reaches_the_commanded_point(body):
+    """The built-in reaching synergy puts the grasp point where asked (hand down), within 5 mm."""
+    p = np.array([-0.05, 0.02, 0.05])
+    body.reset(arms={"left": body.posture_at("left", p)})
+    assert np.linalg.norm(body.grasp_point("left") - p) < 0.005
+
+
+def test_projection_agrees_with_the_segmentation(body):
+    """A world point projects onto the pixels the renderer labels as that object."""
+    body.reset(objects={"ball": (-0.06, 0.0)})
+    u, v = body.project(body.object_position("ball"))[0]
+    assert body.segmentation()[int(round(v)), int(round(u))] == 3 + OBJECTS.index("ball")
+
+
+def test_same_commands_same_trajectory(body):
+    """Same state and commands give the same trajectory, bit for bit."""
+    out = []
+    for _ in range(2):
+        body.reset(objects={"box": (-0.06, 0.01)})
+        body.set_arm_target("left", body.posture_at("left", np.array([-0.06, 0.01, 0.1])))
+        body.step(300)
+        out.append(np.r_[body.joint_angles("left"), body.object_position("box")])
+    np.testing.assert_array_equal(out[0], out[1])
+
+
+def test_grasp_reflex_holds_the_ball_by_touch(body):
+    """Hold: the fingers lock on touch (both fingers feel the ball) and the ball leaves the table in the hand."""
+    body.reset(objects={"ball": (-0.06, 0.0)})
+    home = body.synergy_coords("left", HOME_POINTS["left"])
+    ctl = SynergyController(
+        body, "left", lambda c: body.posture("left", *c), home, metric=np.array([0.3, 1, 1])
+    )
+    target = body.synergy_coords("left", body.object_position("ball"))
+    ctl.start(action_code("hold"), lambda s, c: target[:2])
+    touched = False
+    for _ in range(600):
+        ctl.update(0.02)
+        body.step(10)
+        touched |= bool(np.all(body.finger_touch("left").sum(axis=1) > 0.05))
+        if ctl.done:
+            break
+    assert touched and ctl.holding
+    assert body.holder("ball") == "left" and body.object_position("ball")[2] > 0.06
+
+
+def test_bad_construction_is_a_clear_error():
+    """An unknown side, a bad colour or an unknown arm name raise BodySchemaError subclasses."""
+    with pytest.raises(ConfigError):
+        Humanoid(side="under")
+    with pytest.raises(ConfigError):
+        Humanoid(human_rgba=(2.0, 0.0, 0.0))
+    with pytest.raises(UnknownNameError):
+        Humanoid.parking("teapot")
+
+
+def test_gymnasium_env_passes_the_checker():
+    """bodyschema/Humanoid-v0 passes gymnasium's environment checker."""
+    import gymnasium as gym
+    from gymnasium.utils.env_checker import check_env
+
+    import bodyschema.envs  # noqa: F401
+
+    env = gym.make("bodyschema/Humanoid-v0")
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, _ = env.reset(seed=3)
+    assert env.observation_space.contains(obs)
+    env.close()
