@@ -18,6 +18,7 @@ __all__ = ["register_envs", "ENV_IDS"]
 ENV_IDS: dict[str, str] = {
     "bodyschema/PlanarArm-v0": "bodyschema.envs.planar_arm:PlanarArmEnv",
     "bodyschema/Fingertip-v0": "bodyschema.envs.fingertip:FingertipEnv",
+    "bodyschema/Humanoid-v0": "bodyschema.envs.humanoid:HumanoidEnv",
 }
 
 
