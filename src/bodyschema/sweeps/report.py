@@ -82,7 +82,9 @@ def _ours(row: dict[str, Any]) -> str:
     from bodyschema.report.format import fmt
 
     text = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
-    return f"{text} {row['ci']}" if row.get("ci") else text
+    if row.get("ci"):
+        return f"{text} {row['ci']}"
+    return f"{text} ({row['spread']})" if row.get("spread") else text  # e.g. "seed 0 shown of 2"
 
 
 def _header(record: SweepRecord) -> list[str]:
