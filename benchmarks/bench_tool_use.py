@@ -21,7 +21,7 @@ def main() -> None:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as out:
         result, _ = execute("tool-use", args.seed, quick=args.quick, out=out, figures=False)
-    phases = result.phase_wall_time_s
+    phases = result.timings["phase_wall_s"]
     width = max(len(k) for k in phases)
     for name, wall in phases.items():
         print(f"{name:<{width}}  {wall:8.2f} s wall")

@@ -347,8 +347,9 @@ def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
         result = _run(cfg, seed, ctx)
     cpu = time.process_time() - cpu0
     # wall time depends on what else the machine runs; CPU time is what the run itself costs
-    result.metrics["cpu_time_s"] = cpu
-    result.metrics["speedup_cpu"] = result.sim_time_s / cpu if cpu > 0 else None
+    # (kept out of the metrics, which must be the same bit for bit for the same seed and config)
+    result.timings["cpu_s"] = cpu
+    result.timings["speedup_cpu"] = result.sim_time_s / cpu if cpu > 0 else None
     return result
 
 

@@ -63,8 +63,8 @@ class RunResult:
         wall_time_s: Wall-clock time the run took, in seconds.
         package_version: bodyschema version that produced the run.
         command: The command line that reproduces the run.
-        phase_wall_time_s: Wall time of each protocol phase, s (kept out of ``metrics``, which
-            must be the same bit for bit for the same seed and config).
+        timings: Wall and CPU times of the run's phases, s (kept out of ``metrics``, which must
+            be the same bit for bit for the same seed and config).
     """
 
     experiment: str
@@ -77,7 +77,7 @@ class RunResult:
     wall_time_s: float = 0.0
     package_version: str = ""
     command: str = ""
-    phase_wall_time_s: dict[str, float] = field(default_factory=dict)
+    timings: dict[str, Any] = field(default_factory=dict)
 
     @property
     def speedup(self) -> float:
@@ -97,7 +97,7 @@ class RunResult:
             "wall_time_s": float(self.wall_time_s),
             "speedup": float(self.speedup) if math.isfinite(self.speedup) else None,
             "command": self.command,
-            "phase_wall_time_s": to_jsonable(self.phase_wall_time_s),
+            "timings": to_jsonable(self.timings),
         }
 
 
@@ -242,5 +242,5 @@ def load_run(directory: str | os.PathLike[str], *, series: bool = True) -> RunRe
         wall_time_s=float(doc.get("wall_time_s") or 0.0),
         package_version=doc.get("package_version", ""),
         command=doc.get("command", ""),
-        phase_wall_time_s=doc.get("phase_wall_time_s") or {},
+        timings=doc.get("timings") or {},
     )

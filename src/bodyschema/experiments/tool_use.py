@@ -785,7 +785,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         metrics=metrics,
         series=series,
         sim_time_s=sim_time,
-        phase_wall_time_s=timings,
+        timings={"phase_wall_s": timings},
     )
 
 
