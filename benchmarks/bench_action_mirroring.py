@@ -45,11 +45,13 @@ def main() -> None:
         rng = np.random.default_rng(0)
         app = BodyAppearance()
         app.add(a, body.segmentation() == 1)
+        t_cue = _median_time(lambda a=a, b=b: cue_channels(b))
+        t_mot = _median_time(lambda a=a, b=b, rng=rng: segment_motion(b, a, rng))
+        t_app = _median_time(lambda b=b, app=app: app.segment(b))
         print(
             f"{w}x{h}: render {1e3 * t:.2f} ms/frame ({1 / t:.0f} frames/s), "
-            f"cue channels {1e3 * _median_time(lambda: cue_channels(b)):.2f} ms, "
-            f"motion segmentation {1e3 * _median_time(lambda: segment_motion(b, a, rng)):.2f} ms, "
-            f"body by appearance {1e3 * _median_time(lambda: app.segment(b)):.2f} ms"
+            f"cue channels {1e3 * t_cue:.2f} ms, motion segmentation {1e3 * t_mot:.2f} ms, "
+            f"body by appearance {1e3 * t_app:.2f} ms"
         )
         steps = 1000
         t0 = time.perf_counter()

@@ -58,7 +58,7 @@ def test_same_commands_same_trajectory(body):
 
 
 def test_grasp_reflex_holds_the_ball_by_touch(body):
-    """Hold: the fingers lock on touch (both fingers feel the ball) and the ball leaves the table in the hand."""
+    """Hold: the fingers lock on touch (both fingers feel the ball) and the ball leaves the table in hand."""
     body.reset(objects={"ball": (-0.06, 0.0)})
     home = body.synergy_coords("left", HOME_POINTS["left"])
     ctl = SynergyController(

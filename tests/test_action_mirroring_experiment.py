@@ -75,7 +75,7 @@ def test_quick_run_writes_every_metric(quick_run):
 
 
 def test_quick_run_perceives_and_mirrors(quick_run):
-    """Even the quick preset finds the body (IoU >= 0.8), identifies objects and mirrors most demonstrations."""
+    """The quick preset finds the body (IoU >= 0.8), identifies objects and mirrors most demonstrations."""
     m = quick_run[0].metrics
     assert m["body_mask_iou"] >= 0.8
     assert m["object_identification_rate"] >= 0.9

@@ -47,7 +47,7 @@ def test_random_codes_are_valid():
 
 
 def test_nearest_code_recall():
-    """A demonstrated action recalls the action stored with the nearest vision code; nothing observed gives None."""
+    """A demonstration recalls the action stored with the nearest vision code; nothing observed gives None."""
     mem = MirrorMemory()
     codes = {"hold": [1, 1, 1, 0, 1, 1], "place": [0, 1, 1, 1, 1, 1], "take": [1, 1, 1, 1, 0, 1]}
     for name, c in codes.items():

@@ -106,7 +106,7 @@ def test_hand_point_is_distal_end_of_the_arm():
 
 
 def test_object_memory_finds_objects_and_rejects_absent():
-    """Channel matching with binary search finds a memorised red disk and a green square; a missing one is None."""
+    """Binary search with channel matching finds a memorised red disk and green square; absent: None."""
     img = np.full((H, W, 3), (120, 85, 55), np.uint8)
     cv2.circle(img, (110, 30), 7, (200, 25, 25), -1)
     cv2.rectangle(img, (20, 70), (33, 83), (25, 165, 45), -1)
@@ -161,7 +161,7 @@ def test_normalisation_and_sides():
 
 
 def test_observation_window_and_nothing_moving():
-    """The action starts when d_e falls below the start distance and ends after stillness; no motion gives None."""
+    """An action starts when d_e falls below the start distance and ends after stillness; no motion: None."""
     de = np.r_[np.full(5, 1.5), np.linspace(0.8, 0.1, 10), np.full(20, 0.1)]
     act = np.r_[np.zeros(5, bool), np.ones(15, bool), np.zeros(15, bool)]
     assert observation_window(de, act, 0.9, 5) == (5, 25)
@@ -175,7 +175,7 @@ def test_touch_profile_sums_taxels():
 
 
 def test_still_demonstration_is_not_recognised():
-    """A demonstration in which nothing moves yields no vision code (a defined 'not recognised'), not a crash."""
+    """A demonstration in which nothing moves gives no vision code (a defined 'not recognised'), no crash."""
     from bodyschema.perception.action_observer import ActionObserver
 
     img = _scene([(110, 30, (200, 25, 25)), (40, 100, (235, 235, 240))])

@@ -141,7 +141,8 @@ def _arm_xml(
                 mass="0.3"/>
           <body name="{prefix}_hand" pos="{geo.fore:.4f} 0 0" gravcomp="1">
             <joint name="{prefix}_wrist" class="{link_cls}" axis="0 1 0" range="-1.6 2.2"/>
-            <geom name="{prefix}_palm" type="box" pos="{geo.palm / 2:.4f} 0 0" size="{geo.palm / 2:.4f} 0.058 0.018"
+            <geom name="{prefix}_palm" type="box" pos="{geo.palm / 2:.4f} 0 0"
+                  size="{geo.palm / 2:.4f} 0.058 0.018"
                   {hand_c or 'rgba="0.88 0.88 0.9 1"'} mass="0.1"/>
             <site name="{prefix}_grasp" pos="{geo.hand:.4f} 0 0" size="0.005" rgba="0 0 0 0"/>
             {finger("a", 1)}
@@ -243,7 +244,8 @@ class Humanoid:
         sleeve = _rgba(sleeve_rgba)
         human_arm = _arm_xml("human", HUMAN_ARM, np.zeros(3), "link", "hfinger", sleeve, hand)
         objects = "".join(
-            f'<body name="{k}_body" pos="{0.3 + 0.1 * i} 0.6 0.1"><freejoint name="{k}_free"/>{_OBJECT_XML[k]}</body>'
+            f'<body name="{k}_body" pos="{0.3 + 0.1 * i} 0.6 0.1"><freejoint name="{k}_free"/>'
+            f"{_OBJECT_XML[k]}</body>"
             for i, k in enumerate(OBJECTS)
         )
         xml = _XML.read_text().format(
@@ -315,7 +317,7 @@ class Humanoid:
         return _ROBOT_BASE + _SHOULDER_OFFSET[arm], 0.0
 
     def body_position(self, arm: str) -> np.ndarray:
-        """World position of the body ``arm`` belongs to [m]: the robot's base or the demonstrator's shoulder."""
+        """World position of the body ``arm`` belongs to [m]: the robot's base or the human's shoulder."""
         self._check_arm(arm)
         return self._human_base.copy() if arm == "human" else _ROBOT_BASE.copy()
 
@@ -357,7 +359,7 @@ class Humanoid:
         return np.array([yaw, pitch, elbow, wrist])
 
     def synergy_coords(self, arm: str, point: np.ndarray) -> np.ndarray:
-        """(yaw, reach, height) of a world point in ``arm``'s shoulder frame, the argument of :meth:`posture`."""
+        """(yaw, reach, height) of a world point in ``arm``'s shoulder frame (the args of :meth:`posture`)."""
         base, heading = self.shoulder(arm)
         rel = np.asarray(point, float)[:2] - base[:2]
         yaw = (math.atan2(rel[1], rel[0]) - heading + math.pi) % (2 * math.pi) - math.pi
@@ -418,10 +420,26 @@ class Humanoid:
         self.data.qpos[a + 3 : a + 7] = (1, 0, 0, 0)
         self.data.qvel[self._obj_dadr[name] : self._obj_dadr[name] + 6] = 0.0
 
+    def home_point(self, arm: str) -> np.ndarray:
+        """Where ``arm``'s grasp point rests, world (3,) [m].
+
+        For the demonstrator the rest point keeps its place relative to the demonstrator's own
+        shoulder and heading (``HOME_POINTS["human"]`` is where it lies when the demonstrator stands
+        opposite), so a demonstrator standing elsewhere rests its hand in its own frame.
+        """
+        self._check_arm(arm)
+        if arm != "human":
+            return HOME_POINTS[arm].copy()
+        opposite = np.array([_HUMAN_RADIUS, -_HUMAN_LATERAL])  # the shoulder when standing opposite
+        rel = HOME_POINTS["human"][:2] - opposite
+        ang = self.human_yaw - math.pi  # rotation from the opposite stance to this one
+        c, s_ = math.cos(ang), math.sin(ang)
+        xy = self._human_base[:2] + np.array([c * rel[0] - s_ * rel[1], s_ * rel[0] + c * rel[1]])
+        return np.array([xy[0], xy[1], HOME_POINTS["human"][2]])
+
     def home(self, arm: str) -> np.ndarray:
         """The arm's home posture: hand raised and retracted to the arm's own left [rad]."""
-        self._check_arm(arm)
-        return self.posture_at(arm, HOME_POINTS[arm])
+        return self.posture_at(arm, self.home_point(arm))
 
     def step(self, n: int = 1) -> None:
         """Advance the physics by ``n`` steps of ``timestep`` seconds."""

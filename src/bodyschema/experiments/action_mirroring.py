@@ -48,7 +48,7 @@ from bodyschema.behaviour.synergies import (
     random_code,
 )
 from bodyschema.config import Config, param
-from bodyschema.embodiments.humanoid import HOME_POINTS, OBJECT_HALF_HEIGHT, OBJECTS, Humanoid
+from bodyschema.embodiments.humanoid import OBJECT_HALF_HEIGHT, OBJECTS, Humanoid
 from bodyschema.errors import ConfigError
 from bodyschema.experiments.registry import Comparison, ExperimentSpec, RunContext, register
 from bodyschema.experiments.results import RunResult
@@ -90,9 +90,14 @@ class CameraConfig(Config):
     """The head camera."""
 
     width: int = param(
-        320, unit="px", doc="image width; the paper's iCub cameras give 320x240", ge=64, le=640
+        160,
+        unit="px",
+        doc="image width (the paper's iCub cameras give 320x240; 160x120 renders 3-4x faster on a CPU "
+        "and perception holds up, pixel sizes scale with the width)",
+        ge=64,
+        le=640,
     )
-    height: int = param(240, unit="px", doc="image height", ge=48, le=480)
+    height: int = param(120, unit="px", doc="image height", ge=48, le=480)
     fovy: float = param(
         50.0, unit="deg", doc="vertical field of view (chosen to frame the table)", gt=10, lt=120
     )
@@ -115,7 +120,7 @@ class BodyConfig(Config):
         1.6, unit="s", doc="pause after each movement (the body must also be seen still)", gt=0.1
     )
     train_fraction: float = param(
-        0.4, doc="part of the babbling after which the body appearance is extracted", gt=0.05, lt=1.0
+        0.4, doc="part of the babbling at which Fig. 9's snapshot of I_v and I_vp is taken", gt=0.05, lt=1.0
     )
     p_u: float = param(0.3, unit="rad/s", symbol="p_u", doc="joint speed above which the body moves", gt=0)
     p_l: float = param(0.1, unit="rad/s", symbol="p_l", doc="joint speed below which it is still", gt=0)
@@ -260,17 +265,27 @@ class _Session:
         self.shape = (cfg.camera.height, cfg.camera.width)
         self.frame_every = max(1, int(round(cfg.camera.frame_interval / CONTROL_DT)))
         self.timing = SynergyTiming(speed=cfg.robot.speed)
+        # Pixel sizes are given for a 320-pixel-wide image and scale with the camera's width.
+        self.px = px = cfg.camera.width / 320.0
         self.motion_params = MotionParams(
             flicker_threshold=cfg.motion.flicker_threshold,
             n_samples=cfg.motion.n_samples,
-            r0=cfg.motion.r0,
+            r0=cfg.motion.r0 * px,
             gamma=cfg.motion.gamma,
             alpha=cfg.motion.alpha,
-            sigma=cfg.motion.sigma,
+            sigma=cfg.motion.sigma * px,
+            fill_points=max(30, int(300 * px * px)),
         )
         b = cfg.body
         self.filter_params = BodyFilterParams(
-            p_u=b.p_u, p_l=b.p_l, v_u=b.v_u, alpha=b.alpha, gamma=b.gamma, margin=b.margin, ratio=b.ratio
+            p_u=b.p_u,
+            p_l=b.p_l,
+            v_u=b.v_u,
+            alpha=b.alpha,
+            gamma=b.gamma,
+            margin=b.margin,
+            ratio=b.ratio,
+            min_area=max(4, int(30 * px * px)),
         )
         f = cfg.features
         self.observer_params = ObserverParams(
@@ -280,9 +295,15 @@ class _Session:
             fraction=f.fraction,
             effector_threshold=f.effector_threshold,
             side_threshold=f.side_threshold,
+            body_dilate=max(1, int(round(5 * px))),
+            hand_radius=14.0 * px,
+            target_move=1.0 * px,
+            min_arm_area=max(4, int(20 * px * px)),
         )
         self.appearance = BodyAppearance(self.filter_params)
-        self.memory = ObjectMemory(CueParams(min_score=cfg.objects.min_score))
+        self.memory = ObjectMemory(
+            CueParams(min_score=cfg.objects.min_score, refine=max(1, int(round(3 * px))))
+        )
         self.reach = VisuomotorContext(k=8)  # (yaw, reach) at grasp height <-> hand location
         self.track = VisuomotorContext(k=8)  # (yaw, reach, height) -> hand location
         self.mirror = MirrorMemory()
@@ -296,7 +317,7 @@ class _Session:
 
     # -------------------------------------------------------------- low-level loop
     def robot_controller(self) -> SynergyController:
-        home = self.body.synergy_coords("left", HOME_POINTS["left"])
+        home = self.body.synergy_coords("left", self.body.home_point("left"))
         return SynergyController(
             self.body,
             "left",
@@ -371,8 +392,8 @@ class _Session:
         vp = CorrelationMap(self.shape, self.filter_params)
         grasp_h = self.timing.grasp_height
         yaw_rng, reach_rng = (-1.0, 0.15), (0.13, 0.35)
-        cur = body.synergy_coords("left", HOME_POINTS["left"])
-        hcur = HOME_POINTS["human"].copy()
+        cur = body.synergy_coords("left", body.home_point("left"))
+        hcur = body.home_point("human")
         n = cfg.body.babbling_moves
         n_train = max(2, int(round(cfg.body.train_fraction * n)))
         samples: list[tuple[np.ndarray, np.ndarray]] = []  # (coords, frame at the end of a pause)
@@ -384,7 +405,7 @@ class _Session:
         h_from, h_to, h_t0, h_dur = hcur.copy(), hcur.copy(), 0.0, 0.5
 
         def mover_target() -> np.ndarray:  # the independent mover's next point, near its home
-            return HOME_POINTS["human"] + np.array(
+            return body.home_point("human") + np.array(
                 [hrng.uniform(-0.07, 0.07), hrng.uniform(-0.05, 0.07), hrng.uniform(-0.04, 0.05)]
             )
 
@@ -498,7 +519,7 @@ class _Session:
             elif state in ("NE", "FA"):
                 side = to_px(near if state == "NE" else far)
                 origin = target_px if target_px is not None else self.reach.forward(cur[:2])
-                goal = self._towards(np.asarray(origin, float), side)
+                goal = self._towards(np.asarray(origin, float), side, 90.0 * self.px)
             else:
                 goal = self.reach.forward(cur[:2])
             return self.reach.inverse(goal)
@@ -518,7 +539,7 @@ class _Session:
             return origin
         d /= n
         best = origin
-        for step in np.arange(2.0, min(max_px, n), 2.0):
+        for step in np.arange(1.0, min(max_px, n), 1.0):
             p = origin + d * step
             if cv2.pointPolygonTest(hull, (float(p[0]), float(p[1])), False) < 0:
                 break
@@ -583,22 +604,22 @@ class _Session:
                 centre, size = blob
                 ctl = self.robot_controller()
                 dec = self.decoder(centre)
-                ctl.start(action_code("take"), lambda s, c: dec(s, c, False))
+                ctl.start(action_code("take"), lambda s, c, dec=dec: dec(s, c, False))
                 last = [centre, frame]
 
-                def on_frame(fr: np.ndarray, t: float) -> None:
+                def on_frame(fr: np.ndarray, t: float, last: list = last, hists: list = hists) -> None:
                     # the poked blob, followed from frame to frame; when it moves, sample its moving points
                     now = self._salient_blob(fr, near=last[0])
                     prev_frame = last[1]
                     last[1] = fr
-                    if now is None or float(np.linalg.norm(now[0] - last[0])) > 25:
+                    if now is None or float(np.linalg.norm(now[0] - last[0])) > 25 * self.px:
                         return
-                    moved = float(np.linalg.norm(now[0] - last[0])) > 1.0
+                    moved = float(np.linalg.norm(now[0] - last[0])) > 1.0 * self.px
                     last[0] = now[0]
                     if not moved:
                         return
                     body_mask = cv2.dilate(
-                        self.appearance.segment(fr).astype(np.uint8), np.ones((5, 5), np.uint8)
+                        self.appearance.segment(fr).astype(np.uint8), np.ones((3, 3), np.uint8)
                     )
                     seg = segment_motion(fr, prev_frame, mrng, self.motion_params, mask=body_mask == 0)
                     if seg.count == 0:
@@ -607,7 +628,7 @@ class _Session:
                     inside = (np.abs(seg.points[:, 0] - now[0][0]) <= w) & (
                         np.abs(seg.points[:, 1] - now[0][1]) <= h
                     )
-                    if inside.sum() < 8:
+                    if inside.sum() < max(3, int(8 * self.px * self.px)):
                         return
                     hists.append(cue_channels(fr, self.memory.params).cues_at(seg.points[inside]))
 
@@ -618,13 +639,13 @@ class _Session:
     def _salient_blob(
         self, frame: np.ndarray, near: np.ndarray | None = None
     ) -> tuple[np.ndarray, tuple[int, int]] | None:
-        """The coloured (non-neutral) blob outside the own body nearest to the centre of view (or to ``near``)."""
+        """The coloured (non-grey) blob outside the own body nearest to the view's centre (or ``near``)."""
         ch = cue_channels(frame, self.memory.params)
         body = self.appearance.segment(frame)
         mask = (ch.colour != 0) & ~body
         best = None
         for comp in components(mask):
-            if len(comp) < 30:
+            if len(comp) < max(6, int(30 * self.px * self.px)):
                 continue
             c = comp.mean(axis=0)
             ref = (
@@ -738,9 +759,9 @@ class _Session:
                 o = obs.finish()
                 eff = self.effect(target, "left", start, start_holding)
                 name = label or (eff if eff != "none" else "babble:" + code_text(code))
-                if not label and eff == "none":
+                if not label and not _target_moved(o):
                     ph.advance()
-                    continue  # babbling: keep only codes that did something to the object
+                    continue  # babbling: keep only codes whose effect on the object was seen
                 out["effects"].append((label or name, eff))
                 if o.code is not None:
                     self.mirror.store(o.code.ravel(), name, code)
@@ -777,7 +798,7 @@ class _Session:
             action,
             start,
             place,
-            HOME_POINTS["human"],
+            body.home_point("human"),
             toward,
             style,
             rng,
@@ -838,9 +859,13 @@ class _Session:
         return trials
 
 
-def _proprio_speed(body: Humanoid) -> float:
-    """``|dq/dt|`` of the left arm and hand; finger slides count as rotations of a 0.2 m lever [rad/s]."""
-    return float(np.linalg.norm(np.r_[body.joint_velocities("left"), body.finger_velocities("left") / 0.2]))
+def _target_moved(o: Observation, min_px: float = 6.0) -> bool:
+    """Whether the observed target moved in the image during the action (a seen effect)."""
+    if o.code is None or o.window is None:
+        return False
+    xt = o.target_px[o.window[0] : o.window[1]]
+    xt = xt[np.all(np.isfinite(xt), axis=1)]
+    return len(xt) > 1 and float(np.max(np.linalg.norm(xt - xt[0], axis=1))) > min_px
 
 
 def _profile_series(o: Observation) -> dict[str, np.ndarray]:
@@ -1025,7 +1050,8 @@ SPEC = register(
         paper_file="002_3ba0d73ae30e8ca9.txt",
         summary=(
             "A two-arm humanoid finds its own arm by visuo-proprioceptive correlation, memorises objects it "
-            "moved, codes its own hold/place/take actions by their visual effect on the object, and mirrors a "
+            "moved, codes its own hold/place/take actions by their visual effect on the object, and "
+            "mirrors a "
             "human demonstrator's actions by recalling the nearest stored vision code; success is judged "
             "from the scene."
         ),

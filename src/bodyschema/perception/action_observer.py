@@ -56,6 +56,7 @@ class ObserverParams:
         hand_radius: Radius round the expected hand location used to refine it on the body mask [px].
         target_move: Target displacement per frame that counts as activity [px].
         motion_level: Accumulated motion ``I_v`` that makes a pixel part of the other's moving arm.
+        min_arm_area: Smallest moving area counted as the other's arm [px].
     """
 
     start_distance: float = 0.9
@@ -69,6 +70,7 @@ class ObserverParams:
     hand_radius: float = 14.0
     target_move: float = 1.0
     motion_level: float = 20.0
+    min_arm_area: int = 20
 
 
 @dataclass
@@ -169,7 +171,7 @@ class ActionObserver:
                 comps = []
                 if seg.count > 0 and det is not None and area.any():
                     h, w = self.shape
-                    comps = [c for c in components(area) if len(c) >= 20]
+                    comps = [c for c in components(area) if len(c) >= self.params.min_arm_area]
                     entering = [
                         c
                         for c in comps

@@ -139,7 +139,7 @@ def table3_visual_codes(result: RunResult, path: Path) -> Path:
     for a in ACTIONS:
         for ph in ("initial", "final"):
 
-            def fmt(d: dict) -> str:
+            def fmt(d: dict, a: str = a, ph: str = ph) -> str:
                 v = (d.get(a) or {}).get(ph)
                 return " ".join(str(int(x)) for x in v) if v is not None else "-"
 
