@@ -120,6 +120,7 @@ def sweep_figures(record: SweepRecord) -> list[Path]:
                 ax.axhline(paper, color="k", linestyle="--", linewidth=1, label="paper")
             if not numeric:
                 ax.set_xticks(xs, [value_text(v) for v in values])
+                ax.set_xlim(-0.5, len(values) - 0.5)
             ax.set_xlabel(key)
             ax.set_ylabel(_label(record.experiment, metric))
             ax.grid(alpha=0.3)
