@@ -39,6 +39,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from bodyschema.behaviour import babbling, reaching
+from bodyschema.behaviour.hit_judge import HitJudge, distance_and_direction
 from bodyschema.behaviour.recording import run_commands
 from bodyschema.behaviour.workspace import sample_targets, zones
 from bodyschema.config import Config, apply_overrides, param
@@ -236,13 +237,6 @@ class ToolUseConfig(Config):
 
 
 # --------------------------------------------------------------------------------------- helpers
-def _distance_and_direction(point: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Seen distance (T,) m and approach direction (T,) rad of a point to the target."""
-    d = np.linalg.norm(target - point, axis=1)
-    phi = np.radians(reaching.approach_direction(point, target))
-    return d, phi
-
-
 class _Log:
     """Accumulates the vision errors (seen against true marker positions) of every record."""
 
@@ -287,90 +281,8 @@ def _episode_streams(
     rec: dict[str, Any], point: str
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     t = rec["t"]
-    d, phi = _distance_and_direction(rec["vision"][point], rec["vision"]["target"])
+    d, phi = distance_and_direction(rec["vision"][point], rec["vision"]["target"])
     return t, d, phi, rec["switches"].astype(float)
-
-
-class _HitJudge:
-    """Rationalizes each stick hit online, ``delay_s`` after its onset, while the arm swings.
-
-    Used as the ``on_step`` callback of :func:`~bodyschema.behaviour.babbling.swing_until_hits`: it
-    keeps the robot's own record of touch and vision, spots each touch onset (a switch closing
-    after both were open), and once the learned visual delay has passed asks the memory whether the
-    hand or the stick tip made that touch.  It stops the swing when ``stop_on`` says so.
-
-    Args:
-        mem: The trained visuo-tactile memory.
-        dt: Control period, s.
-        before_s: History before an onset handed to rationalization, s.
-        after_s: Time after the onset to wait before deciding, s (the memory's visual delay).
-        max_judged: Stop after this many decisions (``None``: no limit).
-        stop_on_tip: Stop at the first hit attributed to the stick tip.
-    """
-
-    def __init__(
-        self,
-        mem: VisuotactileMemory,
-        dt: float,
-        before_s: float,
-        after_s: float,
-        max_judged: int | None = None,
-        stop_on_tip: bool = False,
-    ) -> None:
-        self.mem, self.dt = mem, dt
-        self.n_before = int(round(before_s / dt))
-        self.n_after = int(round(after_s / dt))
-        self.max_judged, self.stop_on_tip = max_judged, stop_on_tip
-        self.t: list[float] = []
-        self.sw: list[np.ndarray] = []
-        self.vis: dict[str, list[np.ndarray]] = {"hand": [], "stick_tip": [], "target": []}
-        self.pending: list[int] = []
-        self.decisions: list[tuple[int, Any, dict[str, Any]]] = []
-        self.open_since = 0
-
-    def __call__(self, k: int, sample: dict[str, Any], frame: np.ndarray | None) -> bool:
-        sw = np.asarray(sample["switches"], bool)
-        self.t.append(float(sample["t"]))
-        self.sw.append(sw)
-        for name in self.vis:
-            self.vis[name].append(np.asarray(sample["vision"][name], float))
-        if sw.any() and k > 0 and not self.sw[-2].any() and self.open_since >= 2:
-            self.pending.append(k)
-        self.open_since = 0 if sw.any() else self.open_since + 1
-        stop = False
-        while self.pending and k - self.pending[0] >= self.n_after:
-            onset = self.pending.pop(0)
-            dec, window = self._judge(onset, k)
-            self.decisions.append((onset, dec, window))
-            if self.stop_on_tip and dec.source == "stick_tip":
-                stop = True
-            if self.max_judged is not None and len(self.decisions) >= self.max_judged:
-                stop = True
-        return stop
-
-    def _judge(self, onset: int, now: int) -> tuple[Any, dict[str, Any]]:
-        lo = max(0, onset - self.n_before)
-        sl = slice(lo, now + 1)
-        t = np.asarray(self.t[sl])
-        touch = np.asarray(self.sw[sl], float)
-        touch[: onset - lo] = 0.0  # the onset is this hit's first closed step
-        target = np.asarray(self.vis["target"][sl])
-        cands = {}
-        for name in ("hand", "stick_tip"):
-            d, phi = _distance_and_direction(np.asarray(self.vis[name][sl]), target)
-            cands[name] = (d, phi)
-        decision = self.mem.rationalize(t, touch, cands)
-        window = {
-            "t": t - self.t[onset],
-            "touch": touch,
-            "d_tip": cands["stick_tip"][0],
-            "d_hand": cands["hand"][0],
-            "phi_tip": cands["stick_tip"][1],
-        }
-        if decision.recalled is not None:
-            window["d_recalled"] = decision.recalled.d_hat
-            window["phi_recalled"] = decision.recalled.phi_hat
-        return decision, window
 
 
 def _tip_hit(rec: dict[str, Any], onset: int, tol: float, truth_window: int = 3) -> bool:
@@ -494,7 +406,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
             arm.set_target(swing_target)
             swing_start = arm.time
             body = TouchDelay(arm, tm.visuotactile_delay_s, dt)
-            judge = _HitJudge(mem, dt, pr.window_before_s, cfg.memory.delay_s, stop_on_tip=True)
+            judge = HitJudge(mem, dt, pr.window_before_s, cfg.memory.delay_s, stop_on_tip=True)
             log.add(
                 babbling.swing_until_hits(
                     body,
@@ -542,7 +454,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                 _move_to(arm, centre, dt, log)
                 arm.set_target(swing_target)
                 body = TouchDelay(arm, float(delay), dt)
-                judge = _HitJudge(
+                judge = HitJudge(
                     mem, dt, pr.window_before_s, cfg.memory.delay_s, max_judged=pr.hits_per_delay
                 )
                 rec = log.add(
@@ -591,7 +503,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                         contact + pr.poke_start_m, contact - pr.poke_depth_m, int(round(pr.poke_s / dt))
                     )[:, None]
                 )
-                judge = _HitJudge(mem, dt, pr.window_before_s, cfg.memory.delay_s, max_judged=1)
+                judge = HitJudge(mem, dt, pr.window_before_s, cfg.memory.delay_s, max_judged=1)
                 hold = [arm.joint_angles()] * (len(path) + int(round((cfg.memory.delay_s + 0.5) / dt)))
 
                 def _poke(
