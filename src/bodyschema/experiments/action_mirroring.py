@@ -24,6 +24,18 @@ Paper: "Active perception and action mirroring of the own and the others' action
    where it rests), not from the code.
 5. **How far** (beyond the paper): the same with demonstrators slower/faster, standing elsewhere,
    and looking different.
+
+Choices where the paper is silent (each is a config field or a named constant):
+
+- effects judged from the scene (MuJoCo state, used only for judging and for error measurement):
+  *hold* = the actor's two fingers hold the object off the table; *place* = an object that was
+  held rests on the table, free of the actor; *take* = the object rests free on the table, moved at
+  least ``TAKE_DISTANCE`` towards the actor's body;
+- the robot's near side is the image border below the view (its own body); the other's near side
+  is the border its moving arm enters from;
+- with ``robot.vocabulary=babbling`` the stored pairs are named after the effect measured in the
+  scene, for the confusion matrix only; what is recalled and executed is the stored code;
+- the head camera renders 160x120 by default (pixel sizes are given for 320 px and scale).
 """
 
 from __future__ import annotations
