@@ -17,10 +17,11 @@ All randomness comes from the ``np.random.Generator`` given.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from bodyschema.behaviour.recording import StepCallback, run_commands
 from bodyschema.errors import ConfigError
@@ -43,7 +44,7 @@ def _check_limits(limits: np.ndarray) -> np.ndarray:
 
 
 def joint_babbling(
-    theta0: Sequence[float],
+    theta0: ArrayLike,
     limits: np.ndarray,
     rng: np.random.Generator,
     *,
@@ -133,7 +134,7 @@ def babbling_pairs(
 
 
 def swing_commands(
-    theta_center: Sequence[float],
+    theta_center: ArrayLike,
     limits: np.ndarray,
     rng: np.random.Generator,
     *,
@@ -182,7 +183,7 @@ def swing_commands(
 def swing_centre(
     l1: float,
     l_eff: float,
-    target_xy: Sequence[float],
+    target_xy: ArrayLike,
     limits: np.ndarray,
     offset_rad: float = 0.25,
 ) -> np.ndarray | None:
@@ -221,7 +222,7 @@ def swing_until_hits(
     tracker: MarkerTracker | None,
     rng: np.random.Generator,
     *,
-    theta_center: Sequence[float] | None = None,
+    theta_center: ArrayLike | None = None,
     n_hits: int = 1,
     max_time_s: float = 60.0,
     after_hit_s: float = 1.5,

@@ -33,8 +33,8 @@ class HitJudge:
     Used as the ``on_step`` callback of :func:`~bodyschema.behaviour.babbling.swing_until_hits`: it
     keeps the robot's own record of touch and vision, spots each touch onset (a switch closing
     after both were open), and once the learned visual delay has passed asks the memory whether the
-    hand or the stick tip made that touch.  It asks to stop the swing after ``max_judged`` decisions or, with ``stop_on_tip``, at the first
-    hit attributed to the stick tip.
+    hand or the stick tip made that touch.  It asks to stop the swing after ``max_judged``
+    decisions or, with ``stop_on_tip``, at the first hit attributed to the stick tip.
 
     Args:
         mem: The trained visuo-tactile memory.
@@ -92,7 +92,7 @@ class HitJudge:
         touch = np.asarray(self.sw[sl], float)
         touch[: onset - lo] = 0.0  # the onset is this hit's first closed step
         target = np.asarray(self.vis["target"][sl])
-        cands = {}
+        cands: dict[str, Any] = {}
         for name in ("hand", "stick_tip"):
             d, phi = distance_and_direction(np.asarray(self.vis[name][sl]), target)
             cands[name] = (d, phi)

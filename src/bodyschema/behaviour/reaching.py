@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from bodyschema.behaviour.recording import StepCallback, run_commands
 from bodyschema.errors import InputError
@@ -150,8 +151,8 @@ def approach_direction(effector_xy: np.ndarray, target_xy: np.ndarray) -> np.nda
 
 
 def bezier_path(
-    start: Sequence[float],
-    target: Sequence[float],
+    start: ArrayLike,
+    target: ArrayLike,
     phi_deg: float,
     n: int = 200,
     control_fraction: float = 0.6,
@@ -182,7 +183,7 @@ def bezier_path(
 
 
 def approach_start(
-    target_xy: Sequence[float], phi_deg: float, distance: float = 0.09, offset_deg: float = 25.0
+    target_xy: ArrayLike, phi_deg: float, distance: float = 0.09, offset_deg: float = 25.0
 ) -> np.ndarray:
     """A start point from which a Bezier reach arrives along ``phi`` without grazing the target.
 
@@ -206,7 +207,7 @@ def approach_start(
 def start_posture(
     l1: float,
     l2: float,
-    start_xy: Sequence[float],
+    start_xy: ArrayLike,
     limits: np.ndarray,
 ) -> np.ndarray | None:
     """Joint angles putting the point at ``l2`` along the forearm at ``start_xy``, within limits.
@@ -232,7 +233,7 @@ def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
 
 
 def reach_zone(
-    target_xy: Sequence[float],
+    target_xy: ArrayLike,
     l1: float,
     l2: float,
     stick_length: float,
@@ -260,7 +261,7 @@ def reach_zone(
     return "none"
 
 
-def arm_clearance(theta: Sequence[float], l1: float, l_eff: float, point: Sequence[float]) -> float:
+def arm_clearance(theta: ArrayLike, l1: float, l_eff: float, point: ArrayLike) -> float:
     """Distance from ``point`` to the arm's centre lines (upper arm, and forearm out to ``l_eff``), m.
 
     Args:
@@ -279,7 +280,7 @@ def arm_clearance(theta: Sequence[float], l1: float, l_eff: float, point: Sequen
 def find_start(
     l1: float,
     l_eff: float,
-    target_xy: Sequence[float],
+    target_xy: ArrayLike,
     phi_deg: float,
     limits: np.ndarray,
     *,
@@ -362,8 +363,8 @@ class PathPlan:
 
 def simulate_path(
     effector: Effector,
-    theta0: Sequence[float],
-    start_xy: Sequence[float],
+    theta0: ArrayLike,
+    start_xy: ArrayLike,
     path: np.ndarray,
     limits: np.ndarray,
     *,
@@ -461,9 +462,9 @@ def _path_length(path: np.ndarray) -> float:
 
 def plan_paths(
     effector: Effector,
-    theta0: Sequence[float],
-    start_xy: Sequence[float],
-    target_xy: Sequence[float],
+    theta0: ArrayLike,
+    start_xy: ArrayLike,
+    target_xy: ArrayLike,
     *,
     limits: np.ndarray,
     phis_deg: Iterable[float] = PAPER_PHIS_DEG,
@@ -544,9 +545,9 @@ class Decision:
 
 
 def decide(
-    candidates: Sequence[tuple[Effector, Sequence[float]]],
-    theta0: Sequence[float],
-    target_xy: Sequence[float],
+    candidates: Sequence[tuple[Effector, ArrayLike]],
+    theta0: ArrayLike,
+    target_xy: ArrayLike,
     *,
     limits: np.ndarray,
     rng: np.random.Generator | None = None,

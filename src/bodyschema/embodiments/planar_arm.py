@@ -101,12 +101,13 @@ from __future__ import annotations
 import math
 import string
 import time as _time
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from pydantic import ValidationInfo, field_validator
 
 from bodyschema._mujoco import load_model, mujoco
@@ -448,10 +449,10 @@ class PlanarArm:
     # ------------------------------------------------------------------ state and actions
     def reset(
         self,
-        angles: Sequence[float] | None = None,
+        angles: ArrayLike | None = None,
         *,
         stick: bool | None = None,
-        target_xy: Sequence[float] | None = None,
+        target_xy: ArrayLike | None = None,
     ) -> None:
         """Put the robot at rest.
 
@@ -487,7 +488,7 @@ class PlanarArm:
             raise InputError(f"joint command {q.tolist()} is not finite")
         return np.clip(q, self.joint_limits[:, 0], self.joint_limits[:, 1])
 
-    def step(self, command_angles: Sequence[float] | np.ndarray, duration_s: float = 0.05) -> None:
+    def step(self, command_angles: ArrayLike, duration_s: float = 0.05) -> None:
         """Command the servos and advance the physics.
 
         Args:
@@ -568,7 +569,7 @@ class PlanarArm:
         """Whether the stick is in the hand."""
         return self._has_stick
 
-    def set_target(self, xy: Sequence[float]) -> None:
+    def set_target(self, xy: ArrayLike) -> None:
         """Move the target to table position ``xy`` (m, body frame)."""
         p = np.asarray(xy, dtype=float).reshape(-1)
         if p.shape != (2,) or not np.all(np.isfinite(p)):
@@ -581,12 +582,13 @@ class PlanarArm:
         self.data.mocap_pos[self._target_mocap] = (0.0, 0.0, -1.0)
         mujoco.mj_forward(self.model, self.data)
 
-    def place_calibration_marker(self, xy: Sequence[float] | None) -> None:
+    def place_calibration_marker(self, xy: ArrayLike | None) -> None:
         """Show the calibration marker at ``xy`` (m) on the marker plane, or hide it (``None``)."""
         if xy is None:
             pos = (0.0, 0.0, -1.0)
         else:
-            pos = (float(xy[0]), float(xy[1]), _ARM_Z + _MARKER_DZ + 0.0005)
+            p = np.asarray(xy, dtype=float).reshape(2)
+            pos = (float(p[0]), float(p[1]), _ARM_Z + _MARKER_DZ + 0.0005)
         self.data.mocap_pos[self._calib_mocap] = pos
         mujoco.mj_forward(self.model, self.data)
 

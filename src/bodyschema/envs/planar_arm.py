@@ -108,7 +108,9 @@ class PlanarArmEnv(gym.Env):
             parts.append(np.clip(p, -1.0, 1.0) if ok else np.zeros(2))
             flags.append(float(ok))
         obs = np.concatenate(parts + [np.array(flags)]).astype(np.float32)
-        lo, hi = self.observation_space.low, self.observation_space.high
+        space = self.observation_space
+        assert isinstance(space, spaces.Box)
+        lo, hi = space.low, space.high
         return np.clip(obs, lo, hi), seen
 
     def _distance(self, seen: dict[str, np.ndarray]) -> float:
@@ -142,7 +144,9 @@ class PlanarArmEnv(gym.Env):
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Apply a joint-command change for one control period (see the module docstring)."""
-        a = np.clip(np.asarray(action, dtype=float).reshape(2), self.action_space.low, self.action_space.high)
+        act = self.action_space
+        assert isinstance(act, spaces.Box)
+        a = np.clip(np.asarray(action, dtype=float).reshape(2), act.low, act.high)
         self.arm.step(self.arm.joint_angles() + a, self.control_dt)
         self._steps += 1
         obs, seen = self._observe()

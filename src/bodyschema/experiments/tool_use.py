@@ -563,8 +563,10 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                         amplitude_rad=pr.babble_amplitude_rad,
                     )
                     rec = log.add(run_commands(arm, cmds, tracker=tracker, control_dt=dt, vision_every=every))
-                    seen = slice(every - 1, None, every)  # the 2 Hz samples (vision exists there)
-                    x, dth = jacobian_pairs(rec["theta_cmd"][seen], rec["vision"]["stick_tip"][seen], l1, l2)
+                    at_2hz = slice(every - 1, None, every)  # the 2 Hz samples (vision exists there)
+                    x, dth = jacobian_pairs(
+                        rec["theta_cmd"][at_2hz], rec["vision"]["stick_tip"][at_2hz], l1, l2
+                    )
                     errors.append(learner.update(x, dth))
                     if ep == 0:
                         traj_hand, traj_tip = (
@@ -602,7 +604,10 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
         targets, truth = sample_targets(z, pr.n_test_targets, streams["targets"], truth=_truth)
         rest = np.radians(arm_cfg.initial_angles_deg)
         stick_eff = reaching.tool_effector(l1, l2, metrics["jc_learned"]) if incorporated else None
-        choices, success, fig15, unseen = [], [], {}, 0
+        choices: list[str] = []
+        success: list[bool] = []
+        fig15: dict[str, Any] = {}
+        unseen = 0
         with ctx.phase("4 reaching: hand or stick", total=len(targets)) as ph:
             for target, zone in zip(targets, truth, strict=True):
                 arm.hide_target()
