@@ -135,7 +135,7 @@ class JacobianLearner:
     @property
     def jc(self) -> FloatArray:
         """The learned ``J_c = W^-1``, shape (2, 2)."""
-        return np.linalg.inv(self.weights)
+        return np.asarray(np.linalg.inv(self.weights), dtype=np.float64)
 
     def controller(self, jh_inv_dr: ArrayLike) -> FloatArray:
         """Joint displacement for a desired tip displacement already mapped by ``J_h^-1``.
@@ -165,7 +165,7 @@ class JacobianLearner:
         errs = np.empty(len(xx))
         for k in range(len(xx)):
             e = dd[k] - w @ xx[k]
-            errs[k] = np.linalg.norm(e) / max(np.linalg.norm(dd[k]), 1e-12)
+            errs[k] = float(np.linalg.norm(e)) / max(float(np.linalg.norm(dd[k])), 1e-12)
             gain = cfg.eta / (xx[k] @ xx[k] + cfg.eps) if cfg.normalized else cfg.eta
             w += gain * np.outer(e, xx[k])
         self.errors.extend(errs.tolist())

@@ -70,7 +70,7 @@ class MarkerSpec:
 
 
 def _spec_for(name: str, rgb: tuple[float, float, float], half_width: int = 12) -> MarkerSpec:
-    px = np.uint8([[[round(255 * c) for c in rgb]]])
+    px = np.array([[[round(255 * c) for c in rgb]]], dtype=np.uint8)
     h = int(cv2.cvtColor(px, cv2.COLOR_RGB2HSV)[0, 0, 0])
     lo, hi = h - half_width, h + half_width
     s_lo, v_lo = 120, 90  # grey table, arm and stick have saturation well below 120
