@@ -185,7 +185,9 @@ class FeatureConfig(Config):
     start_distance: float = param(
         0.9, symbol="d_e", doc="d_e below which an observation starts (paper: 'a threshold')", gt=0
     )
-    still_time: float = param(0.5, unit="s", doc="stillness that ends an observation", gt=0)
+    still_time: float = param(
+        0.8, unit="s", doc="stillness that ends an observation (longer than a grasp's pause)", gt=0
+    )
     place_x: float = param(
         0.0, doc="where the robot places, normalised image x (paper: 'quasi centre in sight')"
     )
@@ -405,6 +407,7 @@ class _Session:
         grasp_h = self.timing.grasp_height
         yaw_rng, reach_rng = (-1.0, 0.15), (0.13, 0.35)
         cur = body.synergy_coords("left", body.home_point("left"))
+        home = cur.copy()
         hcur = body.home_point("human")
         n = cfg.body.babbling_moves
         n_train = max(2, int(round(cfg.body.train_fraction * n)))
@@ -425,9 +428,13 @@ class _Session:
             for i in range(n):
                 if i % 2 == 0:  # on the table, where targets lie
                     goal = np.array([rng.uniform(*yaw_rng), rng.uniform(*reach_rng), grasp_h])
-                else:  # raised, reaching round to the home side
+                elif i % 4 == 1:  # raised, anywhere over the table
                     goal = np.array(
                         [rng.uniform(yaw_rng[0], 1.0), rng.uniform(0.18, 0.33), rng.uniform(0.09, 0.16)]
+                    )
+                else:  # raised, round the rest posture (where held objects are carried)
+                    goal = home + np.array(
+                        [rng.uniform(-0.25, 0.25), rng.uniform(-0.05, 0.05), rng.uniform(-0.03, 0.04)]
                     )
                 t_move = cfg.body.move_time * float(rng.uniform(0.8, 1.2))
                 total = t_move + cfg.body.pause_time
@@ -582,9 +589,7 @@ class _Session:
             body = self.body
             pred = self.track.forward(ctl.coords)
             if observer is not None:
-                observer.add(
-                    fr, t, own_hand=pred, joint_speed=float(np.linalg.norm(body.joint_velocities("left")))
-                )
+                observer.add(fr, t, own_hand=pred, joint_speed=_proprio_speed(body))
                 est = observer._xe[-1]
                 gt = body.project(body.grasp_point("left"))[0]
                 if np.all(np.isfinite(est)) and 0 <= gt[0] < self.shape[1] and 0 <= gt[1] < self.shape[0]:
@@ -869,6 +874,11 @@ class _Session:
                     trials.append(self.demonstrate(a, rng, style))
                     ph.advance()
         return trials
+
+
+def _proprio_speed(body: Humanoid) -> float:
+    """``|dq/dt|`` of the left arm and hand [rad/s]; finger slides count as turns of a 0.1 m lever."""
+    return float(np.linalg.norm(np.r_[body.joint_velocities("left"), body.finger_velocities("left") / 0.1]))
 
 
 def _target_moved(o: Observation, min_px: float = 6.0) -> bool:

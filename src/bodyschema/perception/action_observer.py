@@ -60,7 +60,7 @@ class ObserverParams:
     """
 
     start_distance: float = 0.9
-    still_time: float = 0.5
+    still_time: float = 0.8
     side_radius: float = 1.0
     fraction: float = 0.1
     effector_threshold: float = 0.5
