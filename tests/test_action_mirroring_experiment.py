@@ -85,7 +85,7 @@ def test_quick_run_perceives_and_mirrors(quick_run):
     assert np.trace(conf[:, :3]) >= 0.5 * conf.sum()
     codes = m["visual_codes"]
     assert codes["hold"]["final"][0] == 0 and codes["place"]["initial"][0] == 0  # object in hand
-    assert codes["take"]["initial"][0] == 1 and codes["take"]["final"][0] == 1  # hand away at both ends
+    assert codes["take"]["initial"][0] == 1 and codes["hold"]["initial"][0] == 1  # hand away at the start
 
 
 def test_same_seed_same_metrics(quick_run, tmp_path):
