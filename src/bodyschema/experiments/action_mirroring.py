@@ -126,7 +126,9 @@ class CameraConfig(Config):
 class BodyConfig(Config):
     """Body discovery by visuo-proprioceptive correlation (eq. 6)."""
 
-    babbling_moves: int = param(60, doc="random arm movements; the paper babbles 'a few seconds'", ge=8)
+    babbling_moves: int = param(
+        100, doc="random arm movements (half on the table); the paper babbles 'a few seconds'", ge=8
+    )
     move_time: float = param(0.6, unit="s", doc="duration of one random movement", gt=0.1)
     pause_time: float = param(
         1.6, unit="s", doc="pause after each movement (the body must also be seen still)", gt=0.1
@@ -318,7 +320,7 @@ class _Session:
         self.memory = ObjectMemory(
             CueParams(min_score=cfg.objects.min_score, refine=max(1, int(round(3 * px))))
         )
-        self.reach = VisuomotorContext(k=8)  # (yaw, reach) at grasp height <-> hand location
+        self.reach = VisuomotorContext(k=12)  # (yaw, reach) at grasp height <-> hand location
         self.track = VisuomotorContext(k=8)  # (yaw, reach, height) -> hand location
         self.mirror = MirrorMemory()
         self.iou: list[float] = []
