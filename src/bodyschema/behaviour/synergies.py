@@ -177,7 +177,7 @@ class SynergyTiming:
     open_width: float = 0.05
     squeeze: float = 0.02
     touch_threshold: float = 0.05
-    push_offset: float = 0.055
+    push_offset: float = 0.07
 
 
 @dataclass

@@ -125,8 +125,8 @@ def _arm_xml(
         return (
             f'<body name="{prefix}_finger_{side}" pos="{geo.palm:.4f} 0 0">'
             f'<joint name="{prefix}_f{side}" class="{finger_cls}" axis="0 {sgn} 0"/>'
-            f'<geom name="{prefix}_fg{side}" class="{finger_cls}" pos="{fl / 2:.4f} {sgn * 0.006:.4f} 0" '
-            f'size="{fl / 2:.4f} 0.006 0.02"{hand_c} mass="0.03"/>{sites}</body>'
+            f'<geom name="{prefix}_fg{side}" class="{finger_cls}" pos="{fl / 2:.4f} {sgn * 0.012:.4f} 0" '
+            f'size="{fl / 2:.4f} 0.012 0.02"{hand_c} mass="0.03"/>{sites}</body>'
         )
 
     return f"""

@@ -538,9 +538,12 @@ class _Session:
             if state == "TA":
                 goal = place if holding or target_px is None else target_px
             elif state in ("NE", "FA"):
-                side = to_px(near if state == "NE" else far)
-                origin = target_px if target_px is not None else self.reach.forward(cur[:2])
-                goal = self._towards(np.asarray(origin, float), side, 90.0 * self.px)
+                # near: the arm drawn close to the body (the least babbled reach at the target's
+                # heading); far: stretched out (the largest)
+                at = self.reach.inverse(target_px) if target_px is not None else np.asarray(cur[:2], float)
+                reaches = np.stack(self.reach.motor)[:, 1]
+                r = float(reaches.min()) + 0.01 if state == "NE" else float(reaches.max()) - 0.01
+                return np.array([at[0], r])
             else:
                 goal = self.reach.forward(cur[:2])
             return self.reach.inverse(goal)
