@@ -66,7 +66,6 @@ from bodyschema.experiments.registry import Comparison, ExperimentSpec, RunConte
 from bodyschema.experiments.results import RunResult
 from bodyschema.models.mirror_memory import MirrorMemory
 from bodyschema.models.visuomotor_context import VisuomotorContext
-from bodyschema.perception.action_features import side_points
 from bodyschema.perception.action_observer import ActionObserver, Observation, ObserverParams
 from bodyschema.perception.body_filter import (
     BodyAppearance,
@@ -531,7 +530,6 @@ class _Session:
         h, w = self.shape
         half = 0.5 * math.hypot(w, h)
         to_px = lambda n: np.array([w / 2.0, h / 2.0]) + np.asarray(n) * half  # noqa: E731
-        near, far = side_points(self.observer_params.own_side, f.side_radius)
         place = to_px([f.place_x, f.place_y])
 
         def decode(state: str, cur: np.ndarray, holding: bool) -> np.ndarray:
@@ -549,26 +547,6 @@ class _Session:
             return self.reach.inverse(goal)
 
         return decode
-
-    def _towards(self, origin: np.ndarray, side: np.ndarray, max_px: float = 90.0) -> np.ndarray:
-        """The farthest point from ``origin`` towards ``side`` inside the babbled area [px].
-
-        The babbled area is the convex hull of the hand locations stored at grasp height (where
-        the visuo-motor context interpolates rather than extrapolates).
-        """
-        hull = cv2.convexHull(np.stack(self.reach.visual).astype(np.float32))
-        d = side - origin
-        n = float(np.linalg.norm(d))
-        if n < 1e-9:
-            return origin
-        d /= n
-        best = origin
-        for step in np.arange(1.0, min(max_px, n), 1.0):
-            p = origin + d * step
-            if cv2.pointPolygonTest(hull, (float(p[0]), float(p[1])), False) < 0:
-                break
-            best = p
-        return best
 
     def execute_robot(
         self,
