@@ -62,6 +62,13 @@ def test_quick_run_incorporates_the_stick_by_timing(quick_run: tuple[dict, Path]
     assert m["vision_error_mm"] <= 3.0
 
 
+def test_quick_run_learns_jc_and_reaches_with_the_stick(quick_run: tuple[dict, Path]) -> None:
+    """The learned J_c agrees with J_h^-1 J_s, and the robot reaches with the stick what the hand cannot."""
+    m = quick_run[0]["metrics"]
+    assert m["jc_relative_error"] <= 0.03
+    assert m["tool_reach_success_rate"] >= 0.9 and m["reach_decision_accuracy"] >= 0.9
+
+
 def test_jc_theory_follows_stick_length(quick_run: tuple[dict, Path]) -> None:
     """J_c theory is [[1, 0], [k-1, k]] with k = (l2 + stick) / l2 for the configured stick."""
     doc = quick_run[0]

@@ -774,7 +774,8 @@ SPEC = registry.register(
         },
         quick={
             "protocol.hand_targets": 1,
-            "protocol.jacobian_episodes": 4,
+            "protocol.jacobian_episodes": 8,
+            "jacobian.eta": 0.1,
             "protocol.n_test_targets": 8,
             "protocol.delay_sweep_s": [0.0, 1.0],
             "protocol.hits_per_delay": 2,
