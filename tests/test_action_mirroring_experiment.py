@@ -95,5 +95,4 @@ def test_same_seed_same_metrics(quick_run, tmp_path):
     again, _ = execute("action-mirroring", seed=0, quick=True, out=tmp_path, figures=False)
     a = to_jsonable(quick_run[0].metrics)
     b = to_jsonable(again.metrics)
-    a.pop("speedup"), b.pop("speedup")
     assert a == b

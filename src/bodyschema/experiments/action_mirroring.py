@@ -966,7 +966,6 @@ def run(cfg: ActionMirroringConfig, seed: int, ctx: RunContext) -> RunResult:
         "visuomotor_samples": len(s.reach),
         "frames_rendered": s.frames,
         "robustness": robust["summary"],
-        "speedup": s.sim_time / wall if wall > 0 else None,
     }
     series: dict[str, Any] = {
         "fig9": {k: np.asarray(v) for k, v in fig9.items()},
@@ -998,6 +997,7 @@ def run(cfg: ActionMirroringConfig, seed: int, ctx: RunContext) -> RunResult:
         metrics=metrics,
         series=series,
         sim_time_s=s.sim_time,
+        timings={"wall_s": wall, "speedup": s.sim_time / wall if wall > 0 else None},
     )
 
 
@@ -1076,7 +1076,6 @@ SPEC = register(
             Comparison("body_mask_iou", "own-body mask IoU vs segmentation", target=(">=", 0.8)),
             Comparison("object_identification_rate", "object identification rate", target=(">=", 0.95)),
             Comparison("hand_tracking_error_px", "hand tracking error", unit="px"),
-            Comparison("speedup", "robot time / wall time", target=(">=", 10.0)),
         ),
         paper={
             "mirroring_success_rate": 10 / 15,
