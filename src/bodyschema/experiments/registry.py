@@ -36,6 +36,7 @@ __all__ = [
     "unregister",
     "get",
     "names",
+    "registered",
     "lookup_metric",
 ]
 
@@ -194,6 +195,11 @@ def _load_builtins() -> None:
         except ModuleNotFoundError as exc:
             if exc.name != mod:  # a real missing dependency inside the module
                 raise
+
+
+def registered() -> set[str]:
+    """Names registered so far, without importing the built-in experiments."""
+    return set(_REGISTRY)
 
 
 def names() -> list[str]:

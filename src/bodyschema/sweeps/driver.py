@@ -37,7 +37,7 @@ from bodyschema.experiments.results import atomic_write_text, is_complete
 from bodyschema.sweeps.aggregate import find_sweeps, manifest_path, write_tables
 from bodyschema.sweeps.backends import Backend, WorkerLost, make_backend
 from bodyschema.sweeps.grid import Cell, SweepPlan
-from bodyschema.sweeps.worker import CellOutcome, CellTask, spec_blob, staging_folder
+from bodyschema.sweeps.worker import CellOutcome, CellTask, spec_module, staging_folder
 
 __all__ = ["SweepOutcome", "Failure", "run_sweep", "pending_cells"]
 
@@ -177,7 +177,7 @@ def run_sweep(
     be = backend if isinstance(backend, Backend) else make_backend(backend, workers, address)
     outcome = SweepOutcome(plan)
     root, exp_dir = plan.root, plan.root / plan.experiment
-    blob = spec_blob(spec)
+    module = spec_module(spec)
     with _lock(exp_dir):
         todo = []
         for idx, cell in enumerate(plan.cells):
@@ -188,9 +188,14 @@ def run_sweep(
             shutil.rmtree(staging_folder(folder), ignore_errors=True)
             todo.append(
                 CellTask(
-                    index=idx, experiment=plan.experiment, seed=cell.seed,
-                    overrides=tuple(plan.overrides(cell)), quick=plan.quick,
-                    folder=str(folder.resolve()), spec=blob, sys_path=tuple(sys.path),
+                    index=idx,
+                    experiment=plan.experiment,
+                    seed=cell.seed,
+                    overrides=tuple(plan.overrides(cell)),
+                    quick=plan.quick,
+                    folder=str(folder.resolve()),
+                    spec_module=module,
+                    sys_path=tuple(sys.path),
                 )
             )
         _write_manifest(plan, [], be.name, "running")
@@ -203,7 +208,7 @@ def run_sweep(
         interrupted = False
         try:
             # Nothing to run: do not start a pool or a Ray for it.
-            with prog, (be if todo else contextlib.nullcontext()):
+            with prog, be if todo else contextlib.nullcontext():
                 queue = deque(todo)
                 while queue or inflight:
                     while queue and len(inflight) < be.workers:
@@ -221,9 +226,9 @@ def run_sweep(
                                 queue.appendleft(task)
                                 continue
                             res = CellOutcome(
-                                task.index, False,
-                                f"WorkerLost: the worker process died twice running this cell "
-                                f"({exc})",
+                                task.index,
+                                False,
+                                f"WorkerLost: the worker process died twice running this cell ({exc})",
                             )
                         if res.ok:
                             outcome.ran.append(cell)
@@ -232,8 +237,7 @@ def run_sweep(
                         if on_done is not None:
                             on_done(cell, res)
                         update(
-                            completed=len(outcome.skipped) + len(outcome.ran)
-                            + len(outcome.failures),
+                            completed=len(outcome.skipped) + len(outcome.ran) + len(outcome.failures),
                             failed=len(outcome.failures),
                             running=len(inflight),
                         )
@@ -258,4 +262,3 @@ def _finish(plan: SweepPlan, outcome: SweepOutcome) -> None:
     for rec in find_sweeps(plan.root):
         if rec.experiment == plan.experiment and rec.keys == keys:
             outcome.figures = sweep_figures(rec)
-

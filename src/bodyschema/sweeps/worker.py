@@ -13,8 +13,8 @@ a fixed thread count keeps floating-point reductions identical whichever backend
 
 from __future__ import annotations
 
+import importlib
 import os
-import pickle
 import shutil
 import signal
 import sys
@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["CellTask", "CellOutcome", "run_cell", "staging_folder", "error_line", "spec_blob"]
+__all__ = ["CellTask", "CellOutcome", "run_cell", "staging_folder", "error_line", "spec_module"]
 
 
 @dataclass(frozen=True)
@@ -40,9 +40,11 @@ class CellTask:
         overrides: ``--set`` strings (fixed ones, then the cell's varied values).
         quick: Apply the quick preset first.
         folder: The cell's final run folder.
-        spec: The pickled :class:`~bodyschema.experiments.registry.ExperimentSpec`, so that an
-            experiment registered only in the driver (a plug-in, a test) is known in the worker.
-        sys_path: The driver's ``sys.path``, appended in the worker so ``spec`` can be unpickled.
+        spec_module: The module that defines the experiment's
+            :class:`~bodyschema.experiments.registry.ExperimentSpec`, so that an experiment
+            registered only in the driver (a plug-in, a test) is known in the worker: the worker
+            imports it and registers the spec of that name it finds there.
+        sys_path: The driver's ``sys.path``, appended in the worker so ``spec_module`` imports.
     """
 
     index: int
@@ -51,7 +53,7 @@ class CellTask:
     overrides: tuple[str, ...]
     quick: bool
     folder: str
-    spec: bytes | None = None
+    spec_module: str | None = None
     sys_path: tuple[str, ...] = ()
 
 
@@ -82,12 +84,10 @@ def staging_folder(folder: str | os.PathLike[str]) -> Path:
     return f.parent / f".{f.name}.partial"
 
 
-def spec_blob(spec: Any) -> bytes | None:
-    """``spec`` pickled by reference, or ``None`` if it cannot be (the worker then uses its registry)."""
-    try:
-        return pickle.dumps(spec)
-    except Exception:  # lambdas or local functions in the spec: rely on the worker's registry
-        return None
+def spec_module(spec: Any) -> str | None:
+    """The name of the module defining ``spec`` (where its ``run`` function lives), or ``None``."""
+    module = getattr(getattr(spec, "run", None), "__module__", None)
+    return module if isinstance(module, str) and module != "__main__" else None
 
 
 def _library_dirs() -> tuple[str, ...]:
@@ -123,14 +123,15 @@ def _ensure_registered(task: CellTask) -> None:
     for p in task.sys_path:
         if p not in sys.path:
             sys.path.append(p)
-    if task.spec is not None:
+    if task.spec_module is not None and task.experiment not in registry.registered():
         try:
-            spec = pickle.loads(task.spec)
-        except Exception:
-            spec = None
-        if spec is not None and spec.name == task.experiment:
-            registry.register(spec)
-            return
+            module = importlib.import_module(task.spec_module)
+        except ImportError:
+            module = None
+        for value in vars(module).values() if module is not None else ():
+            if isinstance(value, registry.ExperimentSpec) and value.name == task.experiment:
+                registry.register(value)
+                return
     registry.get(task.experiment)
 
 
@@ -150,9 +151,7 @@ def run_cell(task: CellTask) -> CellOutcome:
         shutil.rmtree(stage, ignore_errors=True)
         limits = _limit_threads()
         try:
-            execute(
-                task.experiment, task.seed, list(task.overrides), quick=task.quick, folder=stage
-            )
+            execute(task.experiment, task.seed, list(task.overrides), quick=task.quick, folder=stage)
         finally:
             if limits is not None:
                 limits.restore_original_limits()
