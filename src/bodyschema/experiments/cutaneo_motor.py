@@ -472,7 +472,7 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
             radius, float(th), float(al), float(srng.uniform(sv.start_force_min_n, sv.start_force_max_n))
         )
 
-    servo_kw = dict(
+    servo_kw: dict[str, Any] = dict(
         threshold=sv.distance_threshold,
         max_moves=sv.max_moves,
         angle_step=math.radians(sv.angle_step_deg),

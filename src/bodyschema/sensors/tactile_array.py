@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from scipy import ndimage, sparse
@@ -264,7 +265,7 @@ class TactileArray:
 
         Dead sites are taken in a fixed random order, so a larger fraction keeps the earlier ones dead.
         """
-        changes = {
+        changes: dict[str, Any] = {
             k: v
             for k, v in (
                 ("dead_fraction", dead_fraction),
