@@ -496,8 +496,9 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                 res = servo_to_pattern(
                     rig, coord, protos_arr[k], [proto_feats[k]], t0, reselect=False, **servo_kw
                 )
-            tactile_ok.append(int(clf.predict(res.final.pattern[None])[0]) == label)
-            final, n_moves = res.final, res.moves
+            final = res.final if res.final is not None else t0  # no accepted move: still at the start
+            tactile_ok.append(int(clf.predict(final.pattern[None])[0]) == label)
+            n_moves = res.moves
             if sv.restore_force:
                 for rnd in range(sv.rounds):
                     rig.finger.press(cfg.contact.force_n)
@@ -516,7 +517,7 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                         **{**servo_kw, "threshold": sv.refine_threshold},
                     )
                     n_moves += again.moves
-                    if again.moves == 0:
+                    if again.moves == 0 or again.final is None:
                         break
                     final = again.final
             ok.append(int(clf.predict(final.pattern[None])[0]) == label)
