@@ -483,7 +483,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                 ph.advance()
         # touches not caused by a tracked point: the experimenter pushes the target into the stick's
         # shaft while the arm holds still; the switches close, but no tracked point approached
-        pokes_rejected = 0
+        pokes_rejected = pokes_felt = 0
         with ctx.phase("5 timing control (pokes)", total=pr.poke_decoys) as ph:
             rng_k = streams["pokes"]
             for _ in range(pr.poke_decoys):
@@ -521,10 +521,9 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
                     decoys += 1
                     decoys_rejected += int(dec.source != "stick_tip")
                     pokes_rejected += int(dec.source != "stick_tip")
-                metrics.setdefault("decoy_pokes_felt", 0)
-                metrics["decoy_pokes_felt"] += len(judge.decisions)
+                pokes_felt += len(judge.decisions)
                 ph.advance()
-        metrics.setdefault("decoy_pokes_felt", 0)
+        metrics["decoy_pokes_felt"] = pokes_felt
         metrics["decoy_pokes_rejected"] = pokes_rejected
         series["delay_sweep"] = {"delay_s": delays, "incorporation_rate": np.array(rates)}
         metrics["incorporation_rate_by_delay"] = {f"{d:g}": r for d, r in zip(delays, rates, strict=True)}
