@@ -46,14 +46,15 @@ def main() -> None:
         n = 300
         rows = [
             (
-                f"servo settling ({finger.settle_s * 1e3:.0f} ms robot)",
+                f"servo settling + contact refresh ({finger.settle_s * 1e3:.0f} ms robot)",
                 timed(lambda: finger.move(finger.command()), n),
             ),
             (
                 "frame period (20 ms robot)",
                 timed(lambda: finger.move(finger.command(), 1 / FRAME_RATE_HZ), n),
             ),
-            ("penetration field", timed(finger.penetration_field, n)),
+            # the public call is cached per simulation state; this is the computation itself
+            ("penetration field", timed(finger._compute_field, n)),
             ("array frame (EF, sites, FSR, noise, filter)", timed(lambda: array.frame(pen), n)),
             (
                 "features (eq. 1)",

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from bodyschema.behaviour.circular_reaction import TouchRig, collect_movements
-from bodyschema.embodiments.fingertip import JOINTS, Fingertip
+from bodyschema.embodiments.fingertip import JOINTS, Fingertip, PadSpec
 from bodyschema.errors import InputError
 from bodyschema.sensors.tactile_array import TactileArray, TactileArraySpec
 
@@ -46,17 +46,38 @@ def test_press_reaches_the_standard_force(finger: Fingertip) -> None:
 
 
 def test_pressure_integral_matches_force_sensor(finger: Fingertip) -> None:
-    """After one calibration press, the pressure integral tracks the F/T normal force within 35 %
-    (median within 15 %) over 10-30 mm cones and 3-18 N."""
+    """After one calibration press, the array's pressure integral tracks the F/T normal force within
+    3 % (median within 1 %) over 10-30 mm cones, 3-18 N and tilted pads, and the calibration finds
+    the pad's own modulus."""
     rig = rig_of(finger)
     rig.start(0.02, 0.0, 0.0, 13.0)
-    rig.array.calibrate(13.0 / (finger.penetration_field().sum() * rig.array.cell_area))
+    modulus = 13.0 / (finger.penetration_field().sum() * rig.array.cell_area)
+    assert modulus == pytest.approx(finger.pad.modulus, rel=0.01)
+    rig.array.calibrate(modulus)
     rel = []
     for r in (0.011, 0.016, 0.021, 0.026, 0.029):
-        for f in (3.0, 8.0, 13.0, 18.0):
-            t = rig.start(r, 0.0, 0.0, f)
+        for f, tilt in ((3.0, 0.0), (8.0, 0.05), (13.0, -0.05), (18.0, 0.0)):
+            t = rig.start(r, tilt, -tilt, f)
             rel.append(abs(t.force_ef - t.force_ft) / t.force_ft)
-    assert np.median(rel) < 0.15 and max(rel) < 0.35
+            c = finger.command()
+            c[2] -= 2e-4  # a micro-movement keeps them together
+            c[4] += 0.02
+            finger.move(c)
+            t = rig.sense()
+            rel.append(abs(t.force_ef - t.force_ft) / t.force_ft)
+    assert np.median(rel) < 0.01 and max(rel) < 0.03
+
+
+def test_point_contact_ignores_the_contact_area() -> None:
+    """MuJoCo's plain point contact (``contact="point"``) carries the same force at the same depth on
+    a sharp and a flat cone, unlike the elastomer: the foundation contact is what makes them agree."""
+    finger = Fingertip(pad=PadSpec(contact="point"))
+    rel = []
+    for r in (0.011, 0.029):
+        finger.reset(finger.standard_pose(r))
+        f_ft = finger.press(13.0)
+        rel.append(finger.foundation_force(finger.penetration_field()) / f_ft)
+    assert rel[1] / rel[0] > 1.25  # 30 mm carries > 25 % more at the same force/depth law
 
 
 def test_same_commands_same_trajectory() -> None:
@@ -107,6 +128,8 @@ def test_any_mjcf_object_can_be_touched(obj: str) -> None:
     assert force == pytest.approx(6.0, abs=0.1)
     assert pen.max() == pytest.approx(f.contact_depth(), rel=0.05)
     assert (pen > 0).sum() > 20
+    f.move(f.command(), duration=0.02)
+    assert f.foundation_force(f.penetration_field()) == pytest.approx(f.normal_force(), rel=0.03)
 
 
 def test_gymnasium_environment_passes_the_checker() -> None:

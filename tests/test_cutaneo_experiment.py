@@ -44,7 +44,10 @@ def test_quick_run_writes_every_metric(quick_run: tuple[dict, Path]) -> None:
     for key in ("curvature_accuracy", "servo_success_rate", "linking_success_rate"):
         assert 0.0 <= m[key] <= 1.0
     assert m["curvature_estimate_error_mm"] >= 0
-    assert 0.0 <= m["force_consistency_error"] < 0.5
+    # the elastic-foundation contact: the array's pressure integral follows the F/T sensor, and the
+    # calibration against that sensor finds the pad's own modulus
+    assert 0.0 <= m["force_consistency_error"] < 0.02 and m["force_consistency_error_p90"] < 0.05
+    assert m["calibration_modulus_error"] < 0.02
     assert "readaptation_iterations" in m
     assert doc["sim_time_s"] > 0 and doc["wall_time_s"] > 0
     assert doc["paper"]["direction_correct"]["z"] == 0.82
@@ -92,6 +95,9 @@ def test_issue_config_keys_exist_and_bad_values_fail() -> None:
         apply_overrides(cls(), ["contact.force_n=25"])
     with pytest.raises(ConfigError, match="did you mean"):
         apply_overrides(cls(), ["sensor.noise=0.1"])
+    assert apply_overrides(cls(), ["contact.model=point"]).contact.model == "point"
+    with pytest.raises(ConfigError, match="contact.model"):
+        apply_overrides(cls(), ["contact.model=rigid"])
 
 
 def test_cli_rejects_a_bad_key_with_exit_code_2(tmp_path: Path) -> None:

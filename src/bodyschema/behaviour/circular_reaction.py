@@ -92,19 +92,30 @@ class TouchRig:
         """Robot time used so far (all simulated physics, across resets), s."""
         return self.time_offset + self.finger.sim_time
 
-    def sense(self) -> Touch:
-        """Hold the pose for one frame period and read a frame and the wrist force."""
-        self.finger.move(self.finger.command(), duration=1.0 / FRAME_RATE_HZ)
-        pen = self.finger.penetration_field()
-        pattern = self.array.frame(pen)
-        f_ft = self.finger.normal_force()
-        f_ef = self.array.total_force(pen)
-        if f_ft > 0.5:
-            self.force_log.append((f_ft, f_ef))
+    def sense(self, frames: int = 1) -> Touch:
+        """Hold the pose for ``frames`` frame periods; read the mean frame and the wrist force.
+
+        Averaging the frames of a still touch divides the array's noise by sqrt(frames).
+
+        Raises:
+            InputError: If ``frames`` < 1.
+        """
+        if frames < 1:
+            raise InputError(f"frames={frames}: a touch is sensed over at least one frame")
+        patterns = []
+        for _ in range(frames):
+            self.finger.move(self.finger.command(), duration=1.0 / FRAME_RATE_HZ)
+            pen = self.finger.penetration_field()
+            patterns.append(self.array.frame(pen))
+            f_ft = self.finger.normal_force()
+            f_ef = self.array.total_force(pen)
+            if f_ft > 0.5:
+                self.force_log.append((f_ft, f_ef))
+        pattern = patterns[0] if frames == 1 else np.mean(patterns, axis=0)
         feats = pattern_features(pattern, self.site_x, self.site_y, floor=self.floor, weights=self.weights)
         return Touch(pattern, feats, f_ft, f_ef, self.finger.encoders())
 
-    def start(self, radius: float, theta: float, alpha: float, force: float) -> Touch:
+    def start(self, radius: float, theta: float, alpha: float, force: float, frames: int = 1) -> Touch:
         """Touch the cone point of local ``radius`` (m) with offsets from the standard pose.
 
         Args:
@@ -112,6 +123,7 @@ class TouchRig:
             theta: Offset of theta from the standard pose, rad.
             alpha: Offset of alpha from the standard pose (the generatrix slope), rad.
             force: Pressing force, N.
+            frames: Frames averaged into the returned touch (see :meth:`sense`).
 
         Raises:
             InputError: For a force outside (0, max_force] or a radius not in the scene.
@@ -126,7 +138,7 @@ class TouchRig:
         self.time_offset += self.finger.sim_time
         self.finger.reset(pose)
         self.finger.press(force)
-        return self.sense()
+        return self.sense(frames)
 
     def micro_move(self, delta: np.ndarray) -> Touch:
         """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and sense."""
@@ -225,6 +237,7 @@ class _Walker:
         delta = sample_micro_movement(self.rng, self.moves)
         after = self.rig.micro_move(delta)
         if fields is not None:
+            assert f_before is not None
             fields[:] = [f_before, self.rig.finger.penetration_field()]
         self.left -= 1
         self.touch = after
@@ -267,7 +280,11 @@ def collect_movements(
         also ``field_before`` and ``field_after`` (n, nv, nu), m.
     """
     walker = _Walker(rig, rng, moves or MovementRanges(), starts or StartRanges())
-    ch, te, de, fb, fa = [], [], [], [], []
+    ch: list[np.ndarray] = []
+    te: list[np.ndarray] = []
+    de: list[np.ndarray] = []
+    fb: list[np.ndarray] = []
+    fa: list[np.ndarray] = []
     fields: list[np.ndarray] | None = [] if keep_fields else None
     while len(ch) < n:
         out = walker.step(fields)

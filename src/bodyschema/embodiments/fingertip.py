@@ -31,7 +31,14 @@ Readings:
   at every point of a regular grid over the pad, m, shape ``(len(grid_v), len(grid_u))``.  This is
   the raw input of the tactile array (MuJoCo's ``touch_grid`` bins contact *points*; a convex cone
   on a pad would light a single taxel, so the field is computed from the contacted geoms' geometry
-  at the pose MuJoCo's contact solver settled to).
+  at the pose MuJoCo's contact solver settled to).  Computed once per simulation state.
+* :meth:`Fingertip.foundation_force` -- the normal force the elastomer carries with a penetration
+  field (modulus times overlap volume), N; :meth:`Fingertip.contact_force` -- the force of MuJoCo's
+  pad contact along the pad normal, N.
+
+The pad's contact is an elastic foundation (see :class:`PadSpec`): after every movement MuJoCo's
+point contact takes the stiffness at which its force equals the foundation's over the current
+overlap, so the wrist sensor feels what the pad's pressure integrates to.
 
 The embodiment knows nothing of learning: it moves when commanded and returns readings.
 """
@@ -108,23 +115,35 @@ def default_cones() -> tuple[ConeSpec, ...]:
 
 @dataclass(frozen=True)
 class PadSpec:
-    """The elastomer pad and its contact softness.
+    """The elastomer pad and its contact.
 
     The pad is an ellipsoid whose lowest point is the wrist pivot.  Near that point its surface is a
     paraboloid with radii ``radius_x`` across the finger and ``radius_y`` along it (a fingertip is
-    flatter along its axis).  MuJoCo's soft contact (``solref``, ``solimp``; the pad has contact
-    priority, so its values are used unmixed) is set so that its force grows about as the square of
-    the penetration over 1-20 N, as an elastic foundation pressed by a paraboloid does, and 13 N
-    gives about 0.9 mm of penetration.  A point contact's force depends on depth only, while the
-    foundation's also depends on the contact's curvature: the two agree within about 20 % over
-    10-30 mm cones (the experiment reports the discrepancy).
+    flatter along its axis).
+
+    The elastomer is an elastic (Winkler) foundation: the pressure at a pad point is ``modulus``
+    times the depth by which the touched surface intrudes there, so the force it carries is the
+    modulus times the overlap volume, which depends on the depth *and* on the shape of the contact
+    (a 10 mm cone pressed 0.9 mm deep carries 30 % less than a 30 mm one).  MuJoCo resolves the
+    contact as one soft point whose force depends on its depth only; with ``contact="foundation"``
+    (default) the point's stiffness is the foundation's: after every movement the overlap volume is
+    integrated over the pad grid and the stiffness scaled so that MuJoCo's contact force equals
+    ``modulus`` times that volume (a lumped elastic-foundation contact; the depth law of ``solimp``
+    is close to the foundation's square law, so the scale is nearly independent of depth and one
+    refresh per movement keeps them within about 1 %).  ``contact="point"`` keeps MuJoCo's fixed
+    point contact, whose force differs from the foundation's by up to about 20 % across the cones.
+    The friction and torques of the contact remain those of the point contact.
 
     Attributes:
         radius_x: Pad curvature radius across the finger (along x_f), m.
         radius_y: Pad curvature radius along the finger's major axis (y_f), m.
         depth: Ellipsoid semi-axis along the pad normal, m.
-        solref: MuJoCo contact ``solref`` of the pad.
-        solimp: MuJoCo contact ``solimp`` of the pad.
+        modulus: Winkler modulus of the elastomer (Young's modulus over thickness), Pa/m.
+        contact: ``"foundation"`` or ``"point"`` (see above).
+        solref: MuJoCo contact ``solref`` (time constant, damping ratio) of the pad at unit scale;
+            the pad has contact priority, so its values are used unmixed.
+        solimp: MuJoCo contact ``solimp`` of the pad: force grows about as the square of the
+            penetration over 1-20 N and 13 N gives about 0.9 mm.
         grid_pitch: Pitch of the penetration grid over the pad, m.
         grid_half_u: Half extent of the grid across the finger, m.
         grid_half_v: Half extent of the grid along the finger, m.
@@ -133,11 +152,19 @@ class PadSpec:
     radius_x: float = 0.025
     radius_y: float = 0.060
     depth: float = 0.020
+    modulus: float = 2.5e8
+    contact: str = "foundation"
     solref: tuple[float, float] = (0.004, 1.0)
     solimp: tuple[float, float, float, float, float] = (0.1, 0.95, 0.005, 0.5, 1.0)
     grid_pitch: float = 0.0007
     grid_half_u: float = 0.0160
     grid_half_v: float = 0.0165
+
+    def __post_init__(self) -> None:
+        if self.contact not in ("foundation", "point"):
+            raise ConfigError(f"pad contact {self.contact!r}: expected 'foundation' or 'point'")
+        if not self.modulus > 0:
+            raise ConfigError(f"pad modulus {self.modulus} Pa/m: expected a positive value")
 
     @property
     def semi_axes(self) -> tuple[float, float, float]:
@@ -210,7 +237,18 @@ class Fingertip:
         self._grid_pts = np.stack([uu, vv, zz], axis=-1).reshape(-1, 3)
         nrm = np.stack([uu / ax**2, vv / ay**2, (zz - az) / az**2], axis=-1).reshape(-1, 3)
         self._grid_nin = -nrm / np.linalg.norm(nrm, axis=1, keepdims=True)  # into the finger
+        self._grid_pts_t = np.ascontiguousarray(self._grid_pts.T)
         self._hulls: dict[int, _Halfspaces | None] = {}
+        self._pad_centre = np.array([0.0, 0.0, az])
+        self.cell_area = float(self.pad.grid_pitch**2)
+        # lumped foundation contact: MuJoCo's point-contact stiffness times ``contact_scale``
+        tc, zeta = self.pad.solref
+        self._stiffness0, self._damping0 = 1.0 / (tc * zeta) ** 2, 2.0 / tc
+        self.contact_scale = 1.0
+        if self.pad.contact == "foundation":
+            self._set_contact_scale(1.0)
+        self._state = 0  # bumped whenever the simulation state changes (keys the field cache)
+        self._field_cache: tuple[int, np.ndarray] | None = None
         self.reset()
 
     # ------------------------------------------------------------------ model
@@ -241,13 +279,19 @@ class Fingertip:
 
     # ------------------------------------------------------------------ motion
     def reset(self, pose: np.ndarray | None = None) -> None:
-        """Put the wrist at ``pose`` (default: 10 cm above the table centre) at rest."""
+        """Put the wrist at ``pose`` (default: 10 cm above the table centre) at rest.
+
+        The state afterwards does not depend on what happened before the reset.
+        """
         mujoco.mj_resetData(self.model, self.data)
         p = np.array([0.0, 0.0, 0.12, 0.0, 0.0, 0.0]) if pose is None else np.asarray(pose, float)
         self._check_pose(p)
         self.data.qpos[self._qadr] = p
         self.data.ctrl[:] = p
+        if self.pad.contact == "foundation":
+            self._set_contact_scale(1.0)  # a reset forgets the last contact
         mujoco.mj_forward(self.model, self.data)
+        self._state += 1
 
     @property
     def sim_time(self) -> float:
@@ -276,8 +320,50 @@ class Fingertip:
         self.data.ctrl[:6] = pose
         n = max(1, int(round((self.settle_s if duration is None else duration) / self.timestep)))
         mujoco.mj_step(self.model, self.data, n)
+        self._state += 1
         if not np.all(np.isfinite(self.data.qpos)):
             raise SensorError("the fingertip simulation diverged (non-finite joint positions)")
+        if self.pad.contact == "foundation":
+            self._refresh_contact()
+
+    # ------------------------------------------------------------------ elastic-foundation contact
+    def _set_contact_scale(self, scale: float) -> None:
+        # negative solref = (-stiffness, -damping): the force at a given depth scales with the
+        # stiffness; damping keeps its ratio
+        self.contact_scale = float(scale)
+        self.model.geom_solref[self._pad_gid] = (
+            -self._stiffness0 * scale,
+            -self._damping0 * math.sqrt(scale),
+        )
+
+    def _refresh_contact(self) -> None:
+        """Scale the point contact's stiffness to the foundation's force at the current overlap."""
+        f_point = self.contact_force()
+        if f_point < 0.05:
+            return
+        f_found = self.foundation_force(self.penetration_field())
+        if f_found <= 0.0:
+            return
+        self._set_contact_scale(float(np.clip(self.contact_scale * f_found / f_point, 0.2, 5.0)))
+
+    def foundation_force(self, penetration: np.ndarray) -> float:
+        """Normal force an elastic foundation carries with this penetration field, N."""
+        return float(self.pad.modulus * np.sum(penetration) * self.cell_area)
+
+    def contact_force(self) -> float:
+        """Force of MuJoCo's pad contacts along the pad normal (finger z), N; 0 without contact.
+
+        The physics' own value, read from the contact solver rather than from the wrist sensor.
+        """
+        total = 0.0
+        out = np.zeros(6)
+        z_f = self.data.xmat[self._finger_bid].reshape(3, 3)[:, 2]
+        for i in range(self.data.ncon):
+            c = self.data.contact[i]
+            if self._pad_gid in (int(c.geom[0]), int(c.geom[1])) and c.efc_address >= 0:
+                mujoco.mj_contactForce(self.model, self.data, i, out)
+                total += abs(float((c.frame.reshape(3, 3).T @ out[:3]) @ z_f))
+        return total
 
     def encoders(self) -> np.ndarray:
         """Joint positions (x, y, z, gamma, theta, alpha), shape (6,), m and rad."""
@@ -382,8 +468,16 @@ class Fingertip:
 
         Measured along the pad's inward normal at each grid point.  Convex meshes and boxes are
         handled as intersections of half-spaces, planes as half-spaces, spheres analytically; other
-        geom types by MuJoCo ray casts.  Zero where there is no contact.
+        geom types by MuJoCo ray casts.  Zero where there is no contact.  The field is computed once
+        per simulation state (the returned array is a fresh copy).
         """
+        if self._field_cache is not None and self._field_cache[0] == self._state:
+            return self._field_cache[1].copy()
+        out = self._compute_field()
+        self._field_cache = (self._state, out)
+        return out.copy()
+
+    def _compute_field(self) -> np.ndarray:
         d = self.data
         nv, nu = len(self.grid_v), len(self.grid_u)
         field_ = np.zeros(nv * nu)
@@ -402,15 +496,20 @@ class Fingertip:
         org = self.data.xpos[self._finger_bid]
         for gid in sorted(touched):
             cpos, cnormal, depth = touched[gid]
-            # A convex object lies behind its tangent plane at the contact: only pad points within
-            # the contact depth of that plane can be inside it (tested in the finger frame).
+            # With n pointing from the pad into the object, a convex object lies beyond its tangent
+            # plane s = -depth/2 (s measured along n from the contact point, midway between the
+            # surfaces): only pad points with s >= -depth/2 can be inside it (finger frame; the
+            # margin absorbs the collision's tolerance).
             c_l, n_l = (cpos - org) @ rot, cnormal @ rot
-            near = np.flatnonzero(np.abs((self._grid_pts - c_l) @ n_l) <= depth + 2e-4)
+            if float(n_l @ (self._pad_centre - c_l)) > 0.0:
+                n_l = -n_l
+            near = np.flatnonzero(n_l @ self._grid_pts_t >= float(c_l @ n_l) - (0.5 * depth + 1e-4))
             if near.size == 0:
                 continue
             pts = self._grid_pts[near] @ rot.T + org
             nin = self._grid_nin[near] @ rot.T
-            reach = float(np.sqrt(np.max(np.sum((pts - cpos) ** 2, axis=1)))) + depth
+            off = pts - cpos
+            reach = math.sqrt(float(np.max(np.einsum("ij,ij->i", off, off)))) + depth
             pen = self._geom_penetration(gid, pts, nin, cpos, reach)
             field_[near] = np.maximum(field_[near], pen)
         return field_.reshape(nv, nu)
@@ -421,11 +520,10 @@ class Fingertip:
         m, d = self.model, self.data
         rot = d.geom_xmat[gid].reshape(3, 3)
         pos = d.geom_xpos[gid]
-        p = (pts - pos) @ rot  # into the geom frame
-        n = nin @ rot
         gtype = int(m.geom_type[gid])
         out = np.zeros(len(pts))
         if gtype == mujoco.mjtGeom.mjGEOM_SPHERE:
+            p, n = (pts - pos) @ rot, nin @ rot  # into the geom frame
             r = m.geom_size[gid, 0]
             pn = np.einsum("ij,ij->i", p, n)
             disc = pn**2 - (np.einsum("ij,ij->i", p, p) - r * r)
@@ -436,18 +534,18 @@ class Fingertip:
         if hs is None:
             return self._ray_penetration(pts, nin)
         # faces whose plane passes farther than ``reach`` from the contact cannot bound these points
-        c_local = (cpos - pos) @ rot
-        faces = np.flatnonzero(hs.a @ c_local + hs.b >= -reach)
+        faces = np.flatnonzero(hs.a @ ((cpos - pos) @ rot) + hs.b >= -reach)
         a, b = hs.a[faces], hs.b[faces]
-        s = p @ a.T + b  # (P, F), <= 0 inside
-        inside = np.all(s <= 0.0, axis=1)
-        if not np.any(inside):
+        # points and directions in the geom frame as columns: (F, P) arrays reduce along axis 0
+        p_t = rot.T @ (pts - pos).T
+        s = a @ p_t + b[:, None]  # (F, P), <= 0 inside
+        inside = s.max(axis=0) <= 0.0
+        if not inside.any():
             return out
-        s, an = s[inside], n[inside] @ a.T
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.where(an > 1e-12, -s / an, np.inf)
-        out[inside] = np.min(t, axis=1)
-        out[~np.isfinite(out)] = 0.0
+        # distance along n to each face's plane; faces n moves away from (a . n <= 0) are never
+        # reached (a bounded convex body always has a face ahead, so the minimum is finite)
+        an = a @ (rot.T @ nin[inside].T)
+        out[inside] = (-s[:, inside] / np.maximum(an, 1e-12)).min(axis=0)
         return out
 
     def _halfspaces(self, gid: int) -> _Halfspaces | None:
@@ -460,6 +558,10 @@ class Fingertip:
             mid = int(m.geom_dataid[gid])
             adr, num = int(m.mesh_vertadr[mid]), int(m.mesh_vertnum[mid])
             eq = ConvexHull(np.asarray(m.mesh_vert[adr : adr + num], dtype=float)).equations
+            # The hull's triangles share planes (a cone's facets and end caps, a box's faces) up to
+            # the float32 rounding of MuJoCo's vertices; a convex hull has one face per outward
+            # normal, so keep one triangle per normal (to 1e-4 rad: about 1 um over 10 cm).
+            eq = eq[np.sort(np.unique(np.round(eq[:, :3], 4), axis=0, return_index=True)[1])]
             hs = _Halfspaces(eq[:, :3].copy(), eq[:, 3].copy())
         elif gtype == mujoco.mjtGeom.mjGEOM_BOX:
             sx, sy, sz = m.geom_size[gid]

@@ -412,7 +412,8 @@ class _Session:
         hcur = body.home_point("human")
         n = cfg.body.babbling_moves
         n_train = max(2, int(round(cfg.body.train_fraction * n)))
-        samples: list[tuple[np.ndarray, np.ndarray]] = []  # (coords, frame at the end of a pause)
+        # (joint coordinates, frames before and after the finger wiggle at the end of a pause)
+        samples: list[tuple[np.ndarray, np.ndarray | None, np.ndarray | None]] = []
         fig: dict[str, Any] = {}
         prev: list[np.ndarray | None] = [None]
         vpi = vp.image
@@ -495,7 +496,10 @@ class _Session:
                             )
                     prev[0] = frame
                 self.sim_time += total
-                samples.append((cur.copy(), *wiggle[:2]) if len(wiggle) == 2 else (cur.copy(), None, None))
+                if len(wiggle) == 2:
+                    samples.append((cur.copy(), wiggle[0], wiggle[1]))
+                else:
+                    samples.append((cur.copy(), None, None))
                 ph.advance()
         # The hand's visual location at every pause: where the body moved when only the fingers
         # moved (the hand synergy's own visuo-proprioceptive correlation).

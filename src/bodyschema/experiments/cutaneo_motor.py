@@ -4,13 +4,15 @@ Protocol (each step a library part; this module only assembles them):
 
 0. Calibration: press the reference cones at several forces and fit the elastic-foundation modulus
    of the tactile array to the wrist force/torque sensor (as one calibrates a real array); every
-   later frame reports how far the pressure integral and the force sensor disagree.
+   later frame reports how far the pressure integral and the force sensor disagree (the pad's
+   contact in the physics is itself an elastic foundation: ``contact.model``).
 1. Learning by circular reaction (Figs. 6, 11, 13, Table I): random micro-movements along z, theta
    and alpha, eq. (6) with the encoders' sign as teacher; the learning curve on a fixed test set,
    Table I on fresh random movements, errors and undetermined answers against the feature change.
 2. Curvature classification: patterns at the standard conditions (axes perpendicular, pad inclined
-   by the 3 degree generatrix, 13 N) at random heights of the cones, 10 classes over 10-30 mm, a
-   256-8-5-10 back-propagation network, accuracy on held-out patterns.
+   by the 3 degree generatrix, 13 N) at random heights of the cones, each the mean of a few frames
+   of the still press, 10 classes over 10-30 mm, a 256-8-5-10 back-propagation network, accuracy
+   on held-out patterns.
 3. Tactile servoing (Fig. 14): from a random pose and pressure, learned micro-movements towards the
    most similar prototype; classification after servoing, and linking two patterns of the same
    curvature taken at different poses.
@@ -28,7 +30,7 @@ import math
 import time
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -43,7 +45,7 @@ from bodyschema.behaviour.circular_reaction import (
 )
 from bodyschema.behaviour.tactile_servo import pattern_distance, rotate_until_shift, servo_to_pattern
 from bodyschema.config import Config, param
-from bodyschema.embodiments.fingertip import Fingertip
+from bodyschema.embodiments.fingertip import Fingertip, PadSpec
 from bodyschema.experiments.registry import Comparison, ExperimentSpec, RunContext, register
 from bodyschema.experiments.results import RunResult
 from bodyschema.models.curvature_classifier import CurvatureClassifier, class_edges, radius_class
@@ -82,14 +84,28 @@ class SensorConfig(Config):
     )
     adc_bits: int = param(10, unit="bit", ge=4, le=16, doc="converter resolution; paper silent")
     foundation_modulus: float = param(
-        2.5e8, unit="Pa/m", gt=0, doc="Winkler modulus E/t before calibration (0.75 MPa / 3 mm)"
+        2.0e8,
+        unit="Pa/m",
+        gt=0,
+        doc="the array's nominal Winkler modulus before calibration (the pad's own is "
+        "contact.pad_modulus)",
     )
     calibrate: bool = param(True, doc="fit the foundation modulus to the force/torque sensor first")
     floor: float = param(0.02, unit="full scale", ge=0, doc="noise floor subtracted before features")
 
 
 class ContactConfig(Config):
-    """Pressing forces."""
+    """Pressing forces and the pad's contact."""
+
+    model: Literal["foundation", "point"] = param(
+        "foundation",
+        doc="pad contact in the physics: 'foundation' = MuJoCo's point contact with the elastic "
+        "foundation's stiffness at the current overlap (force = modulus x overlap volume); 'point' = "
+        "MuJoCo's plain point contact, whose force ignores the contact area",
+    )
+    pad_modulus: float = param(
+        2.5e8, unit="Pa/m", gt=0, doc="Winkler modulus E/t of the elastomer pad (0.75 MPa / 3 mm)"
+    )
 
     force_n: float = param(
         13.0, unit="N", gt=0, le=20, symbol="F", paper=13.0, doc="pressure of the standard conditions"
@@ -147,9 +163,21 @@ class CurvatureConfig(Config):
     n_classes: int = param(10, ge=2, paper=10, doc="classes over the radius range")
     r_min_mm: float = param(10.0, unit="mm", gt=0, paper=10.0, doc="smallest radius")
     r_max_mm: float = param(30.0, unit="mm", gt=0, paper=30.0, doc="largest radius")
-    train_per_class: int = param(30, ge=2, doc="training patterns per class (random heights)")
-    test_per_class: int = param(15, ge=1, doc="held-out patterns per class (other random heights)")
-    l2: float = param(0.3, ge=0, doc="L2 penalty of the 256-8-5-10 network")
+    train_per_class: int = param(60, ge=2, doc="training patterns per class (random heights)")
+    frames_per_pattern: int = param(
+        4,
+        ge=1,
+        doc="frames averaged into one pattern of a still press (noise / sqrt(frames)); the paper "
+        "gives only its spatial pre-filter",
+    )
+    test_per_class: int = param(30, ge=1, doc="held-out patterns per class (other random heights)")
+    l2: float = param(
+        3.0,
+        ge=0,
+        doc="L2 penalty of the 256-8-5-10 network, chosen by 5-fold cross-validation on training "
+        "patterns (0.3: 0.85-0.97, one fold stuck; 1: 0.96-0.97; 3: 0.96-0.98)",
+    )
+    restarts: int = param(3, ge=1, doc="initialisations trained; the lowest training loss is kept")
 
 
 class ServoConfig(Config):
@@ -282,7 +310,7 @@ def _calibrate(rig: TouchRig, radii: np.ndarray, forces: np.ndarray) -> dict[str
 
 
 def _standard_patterns(
-    rig: TouchRig, rng: np.random.Generator, edges: np.ndarray, per_class: int, force: float
+    rig: TouchRig, rng: np.random.Generator, edges: np.ndarray, per_class: int, force: float, frames: int
 ) -> dict[str, np.ndarray]:
     """Patterns at the standard conditions at random heights within each class."""
     pats, labels, radii, fields = [], [], [], []
@@ -290,7 +318,7 @@ def _standard_patterns(
         lo, hi = edges[k], edges[k + 1]
         for _ in range(per_class):
             r = float(rng.uniform(lo + 1e-6, hi - 1e-6))
-            t = rig.start(r, 0.0, 0.0, force)
+            t = rig.start(r, 0.0, 0.0, force, frames)
             pats.append(t.pattern)
             labels.append(k)
             radii.append(r)
@@ -303,8 +331,11 @@ def _standard_patterns(
     }
 
 
-def _resense(array: TactileArray, fields: np.ndarray) -> np.ndarray:
-    return np.array([array.frame(f) for f in fields])
+def _resense(array: TactileArray, fields: np.ndarray, frames: int) -> np.ndarray:
+    """Still presses sensed again: the mean of ``frames`` frames of each recorded field."""
+    if frames == 1:
+        return np.array([array.frame(f) for f in fields])
+    return np.array([np.mean([array.frame(f) for _ in range(frames)], axis=0) for f in fields])
 
 
 def _score_resensed(
@@ -355,7 +386,10 @@ def run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
 
 def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     streams = RngStreams(seed)
-    finger = Fingertip(settle_s=cfg.movement.settle_s)
+    finger = Fingertip(
+        pad=PadSpec(modulus=cfg.contact.pad_modulus, contact=cfg.contact.model),
+        settle_s=cfg.movement.settle_s,
+    )
     array = TactileArray(finger.grid_u, finger.grid_v, _array_spec(cfg.sensor), streams["sensor"])
     rig = TouchRig(finger, array, floor=cfg.sensor.floor, max_force=cfg.contact.force_limit_n)
     series: dict[str, Any] = {}
@@ -435,14 +469,19 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     # 2. curvature classification at the standard conditions
     edges = class_edges(r_lo, r_hi, cfg.curvature.n_classes)
     with ctx.phase("curvature patterns", 1) as ph:
+        n_avg = cfg.curvature.frames_per_pattern
         tr = _standard_patterns(
-            rig, streams["curv_train"], edges, cfg.curvature.train_per_class, cfg.contact.force_n
+            rig, streams["curv_train"], edges, cfg.curvature.train_per_class, cfg.contact.force_n, n_avg
         )
         te = _standard_patterns(
-            rig, streams["curv_test"], edges, cfg.curvature.test_per_class, cfg.contact.force_n
+            rig, streams["curv_test"], edges, cfg.curvature.test_per_class, cfg.contact.force_n, n_avg
         )
         ph.advance()
-    clf = CurvatureClassifier(seed=int(streams["classifier"].integers(2**31 - 1)), l2=cfg.curvature.l2)
+    clf = CurvatureClassifier(
+        seed=int(streams["classifier"].integers(2**31 - 1)),
+        l2=cfg.curvature.l2,
+        restarts=cfg.curvature.restarts,
+    )
     clf.fit(tr["patterns"], tr["labels"])
     pred = clf.predict(te["patterns"])
     metrics["curvature_accuracy"] = float(np.mean(pred == te["labels"]))
@@ -469,7 +508,11 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     def random_touch(radius: float) -> Any:
         th, al = srng.uniform(-1, 1, size=2) * math.radians(sv.start_angle_deg)
         return rig.start(
-            radius, float(th), float(al), float(srng.uniform(sv.start_force_min_n, sv.start_force_max_n))
+            radius,
+            float(th),
+            float(al),
+            float(srng.uniform(sv.start_force_min_n, sv.start_force_max_n)),
+            n_avg,
         )
 
     servo_kw: dict[str, Any] = dict(
@@ -496,7 +539,8 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                 res = servo_to_pattern(
                     rig, coord, protos_arr[k], [proto_feats[k]], t0, reselect=False, **servo_kw
                 )
-            final = res.final if res.final is not None else t0  # no accepted move: still at the start
+            # the finger rests at the best pose found (or at the start): judge a still press there
+            final = rig.sense(n_avg)
             tactile_ok.append(int(clf.predict(final.pattern[None])[0]) == label)
             n_moves = res.moves
             if sv.restore_force:
@@ -520,6 +564,7 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                     if again.moves == 0 or again.final is None:
                         break
                     final = again.final
+                final = rig.sense(n_avg)
             ok.append(int(clf.predict(final.pattern[None])[0]) == label)
             if ctx.video:
                 ctx.add_frame(finger.camera_frame())
@@ -627,10 +672,10 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
                 )
                 deg = TactileArray(finger.grid_u, finger.grid_v, spec, streams.fresh("sensor"))
                 s = _score_resensed(rig, deg, coord, rec)
-                acc = clf.accuracy(_resense(deg, te["fields"]), te["labels"])
+                acc = clf.accuracy(_resense(deg, te["fields"], n_avg), te["labels"])
                 # the network adapted to the degraded sensor: training continues from its weights
-                c2 = clf.adapted(_resense(deg, tr["fields"]), tr["labels"])
-                acc2 = c2.accuracy(_resense(deg, te["fields"]), te["labels"])
+                c2 = clf.adapted(_resense(deg, tr["fields"], n_avg), tr["labels"])
+                acc2 = c2.accuracy(_resense(deg, te["fields"], n_avg), te["labels"])
                 rows.append([0 if kind == "noise" else 1, lev, *s["correct"], *s["wrong"], acc, acc2])
         series["robustness"] = {
             "rows": np.array(rows),
@@ -688,10 +733,14 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     rel = np.abs(fl[:, 1] - fl[:, 0]) / fl[:, 0]
     metrics["force_consistency_error"] = float(np.median(rel))
     metrics["force_consistency_error_p90"] = float(np.percentile(rel, 90))
+    metrics["force_consistency_error_max"] = float(np.max(rel))
     step = max(1, len(fl) // 2000)
     series["force"] = {"force_ft": fl[::step, 0], "force_ef": fl[::step, 1]}
     finger.close()
     metrics["foundation_modulus_pa_per_m"] = float(array.spec.foundation_modulus)
+    metrics["calibration_modulus_error"] = float(
+        abs(array.spec.foundation_modulus - cfg.contact.pad_modulus) / cfg.contact.pad_modulus
+    )
     metrics["frames"] = int(array.frames_read)
     metrics["robot_time_per_movement_s"] = float(cfg.movement.settle_s + 1.0 / FRAME_RATE_HZ)
     return RunResult(
@@ -751,7 +800,13 @@ SPEC = register(
                 target=(">=", 0.98),
             ),
             Comparison("curvature_estimate_error_mm", "active curvature estimate error", unit="mm"),
-            Comparison("force_consistency_error", "pressure integral vs F/T sensor (median rel.)"),
+            Comparison(
+                "force_consistency_error",
+                "pressure integral vs F/T sensor (median rel.)",
+                target=("<=", 0.02),
+            ),
+            Comparison("force_consistency_error_p90", "pressure integral vs F/T sensor (90th pct)"),
+            Comparison("calibration_modulus_error", "calibrated vs pad modulus (rel.)"),
             Comparison("readaptation_iterations", "movements to re-adapt after damage"),
         ),
         paper={
@@ -769,6 +824,7 @@ SPEC = register(
             "training.eval_every": 100,
             "curvature.train_per_class": 6,
             "curvature.test_per_class": 3,
+            "curvature.restarts": 1,
             "servo.trials": 8,
             "servo.link_trials": 8,
             "servo.max_moves": 15,

@@ -45,23 +45,37 @@ class CurvatureClassifier:
     Args:
         hidden: Hidden layer sizes (paper: 8 and 5).
         seed: Seed of the network's initial weights.
-        l2: L2 penalty (scikit-learn ``alpha``); 0.3 generalised best across 1e-3..1 on held-out cones.
+        l2: L2 penalty (scikit-learn ``alpha``).
         max_iter: Training iterations.
+        restarts: Networks trained from different initial weights; the one with the lowest
+            training loss is kept (an 8-5 bottleneck trained by L-BFGS can stall in a poor minimum).
     """
 
     def __init__(
-        self, hidden: tuple[int, ...] = (8, 5), seed: int = 0, l2: float = 0.3, max_iter: int = 5000
+        self,
+        hidden: tuple[int, ...] = (8, 5),
+        seed: int = 0,
+        l2: float = 3.0,
+        max_iter: int = 5000,
+        restarts: int = 1,
     ) -> None:
+        if restarts < 1:
+            raise InputError(f"restarts={restarts}: train at least one network")
         self.hidden = tuple(hidden)
-        self.net = MLPClassifier(
+        self.seed = int(seed)
+        self.restarts = int(restarts)
+        self.net = self._make(self.seed, l2, max_iter)
+        self.scale = 1.0
+        self.fitted = False
+
+    def _make(self, seed: int, l2: float, max_iter: int) -> MLPClassifier:
+        return MLPClassifier(
             hidden_layer_sizes=self.hidden,
             solver="lbfgs",
             alpha=l2,
             max_iter=max_iter,
-            random_state=int(seed),
+            random_state=seed,
         )
-        self.scale = 1.0
-        self.fitted = False
 
     @staticmethod
     def _x(patterns: np.ndarray) -> np.ndarray:
@@ -77,9 +91,17 @@ class CurvatureClassifier:
         x = self._x(patterns)
         sd = float(x.std())
         self.scale = 1.0 / sd if sd > 0 else 1.0
+        params = self.net.get_params()
+        best: MLPClassifier | None = None
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
-            self.net.fit(x * self.scale, np.asarray(labels))
+            for k in range(self.restarts):
+                net = self._make(self.seed + k, params["alpha"], params["max_iter"])
+                net.fit(x * self.scale, np.asarray(labels))
+                if best is None or net.loss_ < best.loss_:
+                    best = net
+        assert best is not None
+        self.net = best
         self.fitted = True
         return self
 

@@ -223,6 +223,11 @@ class TactileArray:
         dead = np.zeros(N_SITES * N_SITES, dtype=bool)
         dead[self._dead_order[:n_dead]] = True
         self.dead = dead.reshape(N_SITES, N_SITES)
+        # the paper's Gaussian pre-filter, separable: scipy's filter (zero outside the array)
+        # applied to the unit vectors gives the matrix K with filtered = K @ frame @ K.T
+        eye = np.eye(N_SITES)
+        sigma = max(spec.prefilter_sigma, 1e-6)
+        self._prefilter = ndimage.gaussian_filter1d(eye, sigma, axis=0, mode="constant")
 
     def _sampling_matrix(self, su: np.ndarray, sv: np.ndarray, spread: float) -> sparse.csr_matrix:
         """Sparse (256, nv * nu) weights: Gaussian spread of the pressure sampled at the sites."""
@@ -314,6 +319,6 @@ class TactileArray:
         levels = 2**sp.adc_bits - 1
         r = np.round(np.clip(r, 0.0, 1.0) * levels) / levels
         if prefilter and sp.prefilter_sigma > 0:
-            r = ndimage.gaussian_filter(r, sp.prefilter_sigma, mode="constant")
+            r = self._prefilter @ r @ self._prefilter.T
         self.frames_read += 1
         return r
