@@ -165,7 +165,7 @@ class CurvatureConfig(Config):
     r_max_mm: float = param(30.0, unit="mm", gt=0, paper=30.0, doc="largest radius")
     train_per_class: int = param(60, ge=2, doc="training patterns per class (random heights)")
     frames_per_pattern: int = param(
-        4,
+        8,
         ge=1,
         doc="frames averaged into one pattern of a still press (noise / sqrt(frames)); the paper "
         "gives only its spatial pre-filter",
@@ -335,7 +335,7 @@ def _resense(array: TactileArray, fields: np.ndarray, frames: int) -> np.ndarray
     """Still presses sensed again: the mean of ``frames`` frames of each recorded field."""
     if frames == 1:
         return np.array([array.frame(f) for f in fields])
-    return np.array([np.mean([array.frame(f) for _ in range(frames)], axis=0) for f in fields])
+    return np.array([array.frames(f, frames).mean(axis=0) for f in fields])
 
 
 def _score_resensed(

@@ -237,9 +237,9 @@ def force_consistency(result: RunResult, ax: Any) -> Any:
     ax.plot(lim, lim, "k--", lw=0.8)
     ax.set_xlabel("force/torque sensor normal force (N)")
     ax.set_ylabel("pressure integral over the pad (N)")
-    ax.set_title(
-        f"median discrepancy {100 * result.metrics.get('force_consistency_error', float('nan')):.1f} %"
-    )
+    med = 100 * result.metrics.get("force_consistency_error", float("nan"))
+    p90 = 100 * result.metrics.get("force_consistency_error_p90", float("nan"))
+    ax.set_title(f"discrepancy: median {med:.2f} %, 90th percentile {p90:.2f} %")
     return ax
 
 

@@ -309,16 +309,27 @@ class TactileArray:
     # ------------------------------------------------------------------ frames
     def frame(self, penetration: np.ndarray, *, prefilter: bool = True) -> np.ndarray:
         """One 50 Hz frame, shape (16, 16), in [0, 1] of full scale (see the module docstring)."""
+        return self.frames(penetration, 1, prefilter=prefilter)[0]
+
+    def frames(self, penetration: np.ndarray, n: int, *, prefilter: bool = True) -> np.ndarray:
+        """``n`` successive frames of a still penetration field, shape (n, 16, 16).
+
+        The same as ``n`` calls of :meth:`frame` on that field (each frame has its own noise); the
+        deterministic part is computed once.
+        """
+        if n < 1:
+            raise InputError(f"n={n}: read at least one frame")
         sp = self.spec
         p = self.site_pressure(penetration)
         r = np.where(p >= sp.p_min, 1.0 - np.exp(-p / sp.p_sat), 0.0) * self.gain
         r = np.where(self.dead, 0.0, r)
+        out = np.broadcast_to(r, (n, N_SITES, N_SITES))
         if sp.noise_std > 0:
-            r = r + sp.noise_std * self.rng.standard_normal(r.shape)
-            r = np.where(self.dead, 0.0, r)
+            out = out + sp.noise_std * self.rng.standard_normal(out.shape)
+            out = np.where(self.dead, 0.0, out)
         levels = 2**sp.adc_bits - 1
-        r = np.round(np.clip(r, 0.0, 1.0) * levels) / levels
+        out = np.round(np.clip(out, 0.0, 1.0) * levels) / levels
         if prefilter and sp.prefilter_sigma > 0:
-            r = self._prefilter @ r @ self._prefilter.T
-        self.frames_read += 1
-        return r
+            out = self._prefilter @ out @ self._prefilter.T
+        self.frames_read += n
+        return out
