@@ -110,3 +110,17 @@ def test_classifier_is_256_8_5_10_and_learns_separable_patterns() -> None:
     assert clf.accuracy(xt, labels) > 0.9
     with pytest.raises(InputError):
         CurvatureClassifier().predict(x)
+
+
+def test_classifier_retries_an_initialisation_that_stalls_at_zero_weights() -> None:
+    """With a strong L2 penalty L-BFGS can stop at the all-zero point (chance loss, ln 10); the
+    classifier then tries the next initial weights and keeps the one that learned."""
+    rng = np.random.default_rng(0)
+    protos = rng.uniform(0, 1, size=(10, 256))
+    labels = np.repeat(np.arange(10), 20)
+    x = protos[labels] + 0.05 * rng.standard_normal((200, 256))
+    stalled = CurvatureClassifier(seed=3, l2=10.0, restarts=1).fit(x, labels)
+    assert stalled.net.loss_ == pytest.approx(np.log(10), rel=0.01) and stalled.attempts == 1
+    retried = CurvatureClassifier(seed=3, l2=10.0, restarts=3).fit(x, labels)
+    assert retried.attempts == 2 and retried.net.loss_ < 0.9 * np.log(10)
+    assert retried.accuracy(x, labels) > 0.9

@@ -177,7 +177,9 @@ class CurvatureConfig(Config):
         doc="L2 penalty of the 256-8-5-10 network, chosen by 5-fold cross-validation on training "
         "patterns (0.3: 0.85-0.97, one fold stuck; 1: 0.96-0.97; 3: 0.96-0.98)",
     )
-    restarts: int = param(3, ge=1, doc="initialisations trained; the lowest training loss is kept")
+    restarts: int = param(
+        5, ge=1, doc="initial weights tried until the network learns (L-BFGS can stop at zero weights)"
+    )
 
 
 class ServoConfig(Config):
@@ -485,6 +487,7 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     clf.fit(tr["patterns"], tr["labels"])
     pred = clf.predict(te["patterns"])
     metrics["curvature_accuracy"] = float(np.mean(pred == te["labels"]))
+    metrics["classifier_initialisations"] = int(clf.attempts)
     series["curvature"] = {
         "radii": te["radii"],
         "labels": te["labels"],
@@ -824,7 +827,6 @@ SPEC = register(
             "training.eval_every": 100,
             "curvature.train_per_class": 6,
             "curvature.test_per_class": 3,
-            "curvature.restarts": 1,
             "servo.trials": 8,
             "servo.link_trials": 8,
             "servo.max_moves": 15,

@@ -11,6 +11,7 @@ noise).  Ten classes split 10-30 mm evenly (2 mm per class).
 from __future__ import annotations
 
 import copy
+import math
 import warnings
 
 import numpy as np
@@ -47,8 +48,10 @@ class CurvatureClassifier:
         seed: Seed of the network's initial weights.
         l2: L2 penalty (scikit-learn ``alpha``).
         max_iter: Training iterations.
-        restarts: Networks trained from different initial weights; the one with the lowest
-            training loss is kept (an 8-5 bottleneck trained by L-BFGS can stall in a poor minimum).
+        restarts: Initial weights tried in turn until a network learns: with a strong L2 penalty,
+            L-BFGS on the 8-5 bottleneck sometimes stops within a few iterations at the all-zero
+            point, whose training loss is chance (ln of the number of classes).  A network whose
+            loss is not 10 % below chance is discarded; if none learns, the lowest loss is kept.
     """
 
     def __init__(
@@ -67,6 +70,7 @@ class CurvatureClassifier:
         self.net = self._make(self.seed, l2, max_iter)
         self.scale = 1.0
         self.fitted = False
+        self.attempts = 0
 
     def _make(self, seed: int, l2: float, max_iter: int) -> MLPClassifier:
         return MLPClassifier(
@@ -91,17 +95,22 @@ class CurvatureClassifier:
         x = self._x(patterns)
         sd = float(x.std())
         self.scale = 1.0 / sd if sd > 0 else 1.0
+        y = np.asarray(labels)
+        chance = math.log(max(len(np.unique(y)), 2))
         params = self.net.get_params()
         best: MLPClassifier | None = None
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
             for k in range(self.restarts):
                 net = self._make(self.seed + k, params["alpha"], params["max_iter"])
-                net.fit(x * self.scale, np.asarray(labels))
+                net.fit(x * self.scale, y)
                 if best is None or net.loss_ < best.loss_:
                     best = net
+                if net.loss_ < 0.9 * chance:
+                    break
         assert best is not None
         self.net = best
+        self.attempts = k + 1
         self.fitted = True
         return self
 
