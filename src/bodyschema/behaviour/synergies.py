@@ -286,7 +286,8 @@ class SynergyController:
                     nxt = c[k + 1] if k + 1 < len(c) else None
                     push = nxt is not None and nxt[0] == unit and nxt[1] in ("NE", "FA") and not holding
                     if push:  # come down behind the target, seen from where it will be pushed
-                        dest = np.asarray(decode(nxt[1], np.r_[xy, low]), float)[:2]
+                        assert nxt is not None
+                        dest = np.asarray(decode(nxt[1], np.r_[xy, low]), dtype=np.float64)[:2]
                         away = (xy - dest) * metric[:2]
                         n = float(np.linalg.norm(away))
                         if n > 1e-9:

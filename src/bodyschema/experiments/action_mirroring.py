@@ -608,7 +608,10 @@ class _Session:
                 centre, size = blob
                 ctl = self.robot_controller()
                 dec = self.decoder(centre)
-                ctl.start(action_code("take"), lambda s, c, dec=dec: dec(s, c, False))
+                def take_decode(s: str, c: np.ndarray, dec: Any = dec) -> np.ndarray:
+                    return np.asarray(dec(s, c, False))
+
+                ctl.start(action_code("take"), take_decode)
                 last = [centre, frame]
 
                 def on_frame(fr: np.ndarray, t: float, last: list = last, hists: list = hists) -> None:

@@ -130,7 +130,7 @@ class ActionObserver:
         self._xe: list[np.ndarray] = []
         self._act: list[bool] = []
         self._side_mask = np.zeros(self.shape, bool)
-        self._other = MotionImage(tuple(self.shape), self.motion)
+        self._other = MotionImage((int(self.shape[0]), int(self.shape[1])), self.motion)
         self.last_body: np.ndarray | None = None
 
     def add(

@@ -231,7 +231,7 @@ def geodesic_distance(mask: np.ndarray, seed: np.ndarray, limit: int = 2000) -> 
     k = np.ones((3, 3), np.uint8)
     dist[y, x] = 0
     for step in range(1, limit):
-        grown = cv2.dilate(reached, k) & m
+        grown = np.asarray(cv2.dilate(reached, k), np.uint8) & m
         new = grown & (1 - reached)
         if not new.any():
             break

@@ -126,7 +126,8 @@ def cue_channels(frame: np.ndarray, params: CueParams | None = None) -> CueChann
     proto = np.asarray(p.uv_prototypes, np.float32)
     if proto.shape != (4, 2):
         raise InputError(f"uv_prototypes of shape {proto.shape}: expected four (U, V) points")
-    yuv = cv2.cvtColor(f.astype(np.uint8), cv2.COLOR_RGB2YUV)  # U, V offset by 128, scaled by 255
+    # U, V offset by 128, scaled by 255
+    yuv = np.asarray(cv2.cvtColor(f.astype(np.uint8), cv2.COLOR_RGB2YUV), np.uint8)
     colour = _nearest_lut(tuple(map(tuple, proto.tolist())))[yuv[..., 1] >> 2, yuv[..., 2] >> 2]
     grey = cv2.cvtColor(f.astype(np.uint8), cv2.COLOR_RGB2GRAY).astype(np.float32)
     gx = cv2.Sobel(grey, cv2.CV_32F, 1, 0, ksize=3)

@@ -279,13 +279,13 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
         fig = fig_of(size)
         fn(result, fig)
         out.append(save_figure(fig, folder / name))
-    for name, fn, size in (
+    for name, draw_on_axes, size in (
         ("fig11_learning_curve.png", learning_curve, (6, 4)),
         ("table1.png", table1, (7, 4)),
         ("adaptation.png", adaptation, (6, 4)),
         ("force_consistency.png", force_consistency, (5, 4.5)),
     ):
         fig, axes = new_figure(size=size)
-        fn(result, axes[0, 0])
+        draw_on_axes(result, axes[0, 0])
         out.append(save_figure(fig, folder / name))
     return out
