@@ -115,7 +115,7 @@ def test_bad_requests_raise_clear_errors(finger: Fingertip) -> None:
     [
         '<geom name="block" type="box" size="0.02 0.02 0.01" pos="0 0 0.04" class="object"/>',
         '<geom name="ball" type="sphere" size="0.02" pos="0 0 0.03" class="object"/>',
-        '<geom name="bar" type="capsule" size="0.01 0.02" pos="0 0 0.04" euler="90 0 0" class="object"/>',
+        '<geom name="bar" type="capsule" size="0.01 0.02" pos="0 0 0.04" euler="1.5708 0 0" class="object"/>',
     ],
     ids=["box", "sphere", "capsule-by-rays"],
 )
@@ -144,3 +144,36 @@ def test_gymnasium_environment_passes_the_checker() -> None:
     obs, info = env.reset(seed=2)
     assert obs["tactile"].shape == (16, 16) and info["contact"]
     env.close()
+
+
+def test_penetration_field_loses_no_overlap_to_its_speed_ups() -> None:
+    """The field (computed only on pad points near the contact, against nearby hull faces) equals
+    the overlap computed at every pad point against the whole geom, for cones at tilted poses and
+    for other geom types."""
+    cases = [("", (r, th, al)) for r, th, al in ((0.011, 0.1, -0.1), (0.029, -0.1, 0.12))]
+    cases += [
+        (f'<geom name="o" type="{kind}" size="{size}" pos="0 0 0.04" {rot} class="object"/>', None)
+        for kind, size, rot in (
+            ("box", "0.02 0.02 0.01", 'euler="0.1 0.2 0.3"'),
+            ("capsule", "0.01 0.02", 'euler="1.5708 0 0"'),
+            ("ellipsoid", "0.03 0.02 0.01", 'euler="0 0.3 0"'),
+        )
+    ]
+    for xml, cone in cases:
+        f = Fingertip(objects_xml=xml)
+        if cone is None:
+            f.reset(np.array([0.0, 0.0, 0.0515, 0.0, 0.1, -0.1]))
+        else:
+            pose = f.standard_pose(cone[0])
+            pose[4] += cone[1]
+            pose[5] += cone[2]
+            f.reset(pose)
+        f.press(8.0)
+        field = f.penetration_field()
+        touched = {int(g) for c in f.data.contact[: f.data.ncon] for g in c.geom} - {f.model.geom("pad").id}
+        pts, nin = f.grid_points_world()
+        full = np.zeros(len(pts))
+        for gid in touched:
+            full = np.maximum(full, f._geom_penetration(gid, pts, nin, f.data.geom_xpos[gid].copy(), 1.0))
+        assert (field > 0).sum() > 20
+        assert np.array_equal(field.ravel(), full)
