@@ -191,8 +191,8 @@ class Fingertip:
     Args:
         cones: The cones of the scene.
         objects_xml: Extra MJCF placed in the worldbody (any static or moving objects; geoms in
-            groups 0-2 are touchable).
-        pad: Pad geometry and contact softness.
+            groups 0-2 are touchable; the model's compiler reads angles in radians).
+        pad: Pad geometry and its contact.
         timestep: Physics step, s.
         kp_lin: Stiffness of the three slide servos, N/m.
         kp_rot: Stiffness of the three hinge servos, N m/rad.
