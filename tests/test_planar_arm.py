@@ -268,7 +268,7 @@ def test_babbling_moves_one_joint_at_a_time_and_recovers_jc(rig):
     assert not np.any(moving.all(axis=1))
     assert np.all(cmds >= arm.joint_limits[:, 0]) and np.all(cmds <= arm.joint_limits[:, 1])
     rec = run_commands(arm, cmds, tracker=tracker, vision_every=10)
-    pairs = babbling.babbling_pairs(rec, every_s=0.5)
+    pairs = babbling.babbling_samples(rec, every_s=0.5)
     c = arm.config
     x = np.linalg.solve(kinematics.jacobian(pairs["theta_mid"], c.l1, c.l2), pairs["dr"][..., None])
     jc = np.linalg.lstsq(pairs["dtheta"], x[..., 0], rcond=None)[0].T

@@ -4,7 +4,7 @@
   episode is a chain of one-period sine oscillations, each of ONE joint about the start posture
   (shoulder, elbow, shoulder, ...), with amplitudes drawn from the generator passed in; the other
   joint holds still. Every oscillation starts and ends at the centre, so the command is continuous.
-  :func:`babbling_pairs` turns the record into the learning samples the paper feeds every 500 ms:
+  :func:`babbling_samples` turns the record into the learning samples the paper feeds every 500 ms:
   the perceived movement ``dtheta`` and the seen displacement ``dr_s`` of the stick tip.
 * **Stick swinging** ("we make the robot hold and swing a stick. When the robot accidentally hits
   the target with the tip of the stick, it obtains concurrent tactile and visual information"): the
@@ -29,7 +29,7 @@ from bodyschema.perception.markers import MarkerTracker
 
 __all__ = [
     "joint_babbling",
-    "babbling_pairs",
+    "babbling_samples",
     "swing_commands",
     "swing_centre",
     "swing_until_hits",
@@ -93,10 +93,13 @@ def joint_babbling(
     return out
 
 
-def babbling_pairs(
+def babbling_samples(
     record: dict[str, Any], *, every_s: float = 0.5, point: str = "stick_tip"
 ) -> dict[str, np.ndarray]:
     """Learning samples of a babbling record at a fixed interval (paper: every 500 ms).
+
+    The sampling stage; :func:`bodyschema.models.jacobian_learner.babbling_pairs` then forms the
+    perceptron's ``(J_h^-1 dr, dtheta)`` pairs from sampled angles and seen positions.
 
     Args:
         record: A record of :func:`~bodyschema.behaviour.recording.run_commands`.

@@ -79,7 +79,7 @@ Usage (what the tool-use experiment does; ``rng`` from ``RngStreams(seed)["proto
     swing = babbling.swing_until_hits(arm, tracker, rng, n_hits=3)   # swing["hit_indices"]
     # (3) joint babbling; (theta, dtheta, seen dr_s) every 500 ms
     cmds = babbling.joint_babbling(arm.joint_angles(), arm.joint_limits, rng)
-    pairs = babbling.babbling_pairs(run_commands(arm, cmds, tracker=tracker))
+    pairs = babbling.babbling_samples(run_commands(arm, cmds, tracker=tracker))
     # (4) hand or stick, decided by internal simulation with the learned J_c
     tool = reaching.tool_effector(l1, l2, learned_jc)         # (2, 2) array or callable
     arm.set_target((-0.22, 0.12))
