@@ -130,8 +130,10 @@ class PadSpec:
     integrated over the pad grid and the stiffness scaled so that MuJoCo's contact force equals
     ``modulus`` times that volume (a lumped elastic-foundation contact; the depth law of ``solimp``
     is close to the foundation's square law, so the scale is nearly independent of depth and one
-    refresh per movement keeps them within about 1 %).  ``contact="point"`` keeps MuJoCo's fixed
-    point contact, whose force differs from the foundation's by up to about 20 % across the cones.
+    refresh per movement keeps them together: over the experiment's frames the wrist sensor and
+    the pressure integral differ by 0.02 % (median), at most 2 %).  ``contact="point"`` keeps
+    MuJoCo's fixed point contact, whose force differs from the foundation's by 11 % (median) and
+    up to about 40 % across the cones.
     The friction and torques of the contact remain those of the point contact.
 
     Attributes:
