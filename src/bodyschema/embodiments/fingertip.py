@@ -134,7 +134,9 @@ class PadSpec:
     the pressure integral differ by 0.02 % (median), at most 2 %).  ``contact="point"`` keeps
     MuJoCo's fixed point contact, whose force differs from the foundation's by 11 % (median) and
     up to about 40 % across the cones.
-    The friction and torques of the contact remain those of the point contact.
+    The friction and torques of the contact remain those of the point contact.  One scale serves
+    every object the pad touches at once (their total force is matched), and it is kept within
+    0.2-5 times the point law; a contact beyond that shows in the force-consistency check.
 
     Attributes:
         radius_x: Pad curvature radius across the finger (along x_f), m.
