@@ -111,7 +111,7 @@ class TouchRig:
             f_ef = self.array.total_force(pen)
             if f_ft > 0.5:
                 self.force_log.append((f_ft, f_ef))
-        pattern = patterns[0] if frames == 1 else np.mean(patterns, axis=0)
+        pattern = np.mean(patterns, axis=0)
         feats = pattern_features(pattern, self.site_x, self.site_y, floor=self.floor, weights=self.weights)
         return Touch(pattern, feats, f_ft, f_ef, self.finger.encoders())
 

@@ -64,7 +64,6 @@ class FingertipEnv(gym.Env):
         )
         self.action_space = spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
         self._steps = 0
-        self._renderer: Any = None
         self._touch: Touch | None = None
 
     def _obs(self, t: Touch) -> dict[str, np.ndarray]:
@@ -105,14 +104,7 @@ class FingertipEnv(gym.Env):
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
             return None
-        from bodyschema._mujoco import mujoco
-
-        if self._renderer is None:
-            self._renderer = mujoco.Renderer(self.finger.model, 240, 320)
-        self._renderer.update_scene(self.finger.data, camera="side")
-        return self._renderer.render().copy()
+        return self.finger.camera_frame(320, 240)
 
     def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+        self.finger.close()

@@ -335,8 +335,6 @@ def _standard_patterns(
 
 def _resense(array: TactileArray, fields: np.ndarray, frames: int) -> np.ndarray:
     """Still presses sensed again: the mean of ``frames`` frames of each recorded field."""
-    if frames == 1:
-        return np.array([array.frame(f) for f in fields])
     return np.array([array.frames(f, frames).mean(axis=0) for f in fields])
 
 
