@@ -60,7 +60,7 @@ def main() -> None:
         print(f"  physics: {steps * body.timestep / dt:.0f}x real time ({1e6 * dt / steps:.1f} us/step)")
         body.close()
     if args.run:
-        from bodyschema.experiments.runner import execute
+        from bodyschema.runs import execute
 
         with tempfile.TemporaryDirectory() as d:
             r, _ = execute("action-mirroring", seed=0, quick=True, out=d, figures=False)

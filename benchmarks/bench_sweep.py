@@ -31,7 +31,7 @@ from pathlib import Path
 
 from bodyschema.config import Config, param
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import RunResult
+from bodyschema.results import RunResult
 
 NAME = "bench-physics"
 

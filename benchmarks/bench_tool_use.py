@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import tempfile
 
-from bodyschema.experiments.runner import execute
+from bodyschema.runs import execute
 
 
 def main() -> None:

@@ -13,7 +13,7 @@ import numpy as np
 
 from bodyschema.config import Config, param
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import RunResult
+from bodyschema.results import RunResult
 from bodyschema.rng import RngStreams
 
 NAME = "slow-synthetic"
@@ -33,13 +33,13 @@ def run(cfg: SlowConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     )
 
 
-def figures(result: RunResult, folder: Path) -> list[Path]:
+def draw_all(result: RunResult, folder: Path) -> list[Path]:
     return []
 
 
 SPEC = registry.ExperimentSpec(
     name=NAME, title="A slow synthetic experiment", paper_file="", summary="Sleeps, then draws N(0, 1).",
-    config_cls=SlowConfig, run=run, figures=figures, paper={"value": 0.0},
+    config_cls=SlowConfig, run=run, figures=__name__, paper={"value": 0.0},
 )
 
 

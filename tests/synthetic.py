@@ -13,8 +13,8 @@ from pydantic import Field
 
 from bodyschema.config import Config, param
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import RunResult
 from bodyschema.plots import new_figure, save_figure
+from bodyschema.results import RunResult
 from bodyschema.rng import RngStreams
 
 NAME = "synthetic"
@@ -53,7 +53,7 @@ def run(cfg: SyntheticConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     )
 
 
-def figures(result: RunResult, folder: Path) -> list[Path]:
+def draw_all(result: RunResult, folder: Path) -> list[Path]:
     fig, ax = new_figure()
     ax[0, 0].plot(result.series["x"])
     return [save_figure(fig, Path(folder) / "series.png")]
@@ -66,7 +66,7 @@ SPEC = registry.ExperimentSpec(
     summary="Known mean and variance.",
     config_cls=SyntheticConfig,
     run=run,
-    figures=figures,
+    figures=__name__,
     comparisons=(
         registry.Comparison("value", "the value", paper=1.0, target=(">=", -100.0)),
         registry.Comparison("per_axis.a", "axis a", paper=1.0),

@@ -10,22 +10,32 @@ The public API is small::
     import bodyschema
     bodyschema.experiments()                 # registered experiment names
     result, folder = bodyschema.run("tool-use", seed=0, quick=True)
+
+Importing the package registers its Gymnasium environments (Gymnasium 1.x's ``gym.register_envs``
+convention)::
+
+    import gymnasium as gym
+    import bodyschema
+    gym.register_envs(bodyschema)
+    env = gym.make("bodyschema/PlanarArm-v0")
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-__version__ = "0.1.0"
-
-from bodyschema.errors import (  # noqa: E402
+from bodyschema import envs
+from bodyschema._version import __version__
+from bodyschema.errors import (
     BodySchemaError,
     ConfigError,
     InputError,
     SensorError,
     UnknownNameError,
 )
-from bodyschema.rng import RngStreams  # noqa: E402
+from bodyschema.experiments import registry
+from bodyschema.rng import RngStreams
+from bodyschema.runs import execute
 
 __all__ = [
     "__version__",
@@ -35,6 +45,7 @@ __all__ = [
     "SensorError",
     "UnknownNameError",
     "RngStreams",
+    "envs",
     "experiments",
     "run",
 ]
@@ -42,13 +53,9 @@ __all__ = [
 
 def experiments() -> list[str]:
     """Names of the registered experiments."""
-    from bodyschema.experiments import registry
-
     return registry.names()
 
 
 def run(name: str, seed: int = 0, overrides: tuple[str, ...] = (), **kwargs: Any):  # type: ignore[no-untyped-def]
-    """Run one experiment; see :func:`bodyschema.experiments.runner.execute`."""
-    from bodyschema.experiments.runner import execute
-
+    """Run one experiment; see :func:`bodyschema.runs.execute`."""
     return execute(name, seed, overrides, **kwargs)

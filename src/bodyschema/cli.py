@@ -58,7 +58,7 @@ def _seed(text: str) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``bodyschema`` command."""
-    from bodyschema import __version__
+    from bodyschema._version import __version__
 
     p = _Parser(
         prog="bodyschema", description="Developmental body-schema learning in simulated robots."
@@ -171,8 +171,8 @@ def _run_one(
     console: Console,
 ) -> Any:
     from bodyschema.experiments import registry
-    from bodyschema.experiments.results import load_run
-    from bodyschema.experiments.runner import build_config, execute
+    from bodyschema.results import load_run
+    from bodyschema.runs import build_config, execute
 
     build_config(name, overrides, quick)  # validate before any work or output
     with _progress(console) as progress:

@@ -43,7 +43,6 @@ from __future__ import annotations
 import math
 import time
 from collections import Counter
-from pathlib import Path
 from typing import Any, Literal
 
 import cv2
@@ -62,8 +61,7 @@ from bodyschema.behaviour.synergies import (
 from bodyschema.config import Config, param
 from bodyschema.embodiments.humanoid import OBJECT_HALF_HEIGHT, OBJECTS, Humanoid
 from bodyschema.errors import ConfigError
-from bodyschema.experiments.registry import Comparison, ExperimentSpec, RunContext, register
-from bodyschema.experiments.results import RunResult
+from bodyschema.experiments.registry import Comparison, ExperimentSpec, RunContext, SweepPreset, register
 from bodyschema.models.mirror_memory import MirrorMemory
 from bodyschema.models.visuomotor_context import VisuomotorContext
 from bodyschema.perception.action_observer import ActionObserver, Observation, ObserverParams
@@ -76,9 +74,10 @@ from bodyschema.perception.body_filter import (
 )
 from bodyschema.perception.motion import MotionImage, MotionParams, segment_motion
 from bodyschema.perception.objects import CueParams, ObjectMemory, cue_channels
+from bodyschema.results import RunResult
 from bodyschema.rng import RngStreams
 
-__all__ = ["ActionMirroringConfig", "run", "figures", "SPEC", "PAPER_CODES", "PAPER_SUCCESS"]
+__all__ = ["ActionMirroringConfig", "run", "SPEC", "PAPER_CODES", "PAPER_SUCCESS"]
 
 ACTIONS = tuple(ACTION_CODES)
 
@@ -1048,12 +1047,6 @@ def _robustness(s: _Session, cfg: ActionMirroringConfig) -> dict[str, Any]:
 
 
 # ---------------------------------------------------------------------------------------------- figures
-def figures(result: RunResult, folder: Path) -> list[Path]:
-    """Fig. 9, 13, 14, Tables III/IV and the robustness figure, from a saved result."""
-    from bodyschema.plots import action_mirroring as plots
-
-    return plots.all_figures(result, Path(folder))
-
 
 SPEC = register(
     ExperimentSpec(
@@ -1069,7 +1062,19 @@ SPEC = register(
         ),
         config_cls=ActionMirroringConfig,
         run=run,
-        figures=figures,
+        figures="bodyschema.plots.action_mirroring",
+        sweep_presets=(
+            SweepPreset(
+                "speed",
+                ("demonstrator.speed_scale=0.5,0.75,1.0,1.5,2.0",),
+                "mirroring success against the demonstrator's speed (x nominal)",
+            ),
+            SweepPreset(
+                "side",
+                ("demonstrator.side=left,right",),
+                "mirroring success with the demonstrator's left or right arm",
+            ),
+        ),
         comparisons=(
             Comparison(
                 "mirroring_success_rate",

@@ -29,7 +29,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
-from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
@@ -46,15 +45,15 @@ from bodyschema.behaviour.circular_reaction import (
 from bodyschema.behaviour.tactile_servo import pattern_distance, rotate_until_shift, servo_to_pattern
 from bodyschema.config import Config, param
 from bodyschema.embodiments.fingertip import Fingertip, PadSpec
-from bodyschema.experiments.registry import Comparison, ExperimentSpec, RunContext, register
-from bodyschema.experiments.results import RunResult
+from bodyschema.experiments.registry import Comparison, ExperimentSpec, RunContext, SweepPreset, register
 from bodyschema.models.curvature_classifier import CurvatureClassifier, class_edges, radius_class
 from bodyschema.models.feature_maps import CutaneoMotorCoordination, GaussianFeatureMap
 from bodyschema.perception.tactile_features import feature_change, pattern_features
+from bodyschema.results import RunResult
 from bodyschema.rng import RngStreams
 from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray, TactileArraySpec
 
-__all__ = ["CutaneoMotorConfig", "SPEC", "run", "figures"]
+__all__ = ["CutaneoMotorConfig", "SPEC", "run"]
 
 
 # ---------------------------------------------------------------------------------------------- config
@@ -754,12 +753,6 @@ def _run(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> RunResult:
     )
 
 
-def figures(result: RunResult, folder: Path) -> list[Path]:
-    """Draw every figure of the run from the saved result."""
-    from bodyschema.plots import cutaneo_motor as plots
-
-    return plots.draw_all(result, Path(folder))
-
 
 SPEC = register(
     ExperimentSpec(
@@ -774,7 +767,19 @@ SPEC = register(
         ),
         config_cls=CutaneoMotorConfig,
         run=run,
-        figures=figures,
+        figures="bodyschema.plots.cutaneo_motor",
+        sweep_presets=(
+            SweepPreset(
+                "noise",
+                ("sensor.noise_std=0.0,0.01,0.02,0.05,0.1",),
+                "Table I rates against taxel noise (standard deviation)",
+            ),
+            SweepPreset(
+                "dead",
+                ("sensor.dead_taxel_fraction=0.0,0.05,0.1,0.2,0.4",),
+                "Table I rates against the fraction of dead taxels",
+            ),
+        ),
         comparisons=(
             Comparison("direction_correct.z", "Table I correct, z", paper=0.82, target=(">=", 0.95)),
             Comparison("direction_correct.theta", "Table I correct, theta", paper=0.94, target=(">=", 0.95)),

@@ -5,8 +5,10 @@ Each experiment module defines one :class:`ExperimentSpec` and calls :func:`regi
 them; the built-in experiments are imported lazily on first use, so importing bodyschema stays cheap.
 
 A spec is a thin assembler: ``run(config, seed, ctx)`` executes the paper's protocol from library
-parts and returns a :class:`~bodyschema.experiments.results.RunResult`; ``figures(result, folder)``
-draws the paper's figures from a *saved* result; ``comparisons`` lists the rows of the table that
+parts and returns a :class:`~bodyschema.results.RunResult`; ``figures`` names the
+plots module whose ``draw_all(result, folder)`` draws the paper's figures from a *saved* result (the
+plots layer sits above the experiments, so a spec names its module rather than importing it);
+``sweep_presets`` are the papers' named sweeps; ``comparisons`` lists the rows of the table that
 sets our numbers beside the paper's (and beside the targets we hold ourselves to).
 """
 
@@ -18,18 +20,18 @@ import importlib
 import operator
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from bodyschema.config import Config
 from bodyschema.errors import UnknownNameError
-from bodyschema.experiments.results import RunResult
+from bodyschema.results import RunResult
 
 __all__ = [
     "Comparison",
     "ExperimentSpec",
+    "SweepPreset",
     "Phase",
     "RunContext",
     "register",
@@ -89,6 +91,21 @@ class Comparison:
 
 
 @dataclass(frozen=True)
+class SweepPreset:
+    """A named sweep of one experiment: ``bodyschema sweep EXPERIMENT --preset NAME``.
+
+    Attributes:
+        name: Preset name.
+        vary: ``--vary`` strings (validated against the config like any ``--vary``).
+        doc: What the sweep asks.
+    """
+
+    name: str
+    vary: tuple[str, ...]
+    doc: str
+
+
+@dataclass(frozen=True)
 class ExperimentSpec:
     """A registered paper experiment.
 
@@ -100,10 +117,12 @@ class ExperimentSpec:
         config_cls: Its configuration class; defaults are the paper's settings.
         run: ``run(config, seed, ctx) -> RunResult`` (timing and provenance are filled in by the
             runner).
-        figures: ``figures(result, folder) -> [png paths]`` drawing from a saved result.
+        figures: Dotted name of the module whose ``draw_all(result, folder) -> [png paths]`` draws
+            the figures from a saved result (``"bodyschema.plots.tool_use"``).
         comparisons: Rows of the ours-versus-paper table.
         paper: The paper's values keyed like ``metrics`` (written to ``metrics.json``).
         quick: Dotted-key overrides of the ``--quick`` preset (small enough for the test suite).
+        sweep_presets: The papers' named sweeps of this experiment.
     """
 
     name: str
@@ -112,10 +131,11 @@ class ExperimentSpec:
     summary: str
     config_cls: type[Config]
     run: Callable[[Any, int, RunContext], RunResult]
-    figures: Callable[[RunResult, Path], list[Path]]
+    figures: str
     comparisons: tuple[Comparison, ...] = ()
     paper: Mapping[str, Any] = field(default_factory=dict)
     quick: Mapping[str, Any] = field(default_factory=dict)
+    sweep_presets: tuple[SweepPreset, ...] = ()
 
 
 class Phase:

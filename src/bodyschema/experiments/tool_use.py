@@ -32,7 +32,6 @@ be incorporated, and then no ``J_c`` is learned and the stick is not used in ste
 from __future__ import annotations
 
 import time
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -46,16 +45,16 @@ from bodyschema.config import Config, apply_overrides, param
 from bodyschema.embodiments.planar_arm import PlanarArm, PlanarArmConfig, calibrate_camera
 from bodyschema.errors import ConfigError
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import RunResult
 from bodyschema.models import kinematics
 from bodyschema.models.jacobian_learner import JacobianLearner, JacobianLearnerConfig
 from bodyschema.models.jacobian_learner import babbling_pairs as jacobian_pairs
 from bodyschema.models.visuotactile_memory import MemoryConfig, RationalizationConfig, VisuotactileMemory
 from bodyschema.perception.markers import MarkerTracker
+from bodyschema.results import RunResult
 from bodyschema.rng import RngStreams
 from bodyschema.sensors.delay import TouchDelay
 
-__all__ = ["ToolUseConfig", "run", "figures", "SPEC"]
+__all__ = ["ToolUseConfig", "run", "SPEC"]
 
 NAME = "tool-use"
 
@@ -705,12 +704,6 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:  
     )
 
 
-def figures(result: RunResult, folder: Path) -> list[Path]:
-    """Draw Figs. 11, 12, 13, 15 and the timing-control figure from a saved run."""
-    from bodyschema.plots import tool_use as plots
-
-    return plots.all_figures(result, Path(folder))
-
 
 SPEC = registry.register(
     registry.ExperimentSpec(
@@ -726,7 +719,19 @@ SPEC = registry.register(
         ),
         config_cls=ToolUseConfig,
         run=run,
-        figures=figures,
+        figures="bodyschema.plots.tool_use",
+        sweep_presets=(
+            registry.SweepPreset(
+                "delay",
+                ("timing.visuotactile_delay_s=0.0,0.1,0.25,0.5,1.0",),
+                "incorporation rate against the delay between seen and felt contact (s)",
+            ),
+            registry.SweepPreset(
+                "length",
+                ("tool.length=0.05,0.1,0.15,0.2,0.25",),
+                "incorporation rate and J_c error against stick length (m)",
+            ),
+        ),
         comparisons=(
             registry.Comparison("stick_incorporated", "stick incorporated into the body schema", paper=True),
             registry.Comparison(

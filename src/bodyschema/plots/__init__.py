@@ -1,12 +1,14 @@
 """Figures of the papers, drawn from saved results.
 
 One function per paper figure, ``(result, ax) -> ax`` (or ``(result, fig)`` for multi-panel
-figures); they read a :class:`~bodyschema.experiments.results.RunResult` loaded from disk and never
-simulate.  :func:`save_figure` writes a figure atomically.
+figures); they read a :class:`~bodyschema.results.RunResult` loaded from disk and never
+simulate.  :func:`save_figure` writes a figure atomically; :func:`draw` draws every figure of a
+saved run through the plots module its experiment's spec names (``ExperimentSpec.figures``).
 """
 
 from __future__ import annotations
 
+import importlib
 import os
 from pathlib import Path
 
@@ -17,9 +19,23 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from bodyschema.experiments.results import atomic_path  # noqa: E402
+from bodyschema.experiments import registry  # noqa: E402
+from bodyschema.results import RunResult, atomic_path  # noqa: E402
 
-__all__ = ["save_figure", "new_figure", "plt"]
+__all__ = ["draw", "save_figure", "new_figure", "plt"]
+
+
+def draw(result: RunResult, folder: str | os.PathLike[str]) -> list[Path]:
+    """Draw every figure of the saved run ``result`` into ``folder`` (created if missing).
+
+    The experiment's spec names its plots module (``ExperimentSpec.figures``); that module's
+    ``draw_all(result, folder)`` draws the figures.
+    """
+    spec = registry.get(result.experiment)
+    module = importlib.import_module(spec.figures)
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    return list(module.draw_all(result, folder))
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (6.0, 4.0)):  # type: ignore[no-untyped-def]

@@ -19,11 +19,11 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.experiments.results import RunResult
 from bodyschema.plots import new_figure, save_figure
+from bodyschema.results import RunResult
 
 __all__ = [
-    "all_figures",
+    "draw_all",
     "fig9_body_perception",
     "fig13_feature_profiles",
     "fig14_touch_profiles",
@@ -213,7 +213,7 @@ def how_far(result: RunResult, path: Path) -> Path | None:
     return save_figure(fig, path)
 
 
-def all_figures(result: RunResult, folder: Path) -> list[Path]:
+def draw_all(result: RunResult, folder: Path) -> list[Path]:
     """Every figure of the experiment into ``folder``; returns the written paths."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)

@@ -1,6 +1,6 @@
 """Figures of the cutaneo-motor experiment (paper 001), drawn from a saved run.
 
-One function per figure; each takes the loaded :class:`~bodyschema.experiments.results.RunResult`
+One function per figure; each takes the loaded :class:`~bodyschema.results.RunResult`
 (and an axes or figure) and never simulates.  :func:`draw_all` writes every PNG.
 """
 
@@ -11,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.experiments.results import RunResult
 from bodyschema.plots import new_figure, save_figure
+from bodyschema.results import RunResult
 
 __all__ = [
     "draw_all",

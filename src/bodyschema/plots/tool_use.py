@@ -22,8 +22,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from bodyschema.experiments.results import RunResult
 from bodyschema.plots import new_figure, save_figure
+from bodyschema.results import RunResult
 
 __all__ = [
     "fig11_visuotactile_patterns",
@@ -31,7 +31,7 @@ __all__ = [
     "fig13_jacobian",
     "fig15_tool_reaching",
     "timing_control",
-    "all_figures",
+    "draw_all",
 ]
 
 
@@ -178,7 +178,7 @@ def timing_control(result: RunResult, ax: Axes) -> Axes:
     return ax
 
 
-def all_figures(result: RunResult, folder: Path) -> list[Path]:
+def draw_all(result: RunResult, folder: Path) -> list[Path]:
     """Every figure of the experiment as PNGs in ``folder``."""
     from bodyschema.plots import plt
 

@@ -21,8 +21,8 @@ from typing import Any
 
 from bodyschema.errors import InputError, UnknownNameError
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import RunResult, atomic_write_text, load_run
 from bodyschema.report.format import fmt, status_text
+from bodyschema.results import RunResult, atomic_write_text, load_run
 
 __all__ = ["build_report", "comparison_rows", "find_runs", "aggregate_value"]
 

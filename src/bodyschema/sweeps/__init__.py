@@ -16,14 +16,14 @@ from bodyschema.sweeps.aggregate import Stat, find_sweeps, mean_ci, write_tables
 from bodyschema.sweeps.backends import Backend, LocalBackend, RayBackend, make_backend
 from bodyschema.sweeps.driver import Failure, SweepOutcome, pending_cells, run_sweep
 from bodyschema.sweeps.grid import Cell, SweepPlan, expand_grid, parse_seeds, parse_vary, plan_sweep
-from bodyschema.sweeps.presets import PRESETS, Preset, get_preset
+from bodyschema.sweeps.presets import Preset, all_presets, get_preset
 
 __all__ = [
     "Backend",
     "Cell",
     "Failure",
     "LocalBackend",
-    "PRESETS",
+    "all_presets",
     "Preset",
     "RayBackend",
     "Stat",

@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from bodyschema.errors import InputError
-from bodyschema.experiments.results import atomic_write_text
+from bodyschema.results import atomic_write_text
 from bodyschema.sweeps.grid import Cell, expand_grid, value_text
 
 __all__ = [

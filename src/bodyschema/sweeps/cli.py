@@ -42,9 +42,9 @@ def add_sweep_parser(sub: Any) -> None:
         "ordinary run in DIR/<experiment>/<key=value,...>/seed-N. Complete cells are skipped when the "
         "same command is run again. Writes DIR/summary.csv, DIR/aggregate.csv and DIR/figures/.",
     )
-    from bodyschema.sweeps.presets import PRESETS
+    from bodyschema.sweeps.presets import all_presets
 
-    sw.epilog = "presets: " + "; ".join(f"{p.experiment} --preset {p.name} ({p.doc})" for p in PRESETS)
+    sw.epilog = "presets: " + "; ".join(f"{p.experiment} --preset {p.name} ({p.doc})" for p in all_presets())
     sw.add_argument("experiment", help="experiment name (see `bodyschema list`)")
     sw.add_argument(
         "--vary", action="append", default=[], metavar="KEY=V1,V2,...",

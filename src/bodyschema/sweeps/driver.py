@@ -33,7 +33,7 @@ from typing import Any
 
 from bodyschema.errors import InputError
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import atomic_write_text, is_complete
+from bodyschema.results import atomic_write_text, is_complete
 from bodyschema.sweeps.aggregate import find_sweeps, manifest_path, write_tables
 from bodyschema.sweeps.backends import Backend, WorkerLost, make_backend
 from bodyschema.sweeps.grid import Cell, SweepPlan

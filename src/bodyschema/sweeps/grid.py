@@ -260,7 +260,7 @@ def plan_sweep(
         ConfigError: For an unknown key (with the closest valid key) or an invalid value.
         InputError: For malformed ``--vary`` / ``--seeds``.
     """
-    from bodyschema.experiments.runner import build_config
+    from bodyschema.runs import build_config
 
     spec = registry.get(experiment)
     seed_tuple = (

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import RunResult, load_run
+from bodyschema.results import RunResult, load_run
 from bodyschema.sweeps.aggregate import SweepRecord, find_sweeps, mean_ci, summary_rows
 from bodyschema.sweeps.figures import figure_path
 from bodyschema.sweeps.grid import value_text

@@ -2,7 +2,7 @@
 
 :func:`run_cell` is the only function a backend ships to its workers (a process of the local pool or
 a Ray task), so both backends run exactly the same code and give the same files.  A cell is run by
-:func:`bodyschema.experiments.runner.execute` into a hidden staging folder beside its final one
+:func:`bodyschema.runs.execute` into a hidden staging folder beside its final one
 (``.seed-N.partial``), which is renamed onto ``seed-N`` only once the run, its ``metrics.json`` and its
 figures are written.  A cell folder therefore either is complete or does not exist; a worker killed
 half-way leaves only the hidden staging folder, which the next attempt removes first.
@@ -146,7 +146,7 @@ def run_cell(task: CellTask) -> CellOutcome:
     stage = staging_folder(final)
     try:
         _ensure_registered(task)
-        from bodyschema.experiments.runner import execute
+        from bodyschema.runs import execute
 
         shutil.rmtree(stage, ignore_errors=True)
         limits = _limit_threads()

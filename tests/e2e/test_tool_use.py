@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from bodyschema.cli import main
-from bodyschema.experiments.results import load_run
-from bodyschema.experiments.runner import execute
 from bodyschema.models import kinematics
+from bodyschema.results import load_run
+from bodyschema.runs import execute
 from bodyschema.sensors.delay import TouchDelay
 
 REQUIRED = {

@@ -13,9 +13,11 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from bodyschema import plots
+from bodyschema._version import __version__
 from bodyschema.config import Config, apply_overrides
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import RunResult, atomic_path, load_run, run_dir, save_run
+from bodyschema.results import RunResult, atomic_path, load_run, run_dir, save_run
 
 __all__ = ["build_config", "execute", "command_line"]
 
@@ -72,8 +74,6 @@ def execute(
     Returns:
         The saved result (as read back from disk, without series) and its folder.
     """
-    from bodyschema import __version__
-
     spec = registry.get(name)
     cfg = build_config(name, overrides, quick)
     ctx = ctx or registry.RunContext()
@@ -98,10 +98,7 @@ def execute(
         write_video(ctx.frames, folder / "video.mp4", fps=ctx.video_fps)
     save_run(result, folder)
     if figures:
-        saved = load_run(folder)
-        figdir = folder / "figures"
-        figdir.mkdir(parents=True, exist_ok=True)
-        spec.figures(saved, figdir)
+        plots.draw(load_run(folder), folder / "figures")
     return result, folder
 
 

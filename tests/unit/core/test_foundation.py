@@ -15,10 +15,10 @@ from bodyschema.cli import main
 from bodyschema.config import Config, apply_overrides, describe, param
 from bodyschema.errors import ConfigError, InputError, UnknownNameError
 from bodyschema.experiments import registry
-from bodyschema.experiments.results import RunResult, atomic_path, load_run, save_run
-from bodyschema.experiments.runner import execute
 from bodyschema.report import build_report
+from bodyschema.results import RunResult, atomic_path, load_run, save_run
 from bodyschema.rng import RngStreams, stream
+from bodyschema.runs import execute
 
 SRC = Path(bodyschema.__file__).parent
 

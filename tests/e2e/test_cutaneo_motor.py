@@ -12,7 +12,7 @@ import pytest
 from bodyschema.config import apply_overrides
 from bodyschema.errors import ConfigError
 from bodyschema.experiments import registry
-from bodyschema.experiments.runner import execute
+from bodyschema.runs import execute
 
 
 @pytest.fixture(scope="module")

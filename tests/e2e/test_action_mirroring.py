@@ -9,7 +9,7 @@ import pytest
 
 from bodyschema.errors import ConfigError
 from bodyschema.experiments import registry
-from bodyschema.experiments.runner import build_config, execute
+from bodyschema.runs import build_config, execute
 
 KEYS = (
     "mirroring_success_rate",
@@ -90,7 +90,7 @@ def test_quick_run_perceives_and_mirrors(quick_run):
 
 def test_same_seed_same_metrics(quick_run, tmp_path):
     """Same seed and config give the same metrics."""
-    from bodyschema.experiments.results import to_jsonable
+    from bodyschema.results import to_jsonable
 
     again, _ = execute("action-mirroring", seed=0, quick=True, out=tmp_path, figures=False)
     a = to_jsonable(quick_run[0].metrics)

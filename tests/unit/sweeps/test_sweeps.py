@@ -22,8 +22,8 @@ from bodyschema.errors import ConfigError, InputError, UnknownNameError
 from bodyschema.experiments import registry
 from bodyschema.report import build_report
 from bodyschema.sweeps import (
-    PRESETS,
     Preset,
+    all_presets,
     get_preset,
     mean_ci,
     parse_seeds,
@@ -33,7 +33,7 @@ from bodyschema.sweeps import (
 )
 from bodyschema.sweeps.grid import Cell, cell_label
 
-TESTS = Path(__file__).parent
+TESTS = Path(__file__).resolve().parents[2]  # tests/ (where sweep_slow.py lives)
 sweep_slow.install()
 
 
@@ -256,7 +256,7 @@ def test_failing_cells_are_isolated_and_listed(tmp_path: Path, capsys: pytest.Ca
 
 def test_cells_are_ordinary_runs(tmp_path: Path) -> None:
     """A cell folder holds what `run` writes, and its metrics equal a plain run with the same --set."""
-    from bodyschema.experiments.runner import execute
+    from bodyschema.runs import execute
 
     plan = plan_sweep("synthetic", ["noise.mu=2.5"], "4", quick=True, out=tmp_path / "sw")
     run_sweep(plan, workers=1, progress=False)
@@ -414,7 +414,7 @@ def test_killed_driver_then_rerun_completes_without_redoing(tmp_path: Path) -> N
 
 
 # ---------------------------------------------------------------- presets
-@pytest.mark.parametrize("preset", PRESETS, ids=lambda p: f"{p.experiment}-{p.name}")
+@pytest.mark.parametrize("preset", all_presets(), ids=lambda p: f"{p.experiment}-{p.name}")
 def test_paper_presets_validate_against_their_experiment(preset: Preset, tmp_path: Path) -> None:
     """Each paper preset names keys and values its experiment's config accepts."""
     if preset.experiment not in registry.names():
