@@ -1,4 +1,9 @@
-"""A fixed MuJoCo camera that returns RGB frames, as a CCD camera would.
+"""A fixed MuJoCo camera that returns RGB frames, as a CCD camera would; it attaches to any body.
+
+A :class:`Camera` renders one named ``<camera>`` of any compiled model: the planar arm's overhead
+camera, the humanoid's head camera and the fingertip rig's side camera are all this class
+(``body.attach(Camera(...))``), with a scene option for bodies that hide geom groups and a
+segmentation image for grading perception.
 
 One :class:`mujoco.Renderer` is created per camera and reused for every frame (creating one per frame
 costs an OpenGL context each time); call :meth:`Camera.close` (or use the camera as a context
@@ -27,12 +32,16 @@ class Camera:
         camera: Name of a ``<camera>`` in the model.
         width: Image width in pixels.
         height: Image height in pixels.
+        scene_option: A ``mujoco.MjvOption`` for every frame (e.g. to show a geom group that is
+            hidden by default), or ``None`` for MuJoCo's default.
 
     Raises:
         ConfigError: If the camera does not exist or the size exceeds the model's offscreen buffer.
     """
 
-    def __init__(self, model: Any, camera: str, width: int, height: int) -> None:
+    def __init__(
+        self, model: Any, camera: str, width: int, height: int, *, scene_option: Any = None
+    ) -> None:
         cam_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
         if cam_id < 0:
             names = [model.camera(i).name for i in range(model.ncam)]
@@ -47,6 +56,7 @@ class Camera:
         self.camera = camera
         self.width = int(width)
         self.height = int(height)
+        self.scene_option = scene_option
         self._renderer: Any = None
         self.frames_rendered = 0
 
@@ -71,10 +81,34 @@ class Camera:
             The image, shape (height, width, 3), uint8, top row first (a fresh array).
         """
         renderer = self._ensure()
-        renderer.update_scene(data, camera=self.camera)
+        self._update(renderer, data)
         img = renderer.render()
         self.frames_rendered += 1
         return np.array(img, dtype=np.uint8, copy=True)
+
+    def segmentation(self, data: Any) -> np.ndarray:
+        """MuJoCo's segmentation image of ``data``: object id and object type per pixel.
+
+        For grading perception only (it is simulator ground truth, not a sensor reading).
+
+        Returns:
+            Shape (height, width, 2), int32: ``[..., 0]`` the object id (-1 for background),
+            ``[..., 1]`` its ``mjtObj`` type.
+        """
+        renderer = self._ensure()
+        renderer.enable_segmentation_rendering()
+        try:
+            self._update(renderer, data)
+            img = np.array(renderer.render(), copy=True)
+        finally:
+            renderer.disable_segmentation_rendering()
+        return img.astype(np.int32)
+
+    def _update(self, renderer: Any, data: Any) -> None:
+        if self.scene_option is None:
+            renderer.update_scene(data, camera=self.camera)
+        else:
+            renderer.update_scene(data, camera=self.camera, scene_option=self.scene_option)
 
     def close(self) -> None:
         """Free the renderer's OpenGL context (idempotent)."""
