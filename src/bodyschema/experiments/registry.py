@@ -37,6 +37,7 @@ __all__ = [
     "register",
     "unregister",
     "get",
+    "find",
     "names",
     "registered",
     "lookup_metric",
@@ -243,6 +244,17 @@ def get(name: str) -> ExperimentSpec:
     hint = f"; did you mean {close[0]!r}?" if close else ""
     known = ", ".join(sorted(_REGISTRY)) or "none"
     raise UnknownNameError(f"unknown experiment {name!r}{hint} (known: {known})")
+
+
+def find(name: str) -> ExperimentSpec | None:
+    """The spec named ``name``, or ``None`` when no such experiment is registered.
+
+    For readers of saved results (reports, figures), which show a run of an experiment that is not
+    registered in this process without its paper values rather than failing.
+    """
+    if name not in _REGISTRY:
+        _load_builtins()
+    return _REGISTRY.get(name)
 
 
 def lookup_metric(metrics: Mapping[str, Any], key: str) -> Any:

@@ -9,19 +9,18 @@ are shown per parameter value as means with 95% confidence intervals, with the s
 
 from __future__ import annotations
 
-import base64
 import html
-import math
 import os
-import statistics
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
 
-from bodyschema.errors import InputError, UnknownNameError
+from bodyschema.errors import InputError
 from bodyschema.experiments import registry
-from bodyschema.report.format import fmt, status_text
+from bodyschema.report.format import fmt
+from bodyschema.report.rows import aggregate_value, comparison_rows
+from bodyschema.report.sweep import sweep_sections
+from bodyschema.report.table import comparison_table, figure_html
 from bodyschema.results import RunResult, atomic_write_text, load_run
 
 __all__ = ["build_report", "comparison_rows", "find_runs", "aggregate_value"]
@@ -43,67 +42,6 @@ def find_runs(root: str | os.PathLike[str]) -> list[RunResult]:
         runs.append((run.experiment, run.seed, str(mpath.parent), run))
     runs.sort(key=lambda r: (r[0], r[1], r[2]))
     return [r[3] for r in runs]
-
-
-def aggregate_value(values: Sequence[Any]) -> tuple[Any, str]:
-    """Combine one metric over seeds: mean and spread for numbers, the common value otherwise."""
-    vals = [v for v in values if v is not None]
-    if not vals:
-        return None, ""
-    if all(isinstance(v, bool) for v in vals):
-        n_true = sum(bool(v) for v in vals)
-        value = vals[0] if n_true in (0, len(vals)) else n_true / len(vals)
-        return value, (f"{n_true}/{len(vals)} runs" if len(vals) > 1 else "")
-    if all(isinstance(v, int | float) and not isinstance(v, bool) for v in vals):
-        nums = [float(v) for v in vals if math.isfinite(float(v))]
-        if not nums:
-            return None, ""
-        if len(nums) == 1:
-            return vals[0], ""
-        mean = statistics.fmean(nums)
-        sd = statistics.stdev(nums)
-        return mean, f"± {fmt(sd)} sd, n={len(nums)}, range {fmt(min(nums))}–{fmt(max(nums))}"
-    return vals[0], ("" if len(vals) == 1 else f"seed {0} shown of {len(vals)}")
-
-
-def _spec(name: str) -> registry.ExperimentSpec | None:
-    try:
-        return registry.get(name)
-    except UnknownNameError:
-        return None
-
-
-def comparison_rows(runs: Sequence[RunResult]) -> list[dict[str, Any]]:
-    """Rows ``{key, label, ours, spread, paper, target, status, unit}`` for runs of one experiment."""
-    if not runs:
-        return []
-    spec = _spec(runs[0].experiment)
-    comps: list[registry.Comparison] = list(spec.comparisons) if spec else []
-    seen = {c.key for c in comps}
-    for key in runs[0].metrics:  # metrics the spec does not list, shown after
-        if key not in seen:
-            comps.append(registry.Comparison(key=key, label=key, paper=runs[0].paper.get(key)))
-    rows = []
-    for c in comps:
-        values = [registry.lookup_metric(r.metrics, c.key) for r in runs]
-        ours, spread = aggregate_value(values)
-        paper = c.paper if c.paper is not None else registry.lookup_metric(runs[0].paper, c.key)
-        per_seed = [c.passes(v) for v in values]
-        checks = [p for p in per_seed if p is not None]
-        status = None if not checks else all(checks)
-        rows.append(
-            {
-                "key": c.key,
-                "label": c.label,
-                "ours": ours,
-                "spread": spread,
-                "paper": paper,
-                "target": c.target_text(),
-                "status": status,
-                "unit": c.unit,
-            }
-        )
-    return rows
 
 
 def _by_experiment(runs: Sequence[RunResult]) -> dict[str, list[RunResult]]:
@@ -130,22 +68,12 @@ def _md(groups: Mapping[str, list[RunResult]], root: Path) -> str:
     lines.append(f"Built by `bodyschema report {root}` from the runs saved under this folder.")
     lines.append("")
     for name, runs in groups.items():
-        spec = _spec(name)
+        spec = registry.find(name)
         lines += [f"## {name}" + (f": {spec.title}" if spec else ""), ""]
         if spec:
             lines += [spec.summary, ""]
         lines += [_timing(runs), ""]
-        lines += ["| quantity | ours | paper | target | |", "|---|---|---|---|---|"]
-        for row in comparison_rows(runs):
-            ours = fmt(row["ours"]) + (
-                f" {row['unit']}" if row["unit"] and row["ours"] is not None else ""
-            )
-            if row["spread"]:
-                ours += f" ({row['spread']})"
-            lines.append(
-                f"| {row['label']} | {ours} | {fmt(row['paper'])} | {row['target']} "
-                f"| {status_text(row['status'])} |"
-            )
+        lines += [comparison_table(comparison_rows(runs)).markdown()]
         lines += ["", "Commands:", ""]
         lines += [f"- `{r.command}`" for r in runs if r.command]
         lines.append("")
@@ -175,34 +103,16 @@ def _html(groups: Mapping[str, list[RunResult]], root: Path) -> str:
         f"<p>Built by <code>bodyschema report {e(str(root))}</code> from the saved runs.</p>",
     ]
     for name, runs in groups.items():
-        spec = _spec(name)
+        spec = registry.find(name)
         out.append(f"<h2>{e(name)}{': ' + e(spec.title) if spec else ''}</h2>")
         if spec:
             out.append(f"<p>{e(spec.summary)}</p>")
         out.append(f"<p>{e(_timing(runs))}</p>")
-        out.append(
-            "<table><tr><th>quantity</th><th>ours</th><th>paper</th><th>target</th><th></th></tr>"
-        )
-        for row in comparison_rows(runs):
-            ours = fmt(row["ours"]) + (
-                f" {row['unit']}" if row["unit"] and row["ours"] is not None else ""
-            )
-            if row["spread"]:
-                ours += f" ({row['spread']})"
-            st = status_text(row["status"])
-            out.append(
-                f"<tr><td>{e(row['label'])}</td><td>{e(ours)}</td><td>{e(fmt(row['paper']))}</td>"
-                f"<td>{e(row['target'])}</td><td class='{st}'>{st}</td></tr>"
-            )
-        out.append("</table><p>Commands:</p><ul>")
+        out.append(comparison_table(comparison_rows(runs)).html())
+        out.append("<p>Commands:</p><ul>")
         out += [f"<li><code>{e(r.command)}</code></li>" for r in runs if r.command]
         out.append("</ul>")
-        for fig in _figures(runs[0]):
-            data = base64.b64encode(fig.read_bytes()).decode("ascii")
-            out.append(
-                f"<figure><img alt='{e(fig.stem)}' src='data:image/png;base64,{data}'>"
-                f"<figcaption>{e(fig.stem)} (seed {runs[0].seed})</figcaption></figure>"
-            )
+        out += [figure_html(fig, f"{fig.stem} (seed {runs[0].seed})") for fig in _figures(runs[0])]
     out.append("</body></html>")
     return "\n".join(out)
 
@@ -219,9 +129,7 @@ def build_report(root: str | os.PathLike[str]) -> tuple[Path, Path]:
         raise InputError(f"{root}: no finished runs found (no */seed-*/metrics.json below it)")
     groups = _by_experiment(runs)
     # A sweep folder (`bodyschema sweep`, `reproduce --seeds N`): its experiments are shown per
-    # parameter value, as means with 95% confidence intervals (bodyschema.sweeps.report).
-    from bodyschema.sweeps.report import sweep_sections
-
+    # parameter value, as means with 95% confidence intervals (bodyschema.report.sweep).
     sweeps = sweep_sections(root)
     swept = {s.experiment for s in sweeps}
     groups = {name: group for name, group in groups.items() if name not in swept}

@@ -12,10 +12,11 @@ varied parameter.  A sweep run again skips its complete cells.  See :mod:`bodysc
 for the folder layout and :mod:`bodyschema.sweeps.aggregate` for the tables.
 """
 
-from bodyschema.sweeps.aggregate import Stat, find_sweeps, mean_ci, write_tables
+from bodyschema.results.sweep import Cell, Stat, expand_grid, find_sweeps, mean_ci
+from bodyschema.sweeps.aggregate import write_tables
 from bodyschema.sweeps.backends import Backend, LocalBackend, RayBackend, make_backend
 from bodyschema.sweeps.driver import Failure, SweepOutcome, pending_cells, run_sweep
-from bodyschema.sweeps.grid import Cell, SweepPlan, expand_grid, parse_seeds, parse_vary, plan_sweep
+from bodyschema.sweeps.grid import SweepPlan, parse_seeds, parse_vary, plan_sweep
 from bodyschema.sweeps.presets import Preset, all_presets, get_preset
 
 __all__ = [

@@ -34,9 +34,10 @@ from typing import Any
 from bodyschema.errors import InputError
 from bodyschema.experiments import registry
 from bodyschema.results import atomic_write_text, is_complete
-from bodyschema.sweeps.aggregate import find_sweeps, manifest_path, write_tables
+from bodyschema.results.sweep import Cell, find_sweeps, manifest_path
+from bodyschema.sweeps.aggregate import write_tables
 from bodyschema.sweeps.backends import Backend, WorkerLost, make_backend
-from bodyschema.sweeps.grid import Cell, SweepPlan
+from bodyschema.sweeps.grid import SweepPlan
 from bodyschema.sweeps.worker import CellOutcome, CellTask, spec_module, staging_folder
 
 __all__ = ["SweepOutcome", "Failure", "run_sweep", "pending_cells"]
@@ -255,7 +256,7 @@ def run_sweep(
 
 
 def _finish(plan: SweepPlan, outcome: SweepOutcome) -> None:
-    from bodyschema.sweeps.figures import sweep_figures
+    from bodyschema.plots.sweep import sweep_figures
 
     outcome.summary, outcome.aggregate = write_tables(plan.root)
     keys = [k for k, _ in plan.vary]

@@ -5,26 +5,16 @@ repeats every combination over seeds (``--seeds 0:10``).  :func:`plan_sweep` par
 everything against the experiment's config *before* anything runs, and expands the grid into
 :class:`Cell` objects, one seeded run each.
 
-Folder layout below the sweep folder ``DIR``::
-
-    DIR/<experiment>/<key1=v1,key2=v2>/seed-<N>/   one cell: an ordinary run folder, as `run` writes it
-    DIR/<experiment>/seed-<N>/                     the same when nothing is varied (a seeds-only sweep)
-    DIR/<experiment>/sweep-<key1,key2>.json        the sweep's manifest (grid, seeds, failures);
-                                                   sweep.json for a seeds-only sweep
-
-The cell folder name joins ``key=value`` in the order of the ``--vary`` options with commas.  Values
-are written as JSON scalars (``0.1``, ``true``, ``left`` for strings); any character other than
-letters, digits and ``. _ + -`` is percent-encoded (``/`` becomes ``%2F``), so every name is a
-single safe path component.
+Folders, manifests and their names are described in :mod:`bodyschema.results.sweep` and
+:mod:`bodyschema.results.naming`.
 """
 
 from __future__ import annotations
 
 import itertools
-import json
 import math
 import shlex
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -32,79 +22,15 @@ from typing import Any
 from bodyschema.config import apply_overrides, flatten, parse_assignment
 from bodyschema.errors import ConfigError, InputError
 from bodyschema.experiments import registry
+from bodyschema.results.naming import value_text
+from bodyschema.results.sweep import Cell, expand_grid
 
 __all__ = [
-    "Cell",
     "SweepPlan",
     "parse_vary",
     "parse_seeds",
-    "expand_grid",
-    "cell_label",
-    "override_text",
     "plan_sweep",
 ]
-
-_SAFE = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._+-")
-
-
-def _encode(text: str) -> str:
-    return "".join(c if c in _SAFE else "".join(f"%{b:02X}" for b in c.encode()) for c in text)
-
-
-def value_text(value: Any) -> str:
-    """A config value as written in folder names and tables (``0.1``, ``true``, ``left``)."""
-    return value if isinstance(value, str) else json.dumps(value)
-
-
-def override_text(key: str, value: Any) -> str:
-    """The ``--set`` string that gives ``key`` exactly ``value`` (strings unquoted when safe)."""
-    if isinstance(value, str) and parse_assignment(f"{key}={value}")[1] == value:
-        return f"{key}={value}"
-    return f"{key}={json.dumps(value)}"
-
-
-def cell_label(params: Sequence[tuple[str, Any]]) -> str:
-    """The folder name of a parameter combination: ``key1=v1,key2=v2`` (``""`` if none)."""
-    return ",".join(f"{_encode(k)}={_encode(value_text(v))}" for k, v in params)
-
-
-@dataclass(frozen=True)
-class Cell:
-    """One seeded run of a sweep.
-
-    Attributes:
-        experiment: Registered experiment name.
-        params: The varied ``(dotted key, value)`` pairs, in ``--vary`` order.
-        seed: Run seed.
-    """
-
-    experiment: str
-    params: tuple[tuple[str, Any], ...]
-    seed: int
-
-    @property
-    def label(self) -> str:
-        """Folder name of the parameter combination (``""`` when nothing is varied)."""
-        return cell_label(self.params)
-
-    @property
-    def overrides(self) -> list[str]:
-        """The varied values as ``--set`` strings."""
-        return [override_text(k, v) for k, v in self.params]
-
-    def folder(self, root: str | Path) -> Path:
-        """The run folder of this cell below the sweep folder ``root``."""
-        base = Path(root) / self.experiment
-        if self.params:
-            base = base / self.label
-        return base / f"seed-{self.seed}"
-
-    def __str__(self) -> str:
-        where = ", ".join(f"{k}={value_text(v)}" for k, v in self.params)
-        return f"{self.experiment} [{where}] seed {self.seed}" if where else (
-            f"{self.experiment} seed {self.seed}"
-        )
-
 
 @dataclass(frozen=True)
 class SweepPlan:
@@ -211,19 +137,6 @@ def parse_vary(text: str) -> tuple[str, tuple[Any, ...]]:
         raise InputError(f"--vary {text!r}: empty value; give values separated by commas")
     values = tuple(parse_assignment(f"{key}={v}")[1] for v in items)
     return key, values
-
-
-def expand_grid(
-    experiment: str, vary: Sequence[tuple[str, Sequence[Any]]], seeds: Iterable[int]
-) -> tuple[Cell, ...]:
-    """Every combination of the varied values (in ``--vary`` order, last key fastest) times seeds."""
-    keys = [k for k, _ in vary]
-    seeds = tuple(seeds)
-    cells: list[Cell] = []
-    for combo in itertools.product(*[tuple(v) for _, v in vary]):
-        params = tuple(zip(keys, combo, strict=True))
-        cells.extend(Cell(experiment, params, int(s)) for s in seeds)
-    return tuple(cells)
 
 
 def _same(a: Any, b: Any) -> bool:

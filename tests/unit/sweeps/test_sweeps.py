@@ -21,6 +21,8 @@ from bodyschema.cli import main
 from bodyschema.errors import ConfigError, InputError, UnknownNameError
 from bodyschema.experiments import registry
 from bodyschema.report import build_report
+from bodyschema.results.naming import cell_label
+from bodyschema.results.sweep import Cell
 from bodyschema.sweeps import (
     Preset,
     all_presets,
@@ -31,7 +33,6 @@ from bodyschema.sweeps import (
     plan_sweep,
     run_sweep,
 )
-from bodyschema.sweeps.grid import Cell, cell_label
 
 TESTS = Path(__file__).resolve().parents[2]  # tests/ (where sweep_slow.py lives)
 sweep_slow.install()

@@ -1,6 +1,6 @@
 """One figure per varied parameter: each compared metric against the parameter, with 95% bands.
 
-Drawn from the saved cells only (through :mod:`bodyschema.sweeps.aggregate`), never from a live
+Drawn from the saved cells only (through :mod:`bodyschema.results.sweep`), never from a live
 run.  A numeric parameter gives lines with a shaded confidence band; a categorical one (``left`` /
 ``right``) gives points with confidence bars.  With several varied parameters, each combination of
 the others is its own line.  The paper's value, where it is a number, is a dashed line.
@@ -13,10 +13,11 @@ from pathlib import Path
 from typing import Any
 
 from bodyschema.experiments import registry
-from bodyschema.sweeps.aggregate import CellRow, Stat, SweepRecord, aggregate, summary_rows
-from bodyschema.sweeps.grid import value_text
+from bodyschema.plots import new_figure, save_figure
+from bodyschema.results.naming import value_text
+from bodyschema.results.sweep import CellRow, Stat, SweepRecord, aggregate, summary_rows
 
-__all__ = ["figure_metrics", "sweep_figures", "figure_path"]
+__all__ = ["figure_metrics", "sweep_figures", "figure_path", "metric_label", "paper_value"]
 
 MAX_PANELS = 6
 
@@ -31,11 +32,8 @@ def figure_metrics(experiment: str, rows: Sequence[CellRow]) -> list[str]:
         present += [
             k for k, v in r.metrics.items() if isinstance(v, bool | int | float) and k not in present
         ]
-    try:
-        spec = registry.get(experiment)
-        compared = [c.key for c in spec.comparisons if c.key in present]
-    except Exception:
-        compared = []
+    spec = registry.find(experiment)
+    compared = [c.key for c in spec.comparisons if c.key in present] if spec else []
     return (compared or present)[:MAX_PANELS]
 
 
@@ -44,24 +42,22 @@ def figure_path(root: str | Path, experiment: str, key: str) -> Path:
     return Path(root) / "figures" / f"{experiment}-{key}.png"
 
 
-def _label(experiment: str, key: str) -> str:
-    try:
-        for c in registry.get(experiment).comparisons:
-            if c.key == key:
-                return c.label + (f" [{c.unit}]" if c.unit else "")
-    except Exception:
-        pass
+def metric_label(experiment: str, key: str) -> str:
+    """The compared quantity's label and unit, or the key when the spec does not compare it."""
+    spec = registry.find(experiment)
+    for c in spec.comparisons if spec else ():
+        if c.key == key:
+            return c.label + (f" [{c.unit}]" if c.unit else "")
     return key
 
 
-def _paper(experiment: str, key: str, rows: Sequence[CellRow]) -> float | None:
+def paper_value(experiment: str, key: str, rows: Sequence[CellRow]) -> float | None:
+    """The paper's number for metric ``key`` (from the spec, else the runs' ``paper``), if a number."""
     value: Any = None
-    try:
-        for c in registry.get(experiment).comparisons:
-            if c.key == key and c.paper is not None:
-                value = c.paper
-    except Exception:
-        pass
+    spec = registry.find(experiment)
+    for c in spec.comparisons if spec else ():
+        if c.key == key and c.paper is not None:
+            value = c.paper
     if value is None:
         for r in rows:
             if r.paper:
@@ -74,8 +70,6 @@ def _paper(experiment: str, key: str, rows: Sequence[CellRow]) -> float | None:
 
 def sweep_figures(record: SweepRecord) -> list[Path]:
     """Draw ``root/figures/<experiment>-<key>.png`` for every varied key; returns the paths."""
-    from bodyschema.plots import new_figure, save_figure
-
     rows = summary_rows(record)
     stats = aggregate(rows)
     metrics = figure_metrics(record.experiment, rows)
@@ -115,14 +109,14 @@ def sweep_figures(record: SweepRecord) -> list[Path]:
                     err = [[m - lo_ for m, lo_ in zip(mean, lo, strict=True)],
                            [hi_ - m for m, hi_ in zip(mean, hi, strict=True)]]
                     ax.errorbar(px, mean, yerr=err, fmt="o", capsize=4, label=name)
-            paper = _paper(record.experiment, metric, rows)
+            paper = paper_value(record.experiment, metric, rows)
             if paper is not None:
                 ax.axhline(paper, color="k", linestyle="--", linewidth=1, label="paper")
             if not numeric:
                 ax.set_xticks(xs, [value_text(v) for v in values])
                 ax.set_xlim(-0.5, len(values) - 0.5)
             ax.set_xlabel(key)
-            ax.set_ylabel(_label(record.experiment, metric))
+            ax.set_ylabel(metric_label(record.experiment, metric))
             ax.grid(alpha=0.3)
             if i == 0:
                 ax.legend(fontsize=7)

@@ -6,13 +6,12 @@ value with the main quantities as ``mean [95% CI]`` (the paper's value in the co
 figure of each varied parameter, the failed cells with their error lines, then one full table per
 parameter combination (a single table for a seeds-only sweep such as ``reproduce --seeds N``) whose
 "ours" column is ``mean [95% CI low, high] (n)`` over the complete seeds.  The rows, paper values,
-targets and pass marks come from :func:`bodyschema.report.build.comparison_rows`, so they read like
+targets and pass marks come from :func:`bodyschema.report.rows.comparison_rows`, so they read like
 the single-run report.
 """
 
 from __future__ import annotations
 
-import base64
 import html
 import os
 from dataclasses import dataclass
@@ -20,10 +19,13 @@ from pathlib import Path
 from typing import Any
 
 from bodyschema.experiments import registry
+from bodyschema.plots.sweep import figure_metrics, figure_path, metric_label, paper_value
+from bodyschema.report.format import fmt
+from bodyschema.report.rows import comparison_rows
+from bodyschema.report.table import Cell, Table, comparison_table, figure_html
 from bodyschema.results import RunResult, load_run
-from bodyschema.sweeps.aggregate import SweepRecord, find_sweeps, mean_ci, summary_rows
-from bodyschema.sweeps.figures import figure_path
-from bodyschema.sweeps.grid import value_text
+from bodyschema.results.naming import value_text
+from bodyschema.results.sweep import SweepRecord, aggregate, find_sweeps, mean_ci, summary_rows
 
 __all__ = ["SweepSection", "sweep_sections", "ci_text"]
 
@@ -41,8 +43,6 @@ class SweepSection:
 
 def ci_text(values: list[Any]) -> str:
     """``"[low, high] 95% CI, n=N"`` of numbers / booleans over seeds (``""`` if not numeric)."""
-    from bodyschema.report.format import fmt
-
     nums = [float(v) for v in values if isinstance(v, bool | int | float)]
     st = mean_ci(nums)
     if st is None or st.n < 2:
@@ -50,16 +50,7 @@ def ci_text(values: list[Any]) -> str:
     return f"[{fmt(st.low)}, {fmt(st.high)}] 95% CI, n={st.n}"
 
 
-def _spec(name: str) -> registry.ExperimentSpec | None:
-    try:
-        return registry.get(name)
-    except Exception:
-        return None
-
-
 def _tables(record: SweepRecord) -> list[tuple[str, list[dict[str, Any]], list[RunResult]]]:
-    from bodyschema.report.build import comparison_rows
-
     groups: dict[str, list[RunResult]] = {}
     titles: dict[str, str] = {}
     for row in summary_rows(record):
@@ -76,15 +67,6 @@ def _tables(record: SweepRecord) -> list[tuple[str, list[dict[str, Any]], list[R
             r["ci"] = ci_text(values)
         out.append((titles[label], rows, runs))
     return out
-
-
-def _ours(row: dict[str, Any]) -> str:
-    from bodyschema.report.format import fmt
-
-    text = fmt(row["ours"]) + (f" {row['unit']}" if row["unit"] and row["ours"] is not None else "")
-    if row.get("ci"):
-        return f"{text} {row['ci']}"
-    return f"{text} ({row['spread']})" if row.get("spread") else text  # e.g. "seed 0 shown of 2"
 
 
 def _header(record: SweepRecord) -> list[str]:
@@ -111,23 +93,20 @@ def _header(record: SweepRecord) -> list[str]:
 def _overview(record: SweepRecord) -> tuple[list[str], list[list[str]]]:
     """Header and rows of the overview: one row per parameter value, the main quantities as
     ``mean [95% CI]`` with the paper's value in the column header."""
-    from bodyschema.report.format import fmt
-    from bodyschema.sweeps.aggregate import aggregate
-    from bodyschema.sweeps.figures import _label, _paper, figure_metrics
-
     rows = summary_rows(record)
     metrics = figure_metrics(record.experiment, rows)[:OVERVIEW_COLUMNS]
     stats = {(c.label, k): st for c, k, st in aggregate(rows)}
-    spec = _spec(record.experiment)
+    spec = registry.find(record.experiment)
     papers = {c.key: c.paper for c in spec.comparisons} if spec else {}
     head = list(record.keys) + ["seeds"]
     for m in metrics:
         paper = papers.get(m)
         if paper is None:
-            paper = _paper(record.experiment, m, rows)
-        head.append(_label(record.experiment, m) + (f" (paper: {fmt(paper)})" if paper is not None else ""))
-    body: list[list[str]] = []
-    seen: dict[str, list[str]] = {}
+            paper = paper_value(record.experiment, m, rows)
+        label = metric_label(record.experiment, m)
+        head.append(label + (f" (paper: {fmt(paper)})" if paper is not None else ""))
+    body: list[list[str | Cell]] = []
+    seen: dict[str, list[str | Cell]] = {}
     for r in rows:
         if r.cell.label in seen:
             continue
@@ -148,15 +127,13 @@ def _overview(record: SweepRecord) -> tuple[list[str], list[list[str]]]:
 
 
 def _title(record: SweepRecord) -> str:
-    spec = _spec(record.experiment)
+    spec = registry.find(record.experiment)
     what = f"sweep over {', '.join(record.keys)}" if record.keys else f"{len(record.seeds)} seeds"
     return f"{record.experiment}" + (f": {spec.title}" if spec else "") + f" ({what})"
 
 
 def _md(record: SweepRecord, root: Path) -> str:
-    from bodyschema.report.format import fmt, status_text
-
-    spec = _spec(record.experiment)
+    spec = registry.find(record.experiment)
     lines = [f"## {_title(record)}", ""]
     if spec:
         lines += [spec.summary, ""]
@@ -165,9 +142,7 @@ def _md(record: SweepRecord, root: Path) -> str:
         lines += [line, ""]
     if record.keys:
         head, body = _overview(record)
-        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(row) + " |" for row in body]
-        lines.append("")
+        lines += [Table(head, list(body)).markdown(), ""]
     for key, _ in record.vary:
         fig = figure_path(record.root, record.experiment, key)
         if fig.is_file():
@@ -183,21 +158,13 @@ def _md(record: SweepRecord, root: Path) -> str:
         if not rows:
             lines += ["No complete run.", ""]
             continue
-        lines += ["| quantity | ours | paper | target | |", "|---|---|---|---|---|"]
-        for r in rows:
-            lines.append(
-                f"| {r['label']} | {_ours(r)} | {fmt(r['paper'])} | {r['target']} "
-                f"| {status_text(r['status'])} |"
-            )
-        lines.append("")
+        lines += [comparison_table(rows).markdown(), ""]
     return "\n".join(lines) + "\n"
 
 
 def _html(record: SweepRecord) -> str:
-    from bodyschema.report.format import fmt, status_text
-
     e = html.escape
-    spec = _spec(record.experiment)
+    spec = registry.find(record.experiment)
     out = [f"<h2>{e(_title(record))}</h2>"]
     if spec:
         out.append(f"<p>{e(spec.summary)}</p>")
@@ -205,17 +172,11 @@ def _html(record: SweepRecord) -> str:
     out += [f"<p>{e(line)}</p>" for line in _header(record)]
     if record.keys:
         head, body = _overview(record)
-        out.append("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>")
-        out += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in row) + "</tr>" for row in body]
-        out.append("</table>")
+        out.append(Table(head, list(body)).html())
     for key, _ in record.vary:
         fig = figure_path(record.root, record.experiment, key)
         if fig.is_file():
-            data = base64.b64encode(fig.read_bytes()).decode("ascii")
-            out.append(
-                f"<figure><img alt='{e(fig.stem)}' src='data:image/png;base64,{data}'>"
-                f"<figcaption>{e(record.experiment)} against {e(key)}</figcaption></figure>"
-            )
+            out.append(figure_html(fig, f"{record.experiment} against {key}"))
     if record.failures:
         out.append("<p>Failed cells:</p><ul>")
         out += [
@@ -229,14 +190,7 @@ def _html(record: SweepRecord) -> str:
         if not rows:
             out.append("<p>No complete run.</p>")
             continue
-        out.append("<table><tr><th>quantity</th><th>ours</th><th>paper</th><th>target</th><th></th></tr>")
-        for r in rows:
-            st = status_text(r["status"])
-            out.append(
-                f"<tr><td>{e(r['label'])}</td><td>{e(_ours(r))}</td><td>{e(fmt(r['paper']))}</td>"
-                f"<td>{e(r['target'])}</td><td class='{st}'>{st}</td></tr>"
-            )
-        out.append("</table>")
+        out.append(comparison_table(rows).html())
     return "\n".join(out)
 
 

@@ -30,9 +30,18 @@ from rich.progress import (
     TextColumn,
     TimeElapsedColumn,
 )
-from rich.table import Table
 
+from bodyschema._version import __version__
+from bodyschema.cli.sweep import add_sweep_parser, cmd_sweep, reproduce_over_seeds
+from bodyschema.config import describe
 from bodyschema.errors import BodySchemaError
+from bodyschema.experiments import registry
+from bodyschema.report import build_report
+from bodyschema.report.format import fmt
+from bodyschema.report.rows import comparison_rows
+from bodyschema.report.table import Table, comparison_table
+from bodyschema.results import load_run
+from bodyschema.runs import build_config, execute
 
 __all__ = ["main", "build_parser"]
 
@@ -58,7 +67,6 @@ def _seed(text: str) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``bodyschema`` command."""
-    from bodyschema._version import __version__
 
     p = _Parser(
         prog="bodyschema", description="Developmental body-schema learning in simulated robots."
@@ -102,7 +110,6 @@ def build_parser() -> argparse.ArgumentParser:
         "--workers", type=_seed, default=None, help="with --seeds: runs at a time (default: CPUs)"
     )
 
-    from bodyschema.sweeps.cli import add_sweep_parser
 
     add_sweep_parser(sub)
 
@@ -138,29 +145,6 @@ def _progress(console: Console) -> Progress:
     )
 
 
-def _comparison_table(result: Any, title: str) -> Table:
-    from bodyschema.report.build import comparison_rows
-    from bodyschema.report.format import fmt, status_text
-
-    t = Table(title=title, show_lines=False)
-    for col in ("quantity", "ours", "paper", "target", ""):
-        t.add_column(col)
-    for row in comparison_rows([result]):
-        ours = fmt(row["ours"]) + (
-            f" {row['unit']}" if row["unit"] and row["ours"] is not None else ""
-        )
-        st = status_text(row["status"])
-        style = {"pass": "green", "FAIL": "bold red"}.get(st, "")
-        t.add_row(
-            row["label"],
-            ours,
-            fmt(row["paper"]),
-            row["target"],
-            f"[{style}]{st}[/]" if style else st,
-        )
-    return t
-
-
 def _run_one(
     name: str,
     seed: int,
@@ -170,9 +154,6 @@ def _run_one(
     video: bool,
     console: Console,
 ) -> Any:
-    from bodyschema.experiments import registry
-    from bodyschema.results import load_run
-    from bodyschema.runs import build_config, execute
 
     build_config(name, overrides, quick)  # validate before any work or output
     with _progress(console) as progress:
@@ -180,7 +161,8 @@ def _run_one(
         ctx = registry.RunContext(on_progress=sink.on_progress, on_phase=sink.on_phase, video=video)
         _, folder = execute(name, seed, overrides, quick=quick, out=out, ctx=ctx)
     saved = load_run(folder, series=False)
-    console.print(_comparison_table(saved, f"{name}, seed {seed}: ours beside the paper"))
+    title = f"{name}, seed {seed}: ours beside the paper"
+    console.print(comparison_table(comparison_rows([saved]), title).rich())
     console.print(
         f"robot time {saved.sim_time_s:.1f} s in {saved.wall_time_s:.1f} s wall time: "
         f"[bold]{saved.speedup:.1f}x faster than robot time[/]"
@@ -190,18 +172,13 @@ def _run_one(
 
 
 def _cmd_list(args: argparse.Namespace, console: Console) -> int:
-    from bodyschema.config import describe
-    from bodyschema.experiments import registry
-    from bodyschema.report.format import fmt
-
     names = [args.experiment] if args.experiment else registry.names()
     for name in names:
         spec = registry.get(name)
-        t = Table(title=f"{spec.name}: {spec.title}", title_justify="left")
-        for col in ("key", "default", "unit", "symbol", "paper", "meaning"):
-            t.add_column(col, overflow="fold")
+        columns = ["key", "default", "unit", "symbol", "paper", "meaning"]
+        t = Table(columns, title=f"{spec.name}: {spec.title}")
         for row in describe(spec.config_cls):
-            t.add_row(
+            t.add(
                 row["key"],
                 fmt(row["default"]),
                 row["unit"],
@@ -209,7 +186,7 @@ def _cmd_list(args: argparse.Namespace, console: Console) -> int:
                 fmt(row["paper"]) if row["paper"] is not None else "",
                 row["doc"],
             )
-        console.print(t)
+        console.print(t.rich())
     return 0
 
 
@@ -219,12 +196,7 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace, console: Console) -> int:
-    from bodyschema.experiments import registry
-    from bodyschema.report import build_report
-
     if args.seeds is not None:
-        from bodyschema.sweeps.cli import reproduce_over_seeds
-
         if args.seeds < 1:
             raise BodySchemaError(f"--seeds {args.seeds}: give at least 1 seed")
         return reproduce_over_seeds(args.out, args.seeds, args.quick, console, workers=args.workers or None)
@@ -241,7 +213,6 @@ def _cmd_reproduce(args: argparse.Namespace, console: Console) -> int:
 
 
 def _cmd_report(args: argparse.Namespace, console: Console) -> int:
-    from bodyschema.report import build_report
 
     md, html = build_report(Path(args.dir))
     console.print(f"report: {md} and {html}")
@@ -249,7 +220,6 @@ def _cmd_report(args: argparse.Namespace, console: Console) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace, console: Console) -> int:
-    from bodyschema.sweeps.cli import cmd_sweep
 
     return cmd_sweep(args, console)
 
@@ -259,7 +229,7 @@ _COMMANDS = {
     "run": _cmd_run,
     "reproduce": _cmd_reproduce,
     "report": _cmd_report,
-    "sweep": _cmd_sweep,
+    "sweep": cmd_sweep,
 }
 
 

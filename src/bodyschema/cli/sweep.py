@@ -17,6 +17,12 @@ from pathlib import Path
 from typing import Any
 
 from bodyschema.errors import BodySchemaError, InputError
+from bodyschema.experiments import registry
+from bodyschema.report import build_report
+from bodyschema.sweeps.backends import BACKENDS, make_backend
+from bodyschema.sweeps.driver import run_sweep
+from bodyschema.sweeps.grid import plan_sweep
+from bodyschema.sweeps.presets import all_presets, get_preset
 
 __all__ = ["add_sweep_parser", "cmd_sweep", "reproduce_over_seeds", "print_outcome"]
 
@@ -33,7 +39,6 @@ def _workers(text: str) -> int:
 
 def add_sweep_parser(sub: Any) -> None:
     """Add the ``sweep`` subcommand to the subparsers ``sub``."""
-    from bodyschema.sweeps.backends import BACKENDS
 
     sw = sub.add_parser(
         "sweep",
@@ -42,7 +47,6 @@ def add_sweep_parser(sub: Any) -> None:
         "ordinary run in DIR/<experiment>/<key=value,...>/seed-N. Complete cells are skipped when the "
         "same command is run again. Writes DIR/summary.csv, DIR/aggregate.csv and DIR/figures/.",
     )
-    from bodyschema.sweeps.presets import all_presets
 
     sw.epilog = "presets: " + "; ".join(f"{p.experiment} --preset {p.name} ({p.doc})" for p in all_presets())
     sw.add_argument("experiment", help="experiment name (see `bodyschema list`)")
@@ -85,20 +89,13 @@ def print_outcome(outcome: Any, console: Any) -> None:
 
 def cmd_sweep(args: argparse.Namespace, console: Any) -> int:
     """``bodyschema sweep``: exit 0 when every cell is complete, 1 when some failed."""
-    from bodyschema.sweeps.driver import run_sweep
-    from bodyschema.sweeps.grid import plan_sweep
-    from bodyschema.sweeps.presets import get_preset
-
     vary = list(args.vary)
     if args.preset:
-        from bodyschema.experiments import registry
-
         name = registry.get(args.experiment).name
         vary = list(get_preset(name, args.preset).vary) + vary
     if args.address is not None and args.backend != "ray":
         raise InputError("--address is for --backend ray; drop it or add --backend ray")
     plan = plan_sweep(args.experiment, vary, args.seeds, sets=args.overrides, quick=args.quick, out=args.out)
-    from bodyschema.sweeps.backends import make_backend
 
     backend = make_backend(args.backend, args.workers, args.address)
     console.print(
@@ -122,12 +119,6 @@ def reproduce_over_seeds(
     Returns:
         0 when every run completed, 1 when some failed.
     """
-    from bodyschema.experiments import registry
-    from bodyschema.report import build_report
-    from bodyschema.sweeps.backends import make_backend
-    from bodyschema.sweeps.driver import run_sweep
-    from bodyschema.sweeps.grid import plan_sweep
-
     names = registry.names()
     if not names:
         raise BodySchemaError("no experiments are registered")
