@@ -139,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
     import scipy.stats  # noqa: F401
 
     import bodyschema.plots  # noqa: F401
-    import bodyschema.sweeps.figures  # noqa: F401
+    import bodyschema.plots.sweep  # noqa: F401
 
     counts = [int(w) for w in args.workers.split(",")]
     load0 = os.getloadavg()
