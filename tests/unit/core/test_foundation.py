@@ -68,40 +68,8 @@ def test_no_global_numpy_rng_in_package() -> None:
                 raise AssertionError(f"{path}:{node.lineno} uses np.random.{node.attr}")
 
 
-# ---------------------------------------------------------------- architecture
-def _imports(path: Path) -> set[str]:
-    mods: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.Import):
-            mods |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module:
-            mods.add(node.module)
-    return mods
-
-
-@pytest.mark.parametrize("folder", ["models", "perception"])
-def test_models_and_perception_never_import_mujoco(folder: str) -> None:
-    """models/ and perception/ take arrays: no import of mujoco or of bodyschema._mujoco/embodiments."""
-    for path in (SRC / folder).rglob("*.py"):
-        for mod in _imports(path):
-            assert not mod.startswith("mujoco"), f"{path} imports {mod}"
-            assert "_mujoco" not in mod and "embodiments" not in mod, f"{path} imports {mod}"
-
-
-def test_embodiments_never_import_models() -> None:
-    """Embodiments know nothing of learning."""
-    for path in (SRC / "embodiments").rglob("*.py"):
-        for mod in _imports(path):
-            assert not mod.startswith("bodyschema.models"), f"{path} imports {mod}"
-
-
-def test_only_mujoco_module_imports_mujoco() -> None:
-    """`import mujoco` appears only in bodyschema/_mujoco.py (which sets MUJOCO_GL first)."""
-    for path in SRC.rglob("*.py"):
-        if path.name == "_mujoco.py":
-            continue
-        for mod in _imports(path):
-            assert mod != "mujoco" and not mod.startswith("mujoco."), f"{path} imports {mod}"
+# The layer rule (models/perception without the simulator, bodies without models, only _mujoco
+# importing mujoco, and every other arrow) is tests/contracts/test_layers.py.
 
 
 # ---------------------------------------------------------------- config
