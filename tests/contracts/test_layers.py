@@ -9,7 +9,8 @@ against the order of ``shared/DESIGN.md``::
 
 A module may import its own layer or a lower one. ``models/`` and ``perception/`` take arrays, so they
 never import the simulator (``bodyschema._mujoco`` or ``mujoco``), and only ``_mujoco`` imports
-``mujoco``; a body (``embodiments/``) imports no perception and no model. The checker itself is tested on synthetic sources, so it is known to fail when it should.
+``mujoco``; a body (``embodiments/``) imports no perception and no model. The checker itself is
+tested on synthetic sources, so it is known to fail when it should.
 """
 
 from __future__ import annotations
@@ -71,7 +72,8 @@ def imports_of(source: str, module: str, is_package: bool) -> list[tuple[str, in
     package = module if is_package else module.rpartition(".")[0]
     for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.Import):
-            out += [(a.name, node.lineno) for a in node.names if a.name.split(".")[0] in ("bodyschema", "mujoco")]
+            ours = [a.name for a in node.names if a.name.split(".")[0] in ("bodyschema", "mujoco")]
+            out += [(name, node.lineno) for name in ours]
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 base = package.split(".")
@@ -173,7 +175,7 @@ def test_no_import_circle() -> None:
         ("bodyschema.report.x", "from bodyschema import sweeps\n", "above report"),
         ("bodyschema.embodiments.x", "from bodyschema.nowhere import y\n", "no layer"),
         ("bodyschema.embodiments.x", "from bodyschema.perception.markers import M\n", "knows nothing"),
-        ("bodyschema.plots.x", "from ..experiments import registry\nfrom ..runs import execute\n", "above plots"),
+        ("bodyschema.plots.x", "from ..experiments import registry\nfrom ..runs import run\n", "above plots"),
     ],
 )
 def test_checker_flags_a_wrong_way_import(module: str, source: str, fragment: str) -> None:
