@@ -2,24 +2,45 @@
 
 :func:`execute` is what ``bodyschema run`` (and every sweep cell) calls: it builds the configuration
 (the ``--quick`` preset first, then the user's ``--set`` overrides), runs the protocol, times it,
-writes the run folder atomically, and draws the figures from the saved files.
+writes the run folder as a whole (:mod:`bodyschema.results.store`), and draws the figures from the
+saved files.
+
+Where a run goes: ``DIR/<experiment>/<label>/seed-N`` where ``<label>`` names the settings that differ
+from the defaults (``tool.length=0.2``; ``quick`` first for the quick preset; nothing for the defaults),
+exactly as a sweep cell of the same settings is named, so runs of different settings never share a
+folder. A completed folder with the same fingerprint (same code, same config) is reused; one with
+another fingerprint is moved aside; ``overwrite=True`` runs again and replaces it.
 """
 
 from __future__ import annotations
 
+import os
 import shlex
+import shutil
 import time
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from bodyschema import plots
 from bodyschema._version import __version__
-from bodyschema.config import Config, apply_overrides
+from bodyschema.config import Config, apply_overrides, flatten, parse_assignment
 from bodyschema.experiments import registry
-from bodyschema.results import RunResult, atomic_path, load_run, run_dir, save_run
+from bodyschema.results import RunResult, atomic_path, is_complete, load_run, save_run
+from bodyschema.results.naming import config_label
+from bodyschema.results.provenance import fingerprint, provenance
+from bodyschema.results.store import (
+    discard,
+    ensure_writable,
+    folder_lock,
+    move_aside,
+    read_fingerprint,
+    staging_folder,
+    write_error,
+)
 
-__all__ = ["build_config", "execute", "command_line"]
+__all__ = ["build_config", "execute", "command_line", "RunPlan", "plan_run", "run_folder"]
 
 
 def build_config(name: str, overrides: Iterable[str] = (), quick: bool = False) -> Config:
@@ -48,6 +69,57 @@ def command_line(
     return " ".join(shlex.quote(p) for p in parts)
 
 
+def run_folder(out: str | os.PathLike[str], experiment: str, label: str, seed: int) -> Path:
+    """``out/<experiment>/<label>/seed-N`` (``out/<experiment>/seed-N`` for the defaults)."""
+    base = Path(out) / experiment
+    return (base / label if label else base) / f"seed-{int(seed)}"
+
+
+@dataclass(frozen=True)
+class RunPlan:
+    """What a run would do, decided before it starts.
+
+    Attributes:
+        config: The resolved configuration.
+        fingerprint: Its fingerprint (version, source, config).
+        folder: The run folder.
+        state: ``"new"`` (nothing there), ``"complete"`` (done with the same fingerprint: reused),
+            ``"stale"`` (done with another fingerprint: moved aside first) or ``"incomplete"``.
+    """
+
+    config: Config
+    fingerprint: str
+    folder: Path
+    state: str
+
+
+def plan_run(
+    name: str,
+    seed: int = 0,
+    overrides: Sequence[str] = (),
+    *,
+    quick: bool = False,
+    out: str | os.PathLike[str] = "results",
+    folder: str | os.PathLike[str] | None = None,
+) -> RunPlan:
+    """Validate a run's settings and find its folder and state; nothing runs, nothing is written."""
+    spec = registry.get(name)
+    cfg = build_config(spec.name, overrides, quick)
+    fp = fingerprint(cfg.to_dict())
+    if folder is None:
+        flat = flatten(cfg)
+        keys = list(dict.fromkeys(parse_assignment(o)[0] for o in overrides))
+        base = flatten(build_config(spec.name, (), quick))
+        label = config_label([(k, flat[k]) for k in keys], base, quick)
+        folder = run_folder(out, spec.name, label, seed)
+    folder = Path(folder)
+    if is_complete(folder):
+        state = "complete" if read_fingerprint(folder) == fp else "stale"
+    else:
+        state = "incomplete" if folder.exists() else "new"
+    return RunPlan(cfg, fp, folder, state)
+
+
 def execute(
     name: str,
     seed: int = 0,
@@ -58,8 +130,9 @@ def execute(
     ctx: registry.RunContext | None = None,
     figures: bool = True,
     folder: str | Path | None = None,
+    overwrite: bool = False,
 ) -> tuple[RunResult, Path]:
-    """Run experiment ``name`` with ``seed`` and write ``out/name/seed-N``.
+    """Run experiment ``name`` with ``seed`` into its run folder (see the module docstring).
 
     Args:
         name: Registered experiment name.
@@ -69,37 +142,75 @@ def execute(
         out: Results root.
         ctx: Progress / video context (a silent one by default).
         figures: Draw the figures after saving.
-        folder: Write the run into this folder instead of ``out/name/seed-N`` (sweep cells use it).
+        folder: Write the run into this folder instead of the one its settings name (sweep cells).
+        overwrite: Run again even when a complete run of the same fingerprint is there.
 
     Returns:
-        The saved result (as read back from disk, without series) and its folder.
+        The result (with its series) and its folder; for a complete run that is reused, the result
+        as read back from its folder.
+
+    Raises:
+        RunLockedError: Another process is writing the same run folder.
+        OutputError: The folder cannot be written (one line; nothing half-written is left).
     """
     spec = registry.get(name)
-    cfg = build_config(name, overrides, quick)
-    ctx = ctx or registry.RunContext()
+    plan = plan_run(spec.name, seed, overrides, quick=quick, out=out, folder=folder)
+    ensure_writable(plan.folder.parent)
+    with folder_lock(plan.folder):
+        # decided again under the lock: another process may have finished it meanwhile
+        plan = plan_run(spec.name, seed, overrides, quick=quick, out=out, folder=plan.folder)
+        if plan.state == "complete" and not overwrite:
+            return load_run(plan.folder), plan.folder
+        result = _run(spec, plan, int(seed), list(overrides), quick, ctx or registry.RunContext())
+        _store(result, plan, ctx, figures, overwrite)
+    return result, plan.folder
+
+
+def _run(
+    spec: registry.ExperimentSpec, plan: RunPlan, seed: int, overrides: list[str], quick: bool,
+    ctx: registry.RunContext,
+) -> RunResult:
+    started = provenance()
     t0 = time.perf_counter()
-    result = spec.run(cfg, int(seed), ctx)
-    wall = time.perf_counter() - t0
+    result = spec.run(plan.config, seed, ctx)
+    result.wall_time_s = time.perf_counter() - t0
     result.experiment = spec.name
-    result.seed = int(seed)
-    result.config = cfg.to_dict()
-    result.wall_time_s = wall
+    result.seed = seed
+    result.config = plan.config.to_dict()
     result.package_version = __version__
-    result.command = command_line(name, seed, overrides, quick)
+    result.command = command_line(spec.name, seed, overrides, quick)
+    result.fingerprint = plan.fingerprint
+    result.provenance = started
     merged: dict[str, Any] = dict(spec.paper)
     merged.update(result.paper)
     result.paper = merged
-    folder = Path(folder) if folder is not None else run_dir(out, spec.name, seed)
-    # Remove an older metrics.json first: the folder counts as complete only once all is new.
-    old = folder / "metrics.json"
-    if old.exists():
-        old.unlink()
-    if ctx.video and ctx.frames:
-        write_video(ctx.frames, folder / "video.mp4", fps=ctx.video_fps)
-    save_run(result, folder)
-    if figures:
-        plots.draw(load_run(folder), folder / "figures")
-    return result, folder
+    return result
+
+
+def _store(
+    result: RunResult, plan: RunPlan, ctx: registry.RunContext | None, figures: bool, overwrite: bool
+) -> None:
+    """Write the run into its staging folder, then put it in place of the old one."""
+    stage = staging_folder(plan.folder)
+    discard(stage)
+    try:
+        if ctx is not None and ctx.video and ctx.frames:
+            write_video(ctx.frames, stage / "video.mp4", fps=ctx.video_fps)
+        save_run(result, stage)
+        if figures:
+            plots.draw(load_run(stage), stage / "figures")
+        if plan.folder.exists():
+            if plan.state == "complete" and overwrite:
+                shutil.rmtree(plan.folder)
+            else:  # stale or incomplete: kept beside the new run
+                move_aside(plan.folder, read_fingerprint(plan.folder) or "incomplete")
+        os.replace(stage, plan.folder)
+    except OSError as exc:
+        discard(stage)
+        raise write_error(plan.folder, exc) from None
+    except BaseException:
+        discard(stage)
+        raise
 
 
 def write_video(frames: Sequence[Any], path: Path, fps: float = 20.0) -> Path:

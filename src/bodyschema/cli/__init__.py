@@ -8,6 +8,7 @@
     bodyschema reproduce --seeds N [--workers N]      ... over seeds 0..N-1, means with 95% CIs
     bodyschema sweep EXPERIMENT --vary key=v1,v2 [--seeds 0:10] [--backend local|ray] [--out DIR]
     bodyschema report DIR                             report.md and report.html from saved runs
+    bodyschema runs DIR                               the runs under DIR and their state
 
 A :class:`~bodyschema.errors.BodySchemaError` (bad config value, unknown name, unreadable file) is
 printed as one line on stderr with exit code 2; anything else is a bug and keeps its traceback.
@@ -39,9 +40,10 @@ from bodyschema.experiments import registry
 from bodyschema.report import build_report
 from bodyschema.report.format import fmt
 from bodyschema.report.rows import comparison_rows
+from bodyschema.report.runs import list_runs, runs_table
 from bodyschema.report.table import Table, comparison_table
 from bodyschema.results import load_run
-from bodyschema.runs import build_config, execute
+from bodyschema.runs import execute, plan_run
 
 __all__ = ["main", "build_parser"]
 
@@ -97,6 +99,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--video", action="store_true", help="also write video.mp4 of the camera stream"
     )
+    run.add_argument(
+        "--overwrite", action="store_true",
+        help="run again even if a complete run of the same code and settings is in --out",
+    )
 
     rep = sub.add_parser("reproduce", help="every experiment at paper settings, then the report")
     rep.add_argument("--out", default="results", help="results folder (default ./results)")
@@ -115,6 +121,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("report", help="report.md and report.html from saved results")
     rp.add_argument("dir", help="a results folder written by run or reproduce")
+
+    rs = sub.add_parser("runs", help="the runs under a folder: settings, seed, status, fingerprint, times")
+    rs.add_argument("dir", help="a results folder written by run, reproduce or sweep")
     return p
 
 
@@ -153,13 +162,20 @@ def _run_one(
     quick: bool,
     video: bool,
     console: Console,
+    overwrite: bool = False,
 ) -> Any:
-
-    build_config(name, overrides, quick)  # validate before any work or output
+    plan = plan_run(name, seed, overrides, quick=quick, out=out)  # validate before any work or output
+    if plan.state == "complete" and not overwrite:
+        console.print(f"{name} seed {seed}: already complete in {plan.folder} (same code and settings; "
+                      "--overwrite runs it again)")
+        return load_run(plan.folder, series=False)
+    if plan.state == "stale":
+        console.print(f"{plan.folder} holds a run of other code or settings: it is kept beside the new one "
+                      f"as {plan.folder.name}.stale-<fingerprint>")
     with _progress(console) as progress:
         sink = _ProgressSink(progress)
         ctx = registry.RunContext(on_progress=sink.on_progress, on_phase=sink.on_phase, video=video)
-        _, folder = execute(name, seed, overrides, quick=quick, out=out, ctx=ctx)
+        _, folder = execute(name, seed, overrides, quick=quick, out=out, ctx=ctx, overwrite=overwrite)
     saved = load_run(folder, series=False)
     title = f"{name}, seed {seed}: ours beside the paper"
     console.print(comparison_table(comparison_rows([saved]), title).rich())
@@ -191,7 +207,8 @@ def _cmd_list(args: argparse.Namespace, console: Console) -> int:
 
 
 def _cmd_run(args: argparse.Namespace, console: Console) -> int:
-    _run_one(args.experiment, args.seed, args.overrides, args.out, args.quick, args.video, console)
+    _run_one(args.experiment, args.seed, args.overrides, args.out, args.quick, args.video, console,
+             overwrite=args.overwrite)
     return 0
 
 
@@ -224,11 +241,21 @@ def _cmd_sweep(args: argparse.Namespace, console: Console) -> int:
     return cmd_sweep(args, console)
 
 
+def _cmd_runs(args: argparse.Namespace, console: Console) -> int:
+    rows = list_runs(Path(args.dir))
+    if not rows:
+        console.print(f"{args.dir}: no runs")
+        return 0
+    console.print(runs_table(rows).rich())
+    return 0
+
+
 _COMMANDS = {
     "list": _cmd_list,
     "run": _cmd_run,
     "reproduce": _cmd_reproduce,
     "report": _cmd_report,
+    "runs": _cmd_runs,
     "sweep": cmd_sweep,
 }
 

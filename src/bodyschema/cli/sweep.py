@@ -63,6 +63,10 @@ def add_sweep_parser(sub: Any) -> None:
     sw.add_argument("--out", default="sweeps", help="sweep folder (default ./sweeps)")
     sw.add_argument("--quick", action="store_true", help="the experiment's small preset in every cell")
     sw.add_argument(
+        "--keep-stale", action="store_true",
+        help="keep complete cells made by other code or settings (default: rerun them, old folders kept)",
+    )
+    sw.add_argument(
         "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
         help="a fixed config override for every cell (repeatable)",
     )
@@ -76,6 +80,14 @@ def print_outcome(outcome: Any, console: Any) -> None:
         f"{len(outcome.skipped)} already complete, {len(outcome.failures)} failed "
         f"in {outcome.wall_time_s:.1f} s"
     )
+    if outcome.stale:
+        console.print(
+            f"{outcome.stale} complete cell(s) were made by other code or settings (another "
+            "fingerprint): run again, their old folders kept as seed-N.stale-<fingerprint> "
+            "(--keep-stale keeps them as results instead)"
+        )
+    if outcome.kept_stale:
+        console.print(f"{outcome.kept_stale} cell(s) made by other code or settings kept (--keep-stale)")
     console.print(f"tables: {outcome.summary} and {outcome.aggregate}")
     for fig in outcome.figures:
         console.print(f"figure: {fig}")
@@ -103,7 +115,7 @@ def cmd_sweep(args: argparse.Namespace, console: Any) -> int:
         f"({len(plan.cells) // max(1, len(plan.seeds))} combination(s) x {len(plan.seeds)} seed(s)) "
         f"on the {backend.describe()} -> {Path(plan.root) / plan.experiment}"
     )
-    outcome = run_sweep(plan, backend=backend, console=console)
+    outcome = run_sweep(plan, backend=backend, console=console, keep_stale=args.keep_stale)
     print_outcome(outcome, console)
     return 1 if outcome.failures else 0
 

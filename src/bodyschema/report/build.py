@@ -22,8 +22,11 @@ from bodyschema.report.rows import aggregate_value, comparison_rows
 from bodyschema.report.sweep import sweep_sections
 from bodyschema.report.table import comparison_table, figure_html
 from bodyschema.results import RunResult, atomic_write_text, load_run
+from bodyschema.results.store import is_run_folder_name
 
-__all__ = ["build_report", "comparison_rows", "find_runs", "aggregate_value"]
+__all__ = [
+    "build_report", "comparison_rows", "find_runs", "aggregate_value", "provenance_note", "settings_of",
+]
 
 
 def find_runs(root: str | os.PathLike[str]) -> list[RunResult]:
@@ -37,6 +40,8 @@ def find_runs(root: str | os.PathLike[str]) -> list[RunResult]:
     for mpath in sorted(root.rglob("metrics.json")):
         if any(part.startswith(".") for part in mpath.relative_to(root).parts):
             continue
+        if not is_run_folder_name(mpath.parent.name):  # a stale run moved aside
+            continue
         run = load_run(mpath.parent, series=False)
         run.__dict__["folder"] = mpath.parent
         runs.append((run.experiment, run.seed, str(mpath.parent), run))
@@ -44,11 +49,38 @@ def find_runs(root: str | os.PathLike[str]) -> list[RunResult]:
     return [r[3] for r in runs]
 
 
-def _by_experiment(runs: Sequence[RunResult]) -> dict[str, list[RunResult]]:
-    groups: dict[str, list[RunResult]] = defaultdict(list)
+def settings_of(run: RunResult) -> str:
+    """The settings folder of a found run (``""`` for the defaults): ``tool.length=0.2``, ``quick``."""
+    parent = Path(run.__dict__.get("folder", ".")).parent
+    return "" if parent.name == run.experiment else parent.name
+
+
+def _by_experiment(runs: Sequence[RunResult]) -> dict[tuple[str, str], list[RunResult]]:
+    groups: dict[tuple[str, str], list[RunResult]] = defaultdict(list)
     for r in runs:
-        groups[r.experiment].append(r)
+        groups[(r.experiment, settings_of(r))].append(r)
     return dict(groups)
+
+
+def provenance_note(runs: Sequence[RunResult]) -> str:
+    """A warning when runs shown together come from different code or settings, else ``""``."""
+    by_fp: dict[str, list[int]] = defaultdict(list)
+    for r in runs:
+        by_fp[r.fingerprint or "none recorded"].append(r.seed)
+    if len(by_fp) < 2:
+        return ""
+    parts = [
+        f"{fp} (seed{'s' if len(seeds) > 1 else ''} {', '.join(map(str, seeds))})"
+        for fp, seeds in by_fp.items()
+    ]
+    return (
+        f"Note: these {len(runs)} runs come from {len(by_fp)} different fingerprints (code or settings "
+        f"differ): {'; '.join(parts)}."
+    )
+
+
+def _title(name: str, settings: str) -> str:
+    return name + (f" ({settings})" if settings else "")
 
 
 def _figures(run: RunResult) -> list[Path]:
@@ -63,16 +95,18 @@ def _timing(runs: Sequence[RunResult]) -> str:
     return f"{len(runs)} run(s); {fmt(sim)} s of robot time in {fmt(wall)} s of wall time ({ratio})"
 
 
-def _md(groups: Mapping[str, list[RunResult]], root: Path) -> str:
+def _md(groups: Mapping[tuple[str, str], list[RunResult]], root: Path) -> str:
     lines = ["# bodyschema results", ""]
     lines.append(f"Built by `bodyschema report {root}` from the runs saved under this folder.")
     lines.append("")
-    for name, runs in groups.items():
+    for (name, settings), runs in groups.items():
         spec = registry.find(name)
-        lines += [f"## {name}" + (f": {spec.title}" if spec else ""), ""]
+        lines += [f"## {_title(name, settings)}" + (f": {spec.title}" if spec else ""), ""]
         if spec:
             lines += [spec.summary, ""]
         lines += [_timing(runs), ""]
+        if provenance_note(runs):
+            lines += [provenance_note(runs), ""]
         lines += [comparison_table(comparison_rows(runs)).markdown()]
         lines += ["", "Commands:", ""]
         lines += [f"- `{r.command}`" for r in runs if r.command]
@@ -95,19 +129,21 @@ code{background:#f6f6f6;padding:1px 3px}
 """
 
 
-def _html(groups: Mapping[str, list[RunResult]], root: Path) -> str:
+def _html(groups: Mapping[tuple[str, str], list[RunResult]], root: Path) -> str:
     e = html.escape
     out = [
         "<!doctype html><html><head><meta charset='utf-8'><title>bodyschema results</title>",
         f"<style>{_CSS}</style></head><body><h1>bodyschema results</h1>",
         f"<p>Built by <code>bodyschema report {e(str(root))}</code> from the saved runs.</p>",
     ]
-    for name, runs in groups.items():
+    for (name, settings), runs in groups.items():
         spec = registry.find(name)
-        out.append(f"<h2>{e(name)}{': ' + e(spec.title) if spec else ''}</h2>")
+        out.append(f"<h2>{e(_title(name, settings))}{': ' + e(spec.title) if spec else ''}</h2>")
         if spec:
             out.append(f"<p>{e(spec.summary)}</p>")
         out.append(f"<p>{e(_timing(runs))}</p>")
+        if provenance_note(runs):
+            out.append(f"<p class='FAIL'>{e(provenance_note(runs))}</p>")
         out.append(comparison_table(comparison_rows(runs)).html())
         out.append("<p>Commands:</p><ul>")
         out += [f"<li><code>{e(r.command)}</code></li>" for r in runs if r.command]
@@ -132,7 +168,7 @@ def build_report(root: str | os.PathLike[str]) -> tuple[Path, Path]:
     # parameter value, as means with 95% confidence intervals (bodyschema.report.sweep).
     sweeps = sweep_sections(root)
     swept = {s.experiment for s in sweeps}
-    groups = {name: group for name, group in groups.items() if name not in swept}
+    groups = {key: group for key, group in groups.items() if key[0] not in swept}
     md_text = _md(groups, root) + "".join("\n" + s.md for s in sweeps)
     html_text = _html(groups, root)
     if sweeps:

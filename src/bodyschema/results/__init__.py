@@ -4,9 +4,12 @@ A run's result is a :class:`RunResult`: its configuration, seed, scalar/structur
 paper's values under the same keys (``paper``), and ``series``, a nested mapping of NumPy arrays (the
 time series the figures are drawn from).  On disk a run is a folder::
 
-    <out>/<experiment>/seed-<N>/metrics.json   everything but the series (human-readable)
-    <out>/<experiment>/seed-<N>/series.h5      the series, one HDF5 dataset per array
-    <out>/<experiment>/seed-<N>/figures/*.png  drawn from the two files above, never from a live run
+    <out>/<experiment>[/<settings>]/seed-<N>/metrics.json   everything but the series (readable)
+    <out>/<experiment>[/<settings>]/seed-<N>/series.h5      the series, one HDF5 dataset per array
+    <out>/<experiment>[/<settings>]/seed-<N>/figures/*.png  drawn from the two files above
+
+``<settings>`` names the settings that differ from the defaults (:mod:`bodyschema.results.naming`);
+how folders are written, locked and kept is :mod:`bodyschema.results.store`.
 
 Every file is written atomically (a temporary name in the same folder, then ``os.replace``), so an
 interrupted run never leaves a half-written file, and a folder with ``metrics.json`` is complete:
@@ -35,7 +38,6 @@ __all__ = [
     "Series",
     "atomic_path",
     "atomic_write_text",
-    "run_dir",
     "save_run",
     "load_run",
     "is_complete",
@@ -65,6 +67,10 @@ class RunResult:
         command: The command line that reproduces the run.
         timings: Wall and CPU times of the run's phases, s (kept out of ``metrics``, which must
             be the same bit for bit for the same seed and config).
+        fingerprint: Hash of the package version, its source and the resolved config
+            (:func:`bodyschema.results.provenance.fingerprint`); ``""`` for runs made before it.
+        provenance: Where the run came from: source, library versions, machine, command, start
+            time (:func:`bodyschema.results.provenance.provenance`).
     """
 
     experiment: str
@@ -78,6 +84,8 @@ class RunResult:
     package_version: str = ""
     command: str = ""
     timings: dict[str, Any] = field(default_factory=dict)
+    fingerprint: str = ""
+    provenance: dict[str, Any] = field(default_factory=dict)
 
     @property
     def speedup(self) -> float:
@@ -98,6 +106,8 @@ class RunResult:
             "speedup": float(self.speedup) if math.isfinite(self.speedup) else None,
             "command": self.command,
             "timings": to_jsonable(self.timings),
+            "fingerprint": self.fingerprint,
+            "provenance": to_jsonable(self.provenance),
         }
 
 
@@ -120,11 +130,6 @@ def to_jsonable(value: Any) -> Any:
         f = float(value)
         return f if math.isfinite(f) else None
     return value
-
-
-def run_dir(out: str | os.PathLike[str], experiment: str, seed: int) -> Path:
-    """The folder of one run: ``out/experiment/seed-N``."""
-    return Path(out) / experiment / f"seed-{int(seed)}"
 
 
 @contextlib.contextmanager
@@ -243,4 +248,6 @@ def load_run(directory: str | os.PathLike[str], *, series: bool = True) -> RunRe
         package_version=doc.get("package_version", ""),
         command=doc.get("command", ""),
         timings=doc.get("timings") or {},
+        fingerprint=doc.get("fingerprint") or "",
+        provenance=doc.get("provenance") or {},
     )

@@ -26,7 +26,7 @@ from typing import Any
 from scipy import stats
 
 from bodyschema.errors import InputError
-from bodyschema.results.naming import cell_label, override_text, value_text
+from bodyschema.results.naming import cell_label, config_label, override_text, value_text
 
 __all__ = [
     "MANIFEST",
@@ -59,11 +59,18 @@ class Cell:
     experiment: str
     params: tuple[tuple[str, Any], ...]
     seed: int
+    where: str | None = None
 
     @property
     def label(self) -> str:
-        """Folder name of the parameter combination (``""`` when nothing is varied)."""
+        """Name of the parameter combination (``""`` when nothing is varied)."""
         return cell_label(self.params)
+
+    @property
+    def folder_label(self) -> str:
+        """Folder name of the cell's settings: ``where`` (the settings that differ from the defaults,
+        as a single run names them) or, for sweeps recorded without it, the combination's name."""
+        return self.label if self.where is None else self.where
 
     @property
     def overrides(self) -> list[str]:
@@ -73,8 +80,8 @@ class Cell:
     def folder(self, root: str | Path) -> Path:
         """The run folder of this cell below the sweep folder ``root``."""
         base = Path(root) / self.experiment
-        if self.params:
-            base = base / self.label
+        if self.folder_label:
+            base = base / self.folder_label
         return base / f"seed-{self.seed}"
 
     def __str__(self) -> str:
@@ -85,15 +92,32 @@ class Cell:
 
 
 def expand_grid(
-    experiment: str, vary: Sequence[tuple[str, Sequence[Any]]], seeds: Iterable[int]
+    experiment: str,
+    vary: Sequence[tuple[str, Sequence[Any]]],
+    seeds: Iterable[int],
+    *,
+    fixed: Sequence[tuple[str, Any]] = (),
+    base: Mapping[str, Any] | None = None,
+    quick: bool = False,
 ) -> tuple[Cell, ...]:
-    """Every combination of the varied values (in ``--vary`` order, last key fastest) times seeds."""
+    """Every combination of the varied values (in ``--vary`` order, last key fastest) times seeds.
+
+    Args:
+        experiment: Registered experiment name.
+        vary: ``(dotted key, values)`` per varied parameter.
+        seeds: The seeds of every combination.
+        fixed: The ``--set`` settings of every cell, as the config holds them.
+        base: The values settings are compared with to name a cell's folder (the defaults, or the
+            quick preset's); ``None`` names folders by the varied values only (older sweeps).
+        quick: Whether the quick preset applies.
+    """
     keys = [k for k, _ in vary]
     seeds = tuple(seeds)
     cells: list[Cell] = []
     for combo in itertools.product(*[tuple(v) for _, v in vary]):
         params = tuple(zip(keys, combo, strict=True))
-        cells.extend(Cell(experiment, params, int(s)) for s in seeds)
+        where = None if base is None else config_label([*fixed, *params], base, quick)
+        cells.extend(Cell(experiment, params, int(s), where) for s in seeds)
     return tuple(cells)
 
 
@@ -189,13 +213,17 @@ class SweepRecord:
     command: str
     failures: dict[tuple[str, int], str] = field(default_factory=dict)
     backend: str = ""
+    fixed: list[tuple[str, Any]] = field(default_factory=list)
+    base: dict[str, Any] | None = None
 
     @property
     def keys(self) -> list[str]:
         return [k for k, _ in self.vary]
 
     def cells(self) -> tuple[Cell, ...]:
-        return expand_grid(self.experiment, self.vary, self.seeds)
+        return expand_grid(
+            self.experiment, self.vary, self.seeds, fixed=self.fixed, base=self.base, quick=self.quick
+        )
 
 
 @dataclass
@@ -230,6 +258,8 @@ def load_sweep(manifest: str | Path) -> SweepRecord:
             command=doc.get("command", ""),
             failures=failures,
             backend=doc.get("backend", ""),
+            fixed=[(k, v) for k, v in doc.get("fixed", [])],
+            base=doc.get("base"),
         )
     except (OSError, json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
         raise InputError(f"{path}: not a readable sweep manifest ({exc})") from None

@@ -34,11 +34,12 @@ from typing import Any
 from bodyschema.errors import InputError
 from bodyschema.experiments import registry
 from bodyschema.results import atomic_write_text, is_complete
+from bodyschema.results.store import read_fingerprint, staging_folder
 from bodyschema.results.sweep import Cell, find_sweeps, manifest_path
 from bodyschema.sweeps.aggregate import write_tables
 from bodyschema.sweeps.backends import Backend, WorkerLost, make_backend
 from bodyschema.sweeps.grid import SweepPlan
-from bodyschema.sweeps.worker import CellOutcome, CellTask, spec_module, staging_folder
+from bodyschema.sweeps.worker import CellOutcome, CellTask, spec_module
 
 __all__ = ["SweepOutcome", "Failure", "run_sweep", "pending_cells"]
 
@@ -75,11 +76,23 @@ class SweepOutcome:
     summary: Path | None = None
     aggregate: Path | None = None
     figures: list[Path] = field(default_factory=list)
+    stale: int = 0
+    kept_stale: int = 0
 
 
-def pending_cells(plan: SweepPlan) -> list[Cell]:
-    """The cells of ``plan`` without a complete folder."""
-    return [c for c in plan.cells if not is_complete(c.folder(plan.root))]
+def cell_state(plan: SweepPlan, cell: Cell) -> str:
+    """``"complete"`` (done with the plan's fingerprint), ``"stale"`` (done by other code or
+    settings) or ``"pending"`` (not done)."""
+    folder = cell.folder(plan.root)
+    if not is_complete(folder):
+        return "pending"
+    return "complete" if read_fingerprint(folder) == plan.fingerprint(cell) else "stale"
+
+
+def pending_cells(plan: SweepPlan, keep_stale: bool = False) -> list[Cell]:
+    """The cells of ``plan`` that a run of the sweep would run (stale ones too, unless kept)."""
+    keep = {"complete", "stale"} if keep_stale else {"complete"}
+    return [c for c in plan.cells if cell_state(plan, c) not in keep]
 
 
 @contextlib.contextmanager
@@ -155,6 +168,7 @@ def run_sweep(
     console: Any = None,
     progress: bool = True,
     on_done: Callable[[Cell, CellOutcome], None] | None = None,
+    keep_stale: bool = False,
 ) -> SweepOutcome:
     """Run every incomplete cell of ``plan`` and write the sweep's tables and figures.
 
@@ -166,6 +180,9 @@ def run_sweep(
         console: A ``rich.console.Console`` for the progress bar.
         progress: Draw the progress bar.
         on_done: Called in the driver after each finished cell.
+        keep_stale: Keep complete cells whose fingerprint differs from this sweep's (made by other
+            code or settings) instead of running them again; by default they are rerun and their
+            old folders moved aside (``seed-N.stale-<fingerprint>``).
 
     Returns:
         What ran, what was skipped and what failed, with the paths written.
@@ -183,9 +200,12 @@ def run_sweep(
         todo = []
         for idx, cell in enumerate(plan.cells):
             folder = cell.folder(root)
-            if is_complete(folder):
+            state = cell_state(plan, cell)
+            if state == "complete" or (state == "stale" and keep_stale):
                 outcome.skipped.append(cell)
+                outcome.kept_stale += state == "stale"
                 continue
+            outcome.stale += state == "stale"
             shutil.rmtree(staging_folder(folder), ignore_errors=True)
             todo.append(
                 CellTask(

@@ -12,7 +12,6 @@ Folders, manifests and their names are described in :mod:`bodyschema.results.swe
 from __future__ import annotations
 
 import itertools
-import math
 import shlex
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -22,8 +21,10 @@ from typing import Any
 from bodyschema.config import apply_overrides, flatten, parse_assignment
 from bodyschema.errors import ConfigError, InputError
 from bodyschema.experiments import registry
-from bodyschema.results.naming import value_text
+from bodyschema.results.naming import cell_label, same_value, value_text
+from bodyschema.results.provenance import fingerprint
 from bodyschema.results.sweep import Cell, expand_grid
+from bodyschema.runs import build_config
 
 __all__ = [
     "SweepPlan",
@@ -53,6 +54,9 @@ class SweepPlan:
     quick: bool = False
     root: Path = Path("sweeps")
     cells: tuple[Cell, ...] = field(default=())
+    fixed: tuple[tuple[str, Any], ...] = ()
+    base: dict[str, Any] = field(default_factory=dict)
+    fingerprints: dict[str, str] = field(default_factory=dict)
 
     def overrides(self, cell: Cell) -> list[str]:
         """All ``--set`` strings of a cell: the fixed ones, then its varied values."""
@@ -80,7 +84,13 @@ class SweepPlan:
             "sets": list(self.sets),
             "quick": self.quick,
             "command": self.command(),
+            "fixed": [[k, v] for k, v in self.fixed],
+            "base": self.base,
         }
+
+    def fingerprint(self, cell: Cell) -> str:
+        """The fingerprint a complete run of ``cell`` must carry to count as current."""
+        return self.fingerprints[cell.label]
 
 
 def _seeds_text(seeds: Sequence[int]) -> str:
@@ -139,12 +149,6 @@ def parse_vary(text: str) -> tuple[str, tuple[Any, ...]]:
     return key, values
 
 
-def _same(a: Any, b: Any) -> bool:
-    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
-        return True
-    return type(a) is type(b) and a == b
-
-
 def plan_sweep(
     experiment: str,
     vary: Sequence[str] = (),
@@ -173,8 +177,6 @@ def plan_sweep(
         ConfigError: For an unknown key (with the closest valid key) or an invalid value.
         InputError: For malformed ``--vary`` / ``--seeds``.
     """
-    from bodyschema.runs import build_config
-
     spec = registry.get(experiment)
     seed_tuple = (
         parse_seeds(seeds) if isinstance(seeds, str | int) else tuple(int(s) for s in seeds)
@@ -202,13 +204,20 @@ def plan_sweep(
                 raise ConfigError(f"--vary {key}: {exc}") from None
             held.append(flatten(cfg)[key])
         for i, v in enumerate(held):
-            if any(_same(v, w) for w in held[:i]):
+            if any(same_value(v, w) for w in held[:i]):
                 raise InputError(f"--vary {key}: value {value_text(v)} is repeated; give it once")
         normalised.append((key, tuple(held)))
-    cells = expand_grid(spec.name, normalised, seed_tuple)
+    defaults = flatten(build_config(spec.name, (), quick))
+    with_sets = flatten(base)
+    fixed = tuple((k, with_sets[k]) for k in dict.fromkeys(parse_assignment(s)[0] for s in sets))
+    named = {k: defaults[k] for k in [*keys, *(k for k, _ in fixed)]}
+    cells = expand_grid(spec.name, normalised, seed_tuple, fixed=fixed, base=named, quick=quick)
     # Jointly invalid combinations (a validator across fields) are caught here, before any run.
+    fingerprints: dict[str, str] = {}
     for combo in itertools.product(*[v for _, v in normalised]):
-        apply_overrides(base, dict(zip(keys, combo, strict=True)))
+        params = tuple(zip(keys, combo, strict=True))
+        cfg = apply_overrides(base, dict(params))
+        fingerprints[cell_label(params)] = fingerprint(cfg.to_dict())
     return SweepPlan(
         experiment=spec.name,
         vary=tuple(normalised),
@@ -217,4 +226,7 @@ def plan_sweep(
         quick=quick,
         root=Path(out),
         cells=cells,
+        fixed=fixed,
+        base=named,
+        fingerprints=fingerprints,
     )

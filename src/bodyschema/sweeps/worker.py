@@ -2,10 +2,11 @@
 
 :func:`run_cell` is the only function a backend ships to its workers (a process of the local pool or
 a Ray task), so both backends run exactly the same code and give the same files.  A cell is run by
-:func:`bodyschema.runs.execute` into a hidden staging folder beside its final one
-(``.seed-N.partial``), which is renamed onto ``seed-N`` only once the run, its ``metrics.json`` and its
-figures are written.  A cell folder therefore either is complete or does not exist; a worker killed
-half-way leaves only the hidden staging folder, which the next attempt removes first.
+:func:`bodyschema.runs.execute`, which writes it into a hidden staging folder beside its final one
+(``.seed-N.partial``) and renames it onto ``seed-N`` only once the run, its ``metrics.json`` and its
+figures are written (:mod:`bodyschema.results.store`).  A cell folder therefore either is complete or
+does not exist; a worker killed half-way leaves only the hidden staging folder, which the next attempt
+removes first.
 
 Numerical libraries are limited to one thread inside the worker: the parallelism is across cells, and
 a fixed thread count keeps floating-point reductions identical whichever backend runs the cell.
@@ -15,7 +16,6 @@ from __future__ import annotations
 
 import importlib
 import os
-import shutil
 import signal
 import sys
 import sysconfig
@@ -26,7 +26,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["CellTask", "CellOutcome", "run_cell", "staging_folder", "error_line", "spec_module"]
+from bodyschema.experiments import registry
+from bodyschema.runs import execute
+
+__all__ = ["CellTask", "CellOutcome", "run_cell", "error_line", "spec_module"]
 
 
 @dataclass(frozen=True)
@@ -78,12 +81,6 @@ class CellOutcome:
     pid: int = field(default_factory=os.getpid)
 
 
-def staging_folder(folder: str | os.PathLike[str]) -> Path:
-    """The hidden folder a cell is written into before it is renamed onto ``folder``."""
-    f = Path(folder)
-    return f.parent / f".{f.name}.partial"
-
-
 def spec_module(spec: Any) -> str | None:
     """The name of the module defining ``spec`` (where its ``run`` function lives), or ``None``."""
     module = getattr(getattr(spec, "run", None), "__module__", None)
@@ -118,8 +115,6 @@ def _limit_threads() -> Any:
 
 
 def _ensure_registered(task: CellTask) -> None:
-    from bodyschema.experiments import registry
-
     for p in task.sys_path:
         if p not in sys.path:
             sys.path.append(p)
@@ -142,30 +137,18 @@ def run_cell(task: CellTask) -> CellOutcome:
     cell does not stop the others.
     """
     t0 = time.perf_counter()
-    final = Path(task.folder)
-    stage = staging_folder(final)
     try:
         _ensure_registered(task)
-        from bodyschema.runs import execute
-
-        shutil.rmtree(stage, ignore_errors=True)
         limits = _limit_threads()
         try:
-            execute(task.experiment, task.seed, list(task.overrides), quick=task.quick, folder=stage)
+            execute(task.experiment, task.seed, list(task.overrides), quick=task.quick, folder=task.folder)
         finally:
             if limits is not None:
                 limits.restore_original_limits()
-        if final.exists():  # an incomplete folder from an older run: replace it
-            shutil.rmtree(final)
-        os.replace(stage, final)
     except Exception as exc:
-        shutil.rmtree(stage, ignore_errors=True)
         return CellOutcome(
             task.index, False, error_line(exc), traceback.format_exc(), time.perf_counter() - t0
         )
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
     return CellOutcome(task.index, True, wall_time_s=time.perf_counter() - t0)
 
 

@@ -197,7 +197,7 @@ def test_run_writes_contract_files(tmp_path: Path) -> None:
         ]
     )
     assert code == 0
-    d = tmp_path / "synthetic" / "seed-2"
+    d = tmp_path / "synthetic" / "quick,noise.mu=3.0" / "seed-2"  # the settings name the folder
     doc = json.loads((d / "metrics.json").read_text())
     assert doc["config"]["steps"] == 5 and doc["config"]["noise"]["mu"] == 3
     assert doc["paper"]["value"] == 1.0 and "--quick" in doc["command"]

@@ -59,7 +59,10 @@ def test_grid_is_the_product_of_values_times_seeds(tmp_path: Path) -> None:
     assert first[0].params == (("noise.mu", 0.0), ("steps", 5))
     assert first[3].params == (("noise.mu", 0.0), ("steps", 6))
     assert isinstance(first[0].params[0][1], float)  # stored as the config holds it
-    assert plan.cells[0].folder(tmp_path) == tmp_path / "synthetic" / "noise.mu=0.0,steps=5" / "seed-0"
+    # Folders name the settings that differ from the base (here the quick preset, steps=5), by key:
+    # as a single run of the same settings names its folder.
+    assert plan.cells[0].folder(tmp_path) == tmp_path / "synthetic" / "quick,noise.mu=0.0" / "seed-0"
+    assert plan.cells[3].folder(tmp_path) == tmp_path / "synthetic" / "quick,noise.mu=0.0,steps=6" / "seed-0"
     assert plan.overrides(plan.cells[0]) == ["noise.mu=0.0", "steps=5"]
     seeds_only = plan_sweep("synthetic", [], 3, out=tmp_path)
     assert [c.folder(tmp_path) for c in seeds_only.cells] == [
@@ -245,10 +248,10 @@ def test_failing_cells_are_isolated_and_listed(tmp_path: Path, capsys: pytest.Ca
     assert [r["status"] for r in rows] == ["ok", "ok", "failed", "failed"]
     assert all("RuntimeError: synthetic failure requested by config" in r["error"] for r in rows[2:])
     assert "2 cell(s) failed" in out and out.count("RuntimeError: synthetic failure") == 2
-    ok = tmp_path / "synthetic" / "fail=false"
+    ok = tmp_path / "synthetic" / "quick"  # fail=false is the default: the quick run's own folder
     assert all((ok / f"seed-{s}" / "metrics.json").is_file() for s in (0, 1))
-    assert not (tmp_path / "synthetic" / "fail=true").exists() or not any(
-        (tmp_path / "synthetic" / "fail=true").rglob("metrics.json")
+    assert not (tmp_path / "synthetic" / "quick,fail=true").exists() or not any(
+        (tmp_path / "synthetic" / "quick,fail=true").rglob("metrics.json")
     )
     manifest = json.loads((tmp_path / "synthetic" / "sweep-fail.json").read_text())
     assert len(manifest["failures"]) == 2 and "Traceback" in manifest["failures"][0]["traceback"]
@@ -277,7 +280,7 @@ def test_reproduce_with_seeds_reports_cis(
     """`reproduce --seeds 3` runs each experiment over seeds 0..2 and reports means with 95% CIs."""
     monkeypatch.setattr(registry, "names", lambda: ["synthetic"])
     assert main(["reproduce", "--seeds", "3", "--quick", "--workers", "2", "--out", str(tmp_path)]) == 0
-    assert all((tmp_path / "synthetic" / f"seed-{s}" / "metrics.json").is_file() for s in range(3))
+    assert all((tmp_path / "synthetic" / "quick" / f"seed-{s}" / "metrics.json").is_file() for s in range(3))
     md = (tmp_path / "report.md").read_text()
     assert "95% CI, n=3" in md and "Sweep: seeds only" in md
 
@@ -362,9 +365,15 @@ def _start_driver(tmp_path: Path, out: Path, workers: int) -> subprocess.Popen[s
                             stderr=subprocess.PIPE, start_new_session=True, text=True)
 
 
+def _complete_cells(out: Path) -> list[Path]:
+    """metrics.json of cells in place (not those still in a hidden staging folder)."""
+    found = out.rglob("metrics.json")
+    return [p for p in found if not any(q.startswith(".") for q in p.relative_to(out).parts)]
+
+
 def _wait_for_cells(proc: subprocess.Popen[str], out: Path, n: int) -> None:
     deadline = time.monotonic() + 40
-    while len(list(out.rglob("metrics.json"))) < n:
+    while len(_complete_cells(out)) < n:
         assert proc.poll() is None, "the sweep ended before it could be interrupted"
         assert time.monotonic() < deadline, "the sweep made no progress"
         time.sleep(0.05)
