@@ -14,10 +14,11 @@ import time
 
 import numpy as np
 
-from bodyschema.embodiments.humanoid import Humanoid
+from bodyschema.embodiments.humanoid import HeadCameraConfig, Humanoid
 from bodyschema.perception.body_filter import BodyAppearance
 from bodyschema.perception.motion import segment_motion
 from bodyschema.perception.objects import cue_channels
+from bodyschema.runs import execute
 
 
 def _median_time(fn, repeats: int = 30) -> float:
@@ -34,34 +35,31 @@ def main() -> None:
     ap.add_argument("--run", action="store_true", help="also time a --quick experiment run")
     args = ap.parse_args()
     for w, h in ((160, 120), (320, 240)):
-        body = Humanoid(width=w, height=h)
-        body.reset(objects={"ball": (-0.06, 0.0)})
-        body.camera_frame()
-        t = _median_time(body.camera_frame)
-        a = body.camera_frame()
-        body.set_arm_target("left", body.posture_at("left", np.array([-0.06, 0.0, 0.1])))
-        body.step(25)
-        b = body.camera_frame()
-        rng = np.random.default_rng(0)
-        app = BodyAppearance()
-        app.add(a, body.segmentation() == 1)
-        t_cue = _median_time(lambda a=a, b=b: cue_channels(b))
-        t_mot = _median_time(lambda a=a, b=b, rng=rng: segment_motion(b, a, rng))
-        t_app = _median_time(lambda b=b, app=app: app.segment(b))
-        print(
-            f"{w}x{h}: render {1e3 * t:.2f} ms/frame ({1 / t:.0f} frames/s), "
-            f"cue channels {1e3 * t_cue:.2f} ms, motion segmentation {1e3 * t_mot:.2f} ms, "
-            f"body by appearance {1e3 * t_app:.2f} ms"
-        )
-        steps = 1000
-        t0 = time.perf_counter()
-        body.step(steps)
-        dt = time.perf_counter() - t0
-        print(f"  physics: {steps * body.timestep / dt:.0f}x real time ({1e6 * dt / steps:.1f} us/step)")
-        body.close()
+        with Humanoid(HeadCameraConfig(width=w, height=h)) as body:
+            body.reset(objects={"ball": (-0.06, 0.0)})
+            body.camera_frame()
+            t = _median_time(body.camera_frame)
+            a = body.camera_frame()
+            body.set_arm_target("left", body.posture_at("left", np.array([-0.06, 0.0, 0.1])))
+            body.step(25)
+            b = body.camera_frame()
+            rng = np.random.default_rng(0)
+            app = BodyAppearance()
+            app.add(a, body.segmentation() == 1)
+            t_cue = _median_time(lambda a=a, b=b: cue_channels(b))
+            t_mot = _median_time(lambda a=a, b=b, rng=rng: segment_motion(b, a, rng))
+            t_app = _median_time(lambda b=b, app=app: app.segment(b))
+            print(
+                f"{w}x{h}: render {1e3 * t:.2f} ms/frame ({1 / t:.0f} frames/s), "
+                f"cue channels {1e3 * t_cue:.2f} ms, motion segmentation {1e3 * t_mot:.2f} ms, "
+                f"body by appearance {1e3 * t_app:.2f} ms"
+            )
+            steps = 1000
+            t0 = time.perf_counter()
+            body.step(steps)
+            dt = time.perf_counter() - t0
+            print(f"  physics: {steps * body.timestep / dt:.0f}x real time ({1e6 * dt / steps:.1f} us/step)")
     if args.run:
-        from bodyschema.runs import execute
-
         with tempfile.TemporaryDirectory() as d:
             r, _ = execute("action-mirroring", seed=0, quick=True, out=d, figures=False)
         print(f"quick run: robot time {r.sim_time_s:.1f} s in {r.wall_time_s:.1f} s wall: {r.speedup:.1f}x")

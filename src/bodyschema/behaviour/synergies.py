@@ -35,6 +35,8 @@ from typing import Any
 
 import numpy as np
 
+from bodyschema.behaviour.profiles import min_jerk
+from bodyschema.config import Config, param
 from bodyschema.errors import InputError, UnknownNameError
 
 __all__ = [
@@ -147,37 +149,35 @@ def random_code(rng: np.random.Generator, max_len: int = 3, side: str = "L") -> 
     return tuple(steps)
 
 
-@dataclass(frozen=True)
-class SynergyTiming:
-    """Timing and geometry of the synergies.
+class SynergyTiming(Config):
+    """Timing and geometry of the synergies (the paper gives none; chosen for the simulated humanoid)."""
 
-    Attributes:
-        speed: Grasp-point travel speed in synergy coordinates per second (m/s for metric ones).
-        min_duration: Shortest movement [s].
-        approach_height: Height of the way point above a target [m].
-        grasp_height: Height of the grasp point when grasping on the table [m].
-        place_height: Height of the grasp point when setting a held object down [m].
-        grip_time: Time the fingers take to close [s].
-        release_time: Time they take to open [s].
-        settle: Pause after each code [s].
-        open_width: Finger slide position when open [m].
-        squeeze: How far the grip reflex presses past the contact [m].
-        touch_threshold: Finger activation ``T_i`` that counts as touch [N].
-        push_offset: How far behind a target the hand comes down before pushing it [m].
-    """
-
-    speed: float = 0.25
-    min_duration: float = 0.35
-    approach_height: float = 0.11
-    grasp_height: float = 0.03
-    place_height: float = 0.035
-    grip_time: float = 0.5
-    release_time: float = 0.35
-    settle: float = 0.15
-    open_width: float = 0.05
-    squeeze: float = 0.02
-    touch_threshold: float = 0.05
-    push_offset: float = 0.07
+    speed: float = param(
+        0.25,
+        unit="m/s",
+        doc="grasp-point travel speed of the synergies, in synergy coordinates per second (m/s for "
+        "metric ones)",
+        gt=0,
+    )
+    min_duration: float = param(0.35, unit="s", doc="shortest movement", gt=0)
+    approach_height: float = param(0.11, unit="m", doc="height of the way point above a target", gt=0)
+    grasp_height: float = param(
+        0.03, unit="m", doc="height of the grasp point when grasping on the table", gt=0
+    )
+    place_height: float = param(
+        0.035, unit="m", doc="height of the grasp point when setting a held object down", gt=0
+    )
+    grip_time: float = param(0.5, unit="s", doc="time the fingers take to close", gt=0)
+    release_time: float = param(0.35, unit="s", doc="time the fingers take to open", gt=0)
+    settle: float = param(0.15, unit="s", doc="pause after each code", ge=0)
+    open_width: float = param(0.05, unit="m", doc="finger slide position when open", gt=0)
+    squeeze: float = param(0.02, unit="m", doc="how far the grip reflex presses past the contact", ge=0)
+    touch_threshold: float = param(
+        0.05, unit="N", symbol="T_i", doc="finger activation T_i (eq. 12) that counts as touch", gt=0
+    )
+    push_offset: float = param(
+        0.07, unit="m", doc="how far behind a target the hand comes down before pushing it", ge=0
+    )
 
 
 @dataclass
@@ -187,6 +187,37 @@ class _Segment:
     end: np.ndarray | None
     fingers: str | None = None  # "close", "open" or None
     label: str = ""
+
+
+@dataclass
+class _Plan:
+    """The segments of one code's execution, built move by move from the current coordinates."""
+
+    timing: SynergyTiming
+    metric: np.ndarray | None
+    speed_scale: float
+    via: Callable[[np.ndarray, np.ndarray], np.ndarray] | None
+    cur: np.ndarray
+    segments: list[_Segment] = field(default_factory=list)
+
+    def move(self, to: np.ndarray, label: str, fingers: str | None = None, scale: float = 1.0) -> None:
+        """A minimum-jerk move of the grasp point to ``to`` at the synergies' speed."""
+        tm = self.timing
+        to = np.asarray(to, float)
+        d = np.abs(to - self.cur) * (self.metric if self.metric is not None else 1.0)
+        dur = max(tm.min_duration, float(np.linalg.norm(d)) / (tm.speed * self.speed_scale * scale))
+        self.segments.append(_Segment(dur, self.cur.copy(), to.copy(), fingers, label))
+        self.cur = to.copy()
+
+    def transport(self, to: np.ndarray, label: str) -> None:
+        """A move to ``to``, through the ``via`` way point if there is one."""
+        if self.via is not None:
+            self.move(np.asarray(self.via(self.cur, to), float), label)
+        self.move(to, label)
+
+    def pause(self, duration: float, fingers: str | None, label: str) -> None:
+        """The arm still for ``duration`` [s] while the fingers do ``fingers`` (or nothing)."""
+        self.segments.append(_Segment(duration, None, None, fingers, label))
 
 
 @dataclass
@@ -252,69 +283,71 @@ class SynergyController:
         if not speed_scale > 0:
             raise InputError(f"speed_scale={speed_scale}: expected a positive number")
         tm = self.timing
-        segs: list[_Segment] = []
-        cur = self.coords.copy()
+        plan = _Plan(tm, self.metric, speed_scale, via, self.coords.copy())
         holding = self.holding
-
-        def move(to: np.ndarray, label: str, fingers: str | None = None, scale: float = 1.0) -> None:
-            nonlocal cur
-            to = np.asarray(to, float)
-            d = np.abs(to - cur) * (self.metric if self.metric is not None else 1.0)
-            dur = max(tm.min_duration, float(np.linalg.norm(d)) / (tm.speed * speed_scale * scale))
-            segs.append(_Segment(dur, cur.copy(), to.copy(), fingers, label))
-            cur = to.copy()
-
-        def transport(to: np.ndarray, label: str) -> None:
-            if via is not None:
-                w = np.asarray(via(cur, to), float)
-                move(w, label)
-            move(to, label)
-
-        at_home = bool(np.allclose(cur, self.home, atol=1e-3))
-        metric = self.metric if self.metric is not None else np.ones(3)
+        at_home = bool(np.allclose(plan.cur, self.home, atol=1e-3))
         for k, (unit, state) in enumerate(c):
             label = f"{unit},{state}"
             if unit.endswith("A"):
                 if state == "HO":
-                    move(np.r_[cur[:2], max(cur[2], tm.approach_height)], label)
-                    transport(self.home, label)
+                    plan.move(np.r_[plan.cur[:2], max(plan.cur[2], tm.approach_height)], label)
+                    plan.transport(self.home, label)
                     at_home = True
                     continue
-                xy = np.asarray(decode(state, cur), float)[:2]
+                xy = np.asarray(decode(state, plan.cur), float)[:2]
                 if state == "TA":
-                    low = tm.place_height if holding else tm.grasp_height
                     nxt = c[k + 1] if k + 1 < len(c) else None
                     push = nxt is not None and nxt[0] == unit and nxt[1] in ("NE", "FA") and not holding
-                    if push:  # come down behind the target, seen from where it will be pushed
-                        assert nxt is not None
-                        dest = np.asarray(decode(nxt[1], np.r_[xy, low]), dtype=np.float64)[:2]
-                        away = (xy - dest) * metric[:2]
-                        n = float(np.linalg.norm(away))
-                        if n > 1e-9:
-                            xy = xy + away / n * tm.push_offset / metric[:2]
-                    if cur[2] < tm.approach_height - 1e-3:
-                        move(np.r_[cur[:2], tm.approach_height], label)
-                    transport(np.r_[xy, tm.approach_height], label)
-                    move(np.r_[xy, low], label, scale=0.5)
-                    if push:  # fingers together: the hand becomes a paddle
-                        segs.append(_Segment(tm.grip_time * 0.6, None, None, "paddle", label))
+                    self._plan_target(plan, xy, nxt[1] if push and nxt else None, decode, holding, label)
                 else:  # NE, FA: slide at the current height
-                    move(np.r_[xy, cur[2]], label, scale=0.6)
+                    plan.move(np.r_[xy, plan.cur[2]], label, scale=0.6)
                 at_home = False
             else:
                 if state == "GR":
-                    segs.append(_Segment(tm.grip_time, None, None, "close", label))
+                    plan.pause(tm.grip_time, "close", label)
                     holding = True
                 else:
-                    segs.append(_Segment(tm.release_time, None, None, "open", label))
+                    plan.pause(tm.release_time, "open", label)
                     holding = False
-            segs.append(_Segment(tm.settle, None, None, None, label))
+            plan.pause(tm.settle, None, label)
         if not at_home:  # rest: lift (opening an empty hand) and return home
-            move(np.r_[cur[:2], max(cur[2], tm.approach_height)], "rest", None if holding else "open")
-            transport(self.home, "rest")
-        self._segments = segs
+            plan.move(
+                np.r_[plan.cur[:2], max(plan.cur[2], tm.approach_height)], "rest", None if holding else "open"
+            )
+            plan.transport(self.home, "rest")
+        self._segments = plan.segments
         self._t = 0.0
         self._current = None
+
+    def _plan_target(
+        self,
+        plan: _Plan,
+        xy: np.ndarray,
+        push_to: str | None,
+        decode: Callable[[str, np.ndarray], np.ndarray],
+        holding: bool,
+        label: str,
+    ) -> None:
+        """Reach state ``TA`` at ``xy``: over the target at the approach height, then down.
+
+        With ``push_to`` (the next state, ``NE`` or ``FA``) the hand comes down behind the target,
+        seen from where it will be pushed, and closes its fingers into a paddle.
+        """
+        tm = self.timing
+        metric = self.metric if self.metric is not None else np.ones(3)
+        low = tm.place_height if holding else tm.grasp_height
+        if push_to is not None:
+            dest = np.asarray(decode(push_to, np.r_[xy, low]), dtype=np.float64)[:2]
+            away = (xy - dest) * metric[:2]
+            n = float(np.linalg.norm(away))
+            if n > 1e-9:
+                xy = xy + away / n * tm.push_offset / metric[:2]
+        if plan.cur[2] < tm.approach_height - 1e-3:
+            plan.move(np.r_[plan.cur[:2], tm.approach_height], label)
+        plan.transport(np.r_[xy, tm.approach_height], label)
+        plan.move(np.r_[xy, low], label, scale=0.5)
+        if push_to is not None:  # fingers together: the hand becomes a paddle
+            plan.pause(tm.grip_time * 0.6, "paddle", label)
 
     @property
     def done(self) -> bool:
@@ -338,8 +371,7 @@ class SynergyController:
             self._t += dt
             s = min(1.0, self._t / seg.duration)
             if seg.start is not None and seg.end is not None:
-                w = s * s * s * (10 - 15 * s + 6 * s * s)  # minimum jerk
-                self.coords = seg.start + w * (seg.end - seg.start)
+                self.coords = seg.start + min_jerk(s) * (seg.end - seg.start)
             if seg.fingers == "close":
                 self._grip(s)
             elif seg.fingers == "paddle":

@@ -15,7 +15,7 @@ reading                       meaning                                          s
 ============================  ==============================================  ===========
 ``camera_frame()``            head camera RGB                                  (H, W, 3) u8
 ``segmentation()``            ground-truth labels (0 scene, 1 robot, 2 human,  (H, W) int
-                              3 + k object k); for error measurement only
+                              3 + k object k); for grading only
 ``joint_angles(arm)``         the arm's 4 joint angles [rad]                   (4,)
 ``joint_velocities(arm)``     their velocities [rad/s]                         (4,)
 ``finger_touch(arm)``         normal force on each taxel [N]                   (2, 3)
@@ -27,6 +27,10 @@ Arms are named ``"left"``, ``"right"`` (the robot's) and ``"human"``.  Commands 
 targets (``set_arm_target``) and finger openings (``set_fingers``); :meth:`posture` turns a
 grasp-point location in an arm's own shoulder frame (yaw, horizontal reach, height) into joint
 angles that keep the hand pointing down -- the reaching synergy built into the body.
+Time follows :class:`~bodyschema.embodiments.base.MujocoBody` (``step(n)``, ``time``,
+``timestep``); the head camera is an attached :class:`~bodyschema.sensors.camera.Camera`
+configured by :class:`HeadCameraConfig`.  The MJCF is built by
+:mod:`bodyschema.embodiments.humanoid_scene`.
 
 World frame: origin on the table top at its centre, +x away from the robot, +z up.
 """
@@ -34,235 +38,101 @@ World frame: origin on the table top at its centre, +x away from the robot, +z u
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from bodyschema._mujoco import load_model, mujoco
-from bodyschema.errors import ConfigError, UnknownNameError
+from bodyschema.config import Config, param
+from bodyschema.embodiments.base import MujocoBody
+from bodyschema.embodiments.humanoid_scene import (
+    ARMS,
+    HOME_POINTS,
+    HUMAN_ARM,
+    HUMAN_HAND_RGBA,
+    HUMAN_LATERAL,
+    HUMAN_RADIUS,
+    OBJECT_HALF_HEIGHT,
+    OBJECTS,
+    ROBOT_ARM,
+    ROBOT_BASE,
+    SHOULDER_OFFSET,
+    SIDES,
+    SLEEVE_RGBA,
+    TABLE_Z,
+    WORKSPACE,
+    ArmGeometry,
+    scene_xml,
+)
+from bodyschema.errors import UnknownNameError
+from bodyschema.sensors.camera import Camera
 
-__all__ = ["ArmGeometry", "Humanoid", "OBJECTS", "ARMS", "SIDES"]
-
-_XML = Path(__file__).with_name("humanoid.xml")
-
-ARMS = ("left", "right", "human")
-OBJECTS = ("ball", "box", "bottle")
-SIDES = {"opposite": 0.0, "left": 40.0, "right": -40.0}  # demonstrator azimuth about the table [deg]
-
-TABLE_Z = 0.0  # table top height [m]
-
-# Where each arm rests (its grasp point), world [m]: raised and to the arm's own left, in view.
-HOME_POINTS = {
-    "left": np.array([-0.10, 0.34, 0.10]),
-    "right": np.array([-0.24, -0.20, 0.16]),
-    "human": np.array([0.12, -0.40, 0.14]),
-}
-
-
-@dataclass(frozen=True)
-class ArmGeometry:
-    """Link lengths of an arm [m]: upper arm, forearm, palm, finger."""
-
-    upper: float
-    fore: float
-    palm: float
-    finger: float
-
-    @property
-    def hand(self) -> float:
-        """Distance from the wrist axis to the grasp point between the fingers [m]."""
-        return self.palm + 0.6 * self.finger
-
-
-ROBOT_ARM = ArmGeometry(upper=0.18, fore=0.18, palm=0.05, finger=0.06)
-HUMAN_ARM = ArmGeometry(upper=0.28, fore=0.26, palm=0.07, finger=0.07)
-
-# Shoulder positions in world coordinates [m] (robot base at x=-0.40).
-_ROBOT_BASE = np.array([-0.40, 0.0, 0.0])
-_SHOULDER_OFFSET = {"left": np.array([0.14, 0.15, 0.13]), "right": np.array([0.14, -0.15, 0.13])}
-_HEAD = np.array([-0.08, 0.0, 0.64])  # head (camera) position relative to the robot base [m]
-_HUMAN_RADIUS = 0.36  # distance of the human shoulder from the table centre [m]
-_HUMAN_HEIGHT = 0.30  # human shoulder height above the table [m]
-_HUMAN_LATERAL = 0.06  # human shoulder offset to its left [m]
-
-_OBJECT_XML = {
-    "ball": '<geom name="ball" type="sphere" size="0.025" rgba="0.85 0.1 0.1 1" mass="0.06" '
-    'condim="6" friction="1 0.01 0.01" solref="0.01 1"/>',
-    "box": '<geom name="box" type="box" size="0.021 0.021 0.021" rgba="0.1 0.7 0.2 1" mass="0.06" '
-    'condim="4" friction="1 0.01 0.001" solref="0.01 1"/>',
-    "bottle": '<geom name="bottle" type="cylinder" size="0.02 0.04" rgba="0.12 0.25 0.9 1" mass="0.06" '
-    'condim="4" friction="1 0.01 0.001" solref="0.01 1"/>',
-}
-OBJECT_HALF_HEIGHT = {"ball": 0.025, "box": 0.021, "bottle": 0.04}  # [m]
+__all__ = [
+    "ArmGeometry",
+    "HeadCameraConfig",
+    "Humanoid",
+    "OBJECTS",
+    "OBJECT_HALF_HEIGHT",
+    "ARMS",
+    "SIDES",
+    "HOME_POINTS",
+    "WORKSPACE",
+    "HUMAN_HAND_RGBA",
+]
 
 
-def _arm_xml(
-    prefix: str,
-    geo: ArmGeometry,
-    pos: np.ndarray,
-    link_cls: str,
-    finger_cls: str,
-    arm_rgba: str | None,
-    hand_rgba: str | None,
-) -> str:
-    arm_c = f' rgba="{arm_rgba}"' if arm_rgba else ""
-    hand_c = f' rgba="{hand_rgba}"' if hand_rgba else ""
-    fl = geo.finger
-    taxels = []
-    for side, sgn in (("a", 1), ("b", -1)):
-        for j in range(3):
-            x = 0.01 + (j + 0.5) * (fl - 0.01) / 3.0
-            taxels.append((side, sgn, j, x))
+class HeadCameraConfig(Config):
+    """The head camera: image size, field of view and frame period."""
 
-    def finger(side: str, sgn: int) -> str:
-        sites = "".join(
-            f'<site name="{prefix}_t{side}{j}" class="taxel" pos="{x:.4f} {-sgn * 0.006:.4f} 0"/>'
-            for s, _, j, x in taxels
-            if s == side
-        )
-        return (
-            f'<body name="{prefix}_finger_{side}" pos="{geo.palm:.4f} 0 0">'
-            f'<joint name="{prefix}_f{side}" class="{finger_cls}" axis="0 {sgn} 0"/>'
-            f'<geom name="{prefix}_fg{side}" class="{finger_cls}" pos="{fl / 2:.4f} {sgn * 0.012:.4f} 0" '
-            f'size="{fl / 2:.4f} 0.012 0.02"{hand_c} mass="0.03"/>{sites}</body>'
-        )
-
-    return f"""
-      <body name="{prefix}_shoulder" pos="{pos[0]:.4f} {pos[1]:.4f} {pos[2]:.4f}" gravcomp="1">
-        <joint name="{prefix}_yaw" class="{link_cls}" axis="0 0 1" range="-1.6 1.6"/>
-        <joint name="{prefix}_pitch" class="{link_cls}" axis="0 1 0" range="-1.7 1.7"/>
-        <geom name="{prefix}_upper" class="{link_cls}" fromto="0 0 0 {geo.upper:.4f} 0 0" size="0.028"{arm_c}
-              mass="0.4"/>
-        <body name="{prefix}_forearm" pos="{geo.upper:.4f} 0 0" gravcomp="1">
-          <joint name="{prefix}_elbow" class="{link_cls}" axis="0 1 0" range="-0.2 2.6"/>
-          <geom name="{prefix}_fore" class="{link_cls}" fromto="0 0 0 {geo.fore:.4f} 0 0" size="0.024"{arm_c}
-                mass="0.3"/>
-          <body name="{prefix}_hand" pos="{geo.fore:.4f} 0 0" gravcomp="1">
-            <joint name="{prefix}_wrist" class="{link_cls}" axis="0 1 0" range="-1.6 2.2"/>
-            <geom name="{prefix}_palm" type="box" pos="{geo.palm / 2:.4f} 0 0"
-                  size="{geo.palm / 2:.4f} 0.058 0.018"
-                  {hand_c or 'rgba="0.88 0.88 0.9 1"'} mass="0.1"/>
-            <site name="{prefix}_grasp" pos="{geo.hand:.4f} 0 0" size="0.005" rgba="0 0 0 0"/>
-            {finger("a", 1)}
-            {finger("b", -1)}
-          </body>
-        </body>
-      </body>"""
-
-
-def _actuators(prefix: str) -> str:
-    out = []
-    for j, kp in (("yaw", 120), ("pitch", 200), ("elbow", 150), ("wrist", 60)):
-        out.append(
-            f'<position name="{prefix}_{j}_servo" joint="{prefix}_{j}" kp="{kp}" kv="{kp * 0.12:.1f}" '
-            'forcerange="-40 40"/>'
-        )
-    for s in ("a", "b"):
-        out.append(
-            f'<position name="{prefix}_f{s}_servo" joint="{prefix}_f{s}" kp="300" kv="6" '
-            'forcerange="-6 6" ctrlrange="-0.02 0.07"/>'
-        )
-    return "\n    ".join(out)
-
-
-def _sensors(prefix: str) -> str:
-    return "\n    ".join(
-        f'<touch name="{prefix}_T{i}{j}" site="{prefix}_t{s}{j}"/>'
-        for i, s in enumerate("ab")
-        for j in range(3)
+    width: int = param(
+        160,
+        unit="px",
+        doc="image width (the paper's iCub cameras give 320x240; 160x120 renders 3-4x faster on a CPU "
+        "and perception holds up, pixel sizes scale with the width)",
+        ge=64,
+        le=640,
+    )
+    height: int = param(120, unit="px", doc="image height", ge=48, le=480)
+    fovy: float = param(
+        50.0, unit="deg", doc="vertical field of view (chosen to frame the table)", gt=10, lt=120
+    )
+    frame_interval: float = param(
+        0.1,
+        unit="s",
+        symbol="tau",
+        doc="interval between the frames the robot takes, eq. (1); 10 frames/s (paper silent)",
+        gt=0.01,
+        le=0.5,
     )
 
 
-def _camera_axes(pos: np.ndarray, target: np.ndarray) -> str:
-    f = target - pos
-    f /= np.linalg.norm(f)
-    x = np.cross(f, [0.0, 0.0, 1.0])
-    x /= np.linalg.norm(x)
-    y = np.cross(x, f)
-    return " ".join(f"{v:.5f}" for v in (*x, *y))
-
-
-def _rgba(values: tuple[float, ...] | list[float]) -> str:
-    vals = [float(v) for v in values]
-    if len(vals) not in (3, 4) or not all(0.0 <= v <= 1.0 for v in vals):
-        raise ConfigError(
-            f"demonstrator rgba={list(values)}: expected 3 or 4 numbers in [0, 1], e.g. [0.9, 0.7, 0.55, 1]"
-        )
-    if len(vals) == 3:
-        vals.append(1.0)
-    return " ".join(f"{v:.3f}" for v in vals)
-
-
-class Humanoid:
+class Humanoid(MujocoBody):
     """The humanoid, its table, objects and the demonstrator.
 
     Args:
-        width: Camera image width [px].
-        height: Camera image height [px].
-        fovy: Vertical field of view of the head camera [deg].
+        camera: The head camera (size, field of view); :class:`HeadCameraConfig` by default.
         side: Where the demonstrator stands: ``"opposite"``, ``"left"`` or ``"right"`` (40 degrees
             round the table towards the robot's left or right).
         human_rgba: The demonstrator's hand colour (RGB or RGBA in [0, 1]).
         sleeve_rgba: The demonstrator's sleeve (upper arm, forearm) colour.
 
     Raises:
-        ConfigError: For an unknown side, a bad colour or a size the renderer cannot make.
+        ConfigError: For an unknown side or a bad colour.
     """
 
     camera_name = "head_cam"
 
     def __init__(
         self,
-        width: int = 320,
-        height: int = 240,
-        fovy: float = 50.0,
+        camera: HeadCameraConfig | None = None,
+        *,
         side: str = "opposite",
-        human_rgba: tuple[float, ...] = (0.9, 0.68, 0.55, 1.0),
-        sleeve_rgba: tuple[float, ...] = (0.2, 0.2, 0.22, 1.0),
+        human_rgba: tuple[float, ...] | list[float] = HUMAN_HAND_RGBA,
+        sleeve_rgba: tuple[float, ...] | list[float] = SLEEVE_RGBA,
     ) -> None:
-        if side not in SIDES:
-            raise ConfigError(f"demonstrator side {side!r}: expected one of {sorted(SIDES)}")
-        if not (16 <= width <= 1280 and 12 <= height <= 960):
-            raise ConfigError(f"camera size {width}x{height}: expected 16..1280 x 12..960 pixels")
-        self.width, self.height, self.side = int(width), int(height), side
-        az = math.radians(SIDES[side])
-        # Human shoulder: on a circle round the table centre, facing the centre; offset to its left.
-        out = np.array([math.cos(az), math.sin(az)])
-        left = np.array([-out[1], out[0]]) * -1.0  # the human faces -out; its left is -perp
-        hpos = np.array([*(out * _HUMAN_RADIUS + left * _HUMAN_LATERAL), _HUMAN_HEIGHT])
-        self.human_yaw = math.atan2(-out[1], -out[0])
-        self._human_base = hpos
-        cam_pos = _ROBOT_BASE + _HEAD + np.array([0.04, 0.0, 0.0])
-        cam_target = np.array([-0.02, 0.0, 0.0])
-        arms = "".join(
-            _arm_xml(a, ROBOT_ARM, _SHOULDER_OFFSET[a], "link", "finger", None, None)
-            for a in ("left", "right")
-        )
-        hand = _rgba(human_rgba)
-        sleeve = _rgba(sleeve_rgba)
-        human_arm = _arm_xml("human", HUMAN_ARM, np.zeros(3), "link", "hfinger", sleeve, hand)
-        objects = "".join(
-            f'<body name="{k}_body" pos="{0.3 + 0.1 * i} 0.6 0.1"><freejoint name="{k}_free"/>'
-            f"{_OBJECT_XML[k]}</body>"
-            for i, k in enumerate(OBJECTS)
-        )
-        xml = _XML.read_text().format(
-            offwidth=max(640, self.width),
-            offheight=max(480, self.height),
-            cam_xyaxes=_camera_axes(cam_pos, cam_target),
-            head_pos=" ".join(f"{v:.4f}" for v in _HEAD),
-            fovy=f"{fovy:.2f}",
-            robot_arms=arms,
-            human_pos=" ".join(f"{v:.4f}" for v in hpos),
-            human_yaw=f"{self.human_yaw:.5f}",
-            sleeve_rgba=sleeve,
-            hand_rgba=hand,
-            human_arm=human_arm,
-            objects=objects,
-            actuators="\n    ".join(_actuators(a) for a in ARMS),
-            sensors="\n    ".join(_sensors(a) for a in ARMS),
+        cam = camera if camera is not None else HeadCameraConfig()
+        self.width, self.height, self.side = int(cam.width), int(cam.height), side
+        xml, self._human_base, self.human_yaw = scene_xml(
+            self.width, self.height, cam.fovy, side, human_rgba, sleeve_rgba
         )
         self.model = load_model(xml)
         self.data = mujoco.MjData(self.model)
@@ -304,8 +174,7 @@ class Humanoid:
                 self._geom_label[g] = 2
         for k, name in enumerate(OBJECTS):
             self._geom_label[self._obj_geom[name]] = 3 + k
-        self._renderer: Any = None  # one renderer for colour and segmentation frames
-        self.frames_rendered = 0
+        self.camera = self.attach(Camera(self.model, self.camera_name, self.width, self.height))
         self.reset()
 
     # ------------------------------------------------------------------ geometry
@@ -314,12 +183,12 @@ class Humanoid:
         self._check_arm(arm)
         if arm == "human":
             return self._human_base.copy(), self.human_yaw
-        return _ROBOT_BASE + _SHOULDER_OFFSET[arm], 0.0
+        return ROBOT_BASE + SHOULDER_OFFSET[arm], 0.0
 
     def body_position(self, arm: str) -> np.ndarray:
         """World position of the body ``arm`` belongs to [m]: the robot's base or the human's shoulder."""
         self._check_arm(arm)
-        return self._human_base.copy() if arm == "human" else _ROBOT_BASE.copy()
+        return self._human_base.copy() if arm == "human" else ROBOT_BASE.copy()
 
     def geometry(self, arm: str) -> ArmGeometry:
         """Link lengths of ``arm``."""
@@ -420,6 +289,14 @@ class Humanoid:
         self.data.qpos[a + 3 : a + 7] = (1, 0, 0, 0)
         self.data.qvel[self._obj_dadr[name] : self._obj_dadr[name] + 6] = 0.0
 
+    def place_in_hand(self, name: str, arm: str) -> None:
+        """Scene set-up: teleport object ``name`` between ``arm``'s fingers and command them closed.
+
+        Step the physics afterwards to let the fingers close on it.
+        """
+        self.place_object(name, self.grasp_point(arm))
+        self.set_fingers(arm, 0.0)
+
     def home_point(self, arm: str) -> np.ndarray:
         """Where ``arm``'s grasp point rests, world (3,) [m].
 
@@ -430,7 +307,7 @@ class Humanoid:
         self._check_arm(arm)
         if arm != "human":
             return HOME_POINTS[arm].copy()
-        opposite = np.array([_HUMAN_RADIUS, -_HUMAN_LATERAL])  # the shoulder when standing opposite
+        opposite = np.array([HUMAN_RADIUS, -HUMAN_LATERAL])  # the shoulder when standing opposite
         rel = HOME_POINTS["human"][:2] - opposite
         ang = self.human_yaw - math.pi  # rotation from the opposite stance to this one
         c, s_ = math.cos(ang), math.sin(ang)
@@ -440,20 +317,6 @@ class Humanoid:
     def home(self, arm: str) -> np.ndarray:
         """The arm's home posture: hand raised and retracted to the arm's own left [rad]."""
         return self.posture_at(arm, self.home_point(arm))
-
-    def step(self, n: int = 1) -> None:
-        """Advance the physics by ``n`` steps of ``timestep`` seconds."""
-        mujoco.mj_step(self.model, self.data, int(n))
-
-    @property
-    def timestep(self) -> float:
-        """Physics step [s]."""
-        return float(self.model.opt.timestep)
-
-    @property
-    def time(self) -> float:
-        """Simulated time since the last reset [s]."""
-        return float(self.data.time)
 
     def set_arm_target(self, arm: str, q: np.ndarray) -> None:
         """Command ``arm``'s joint position servos to ``q`` (4,) [rad]."""
@@ -520,31 +383,16 @@ class Humanoid:
         return None
 
     # ------------------------------------------------------------------ camera
-    def _render(self, segmentation: bool) -> np.ndarray:
-        if self._renderer is None:
-            self._renderer = mujoco.Renderer(self.model, self.height, self.width)
-        r = self._renderer
-        if segmentation:
-            r.enable_segmentation_rendering()
-        try:
-            r.update_scene(self.data, camera=self.camera_name)
-            img = np.array(r.render(), copy=True)
-        finally:
-            if segmentation:
-                r.disable_segmentation_rendering()
-        return img
-
     def camera_frame(self) -> np.ndarray:
         """The head camera's RGB image, shape (H, W, 3), uint8, top row first."""
-        self.frames_rendered += 1
-        return self._render(False).astype(np.uint8)
+        return self.camera.frame(self.data)
 
     def segmentation(self) -> np.ndarray:
         """Ground-truth label image (0 scene, 1 robot, 2 human, 3+k object k), shape (H, W), int32.
 
-        For measuring perception errors only; nothing the robot perceives comes from here.
+        For grading perception only; nothing the robot perceives comes from here.
         """
-        seg = self._render(True)
+        seg = self.camera.segmentation(self.data)
         ids, types = seg[..., 0], seg[..., 1]
         out = np.zeros(ids.shape, dtype=np.int32)
         is_geom = (types == int(mujoco.mjtObj.mjOBJ_GEOM)) & (ids >= 0)
@@ -561,18 +409,6 @@ class Humanoid:
         u = self.width / 2 + f * p[:, 0] / -p[:, 2]
         v = self.height / 2 - f * p[:, 1] / -p[:, 2]
         return np.stack([u, v], axis=1)
-
-    def close(self) -> None:
-        """Free the renderers (idempotent)."""
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-
-    def __enter__(self) -> Humanoid:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
 
     # ------------------------------------------------------------------ helpers
     @staticmethod

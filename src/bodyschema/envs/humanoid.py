@@ -32,12 +32,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from bodyschema.embodiments.humanoid import Humanoid
+from bodyschema.config import apply_overrides
+from bodyschema.embodiments.humanoid import WORKSPACE, HeadCameraConfig, Humanoid
 from bodyschema.errors import ConfigError
 
 __all__ = ["HumanoidEnv"]
-
-_WORKSPACE = np.array([-0.06, 0.0])
 
 
 class HumanoidEnv(gym.Env):
@@ -45,8 +44,8 @@ class HumanoidEnv(gym.Env):
 
     Args:
         render_mode: ``None`` or ``"rgb_array"``.
-        width: Camera width [px] for rendering.
-        height: Camera height [px].
+        width: Camera width [px] for rendering (64-640).
+        height: Camera height [px] (48-480).
         max_delta_rad: Largest joint-command change per step [rad].
         max_delta_m: Largest finger-opening change per step [m].
         max_steps: Steps before truncation.
@@ -66,7 +65,8 @@ class HumanoidEnv(gym.Env):
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode={render_mode!r}: expected None or 'rgb_array'")
         self.render_mode = render_mode
-        self.body = Humanoid(width=width, height=height)
+        camera = apply_overrides(HeadCameraConfig(), {"width": width, "height": height})
+        self.body = Humanoid(camera)
         m = self.body.model
         ids = [m.joint(f"left_{j}").id for j in ("yaw", "pitch", "elbow", "wrist")]
         self._lo = m.jnt_range[ids, 0].astype(np.float64)
@@ -94,7 +94,7 @@ class HumanoidEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
-        pos = _WORKSPACE + self.np_random.uniform(-0.03, 0.03, size=2)
+        pos = WORKSPACE + self.np_random.uniform(-0.03, 0.03, size=2)
         self.body.reset(objects={"ball": pos})
         self._cmd = self.body.home("left")
         self._open = 0.05

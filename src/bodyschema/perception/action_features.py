@@ -29,6 +29,7 @@ from bodyschema.errors import InputError
 __all__ = [
     "SIDES",
     "normalise",
+    "to_pixels",
     "side_points",
     "near_side",
     "FeatureProfile",
@@ -53,6 +54,13 @@ def normalise(points: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     half_diag = 0.5 * float(np.hypot(w, h))
     p = np.asarray(points, float)
     return (p - np.array([w / 2.0, h / 2.0])) / half_diag
+
+
+def to_pixels(points: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Normalised coordinates -> pixel (x, y), the inverse of :func:`normalise`; shape kept (..., 2)."""
+    h, w = shape
+    half_diag = 0.5 * float(np.hypot(w, h))
+    return np.array([w / 2.0, h / 2.0]) + np.asarray(points, float) * half_diag
 
 
 def side_points(side: str, radius: float = 1.0) -> tuple[np.ndarray, np.ndarray]:

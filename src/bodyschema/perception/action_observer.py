@@ -20,10 +20,12 @@ All inputs are arrays; nothing here touches the simulator.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 import cv2
 import numpy as np
 
+from bodyschema.config import Config, param
 from bodyschema.errors import InputError
 from bodyschema.perception.action_features import (
     FeatureProfile,
@@ -34,43 +36,52 @@ from bodyschema.perception.action_features import (
     vision_code,
 )
 from bodyschema.perception.body_filter import BodyAppearance, components, hand_point
-from bodyschema.perception.motion import MotionImage, MotionParams, segment_motion
+from bodyschema.perception.motion import MotionConfig, MotionImage, segment_motion
 from bodyschema.perception.objects import ObjectMemory, cue_channels
 
-__all__ = ["ObserverParams", "Observation", "ActionObserver"]
+__all__ = ["ObserverConfig", "Observation", "ActionObserver"]
 
 
-@dataclass(frozen=True)
-class ObserverParams:
-    """Parameters of action observation.
+class ObserverConfig(Config):
+    """Parameters of action observation and of the vision code (section IV-A, Table III).
 
-    Attributes:
-        start_distance: ``d_e`` below which an observation starts (normalised).
-        still_time: Stillness that ends an observation [s].
-        side_radius: Distance of the near/far points from the image centre (normalised).
-        fraction: Initial/final part of a profile used by the vision code (paper: 10%).
-        effector_threshold: Threshold of target-effector (paper: 0.5).
-        side_threshold: Threshold of target-near/far (paper: 0.85).
-        own_side: The image border the robot's own body is at.
-        body_dilate: Dilation of the own-body mask before it hides motion [px].
-        hand_radius: Radius round the expected hand location used to refine it on the body mask [px].
-        target_move: Target displacement per frame that counts as activity [px].
-        motion_level: Accumulated motion ``I_v`` that makes a pixel part of the other's moving arm.
-        min_arm_area: Smallest moving area counted as the other's arm [px].
+    Pixel sizes (``body_dilate``, ``hand_radius``, ``target_move``, ``min_arm_area``) are in the
+    pixels of the frames given; the action-mirroring experiment states them for a 320-pixel-wide
+    image and scales them to its camera.
     """
 
-    start_distance: float = 0.9
-    still_time: float = 0.8
-    side_radius: float = 1.0
-    fraction: float = 0.1
-    effector_threshold: float = 0.5
-    side_threshold: float = 0.85
-    own_side: str = "bottom"
-    body_dilate: int = 5
-    hand_radius: float = 14.0
-    target_move: float = 1.0
-    motion_level: float = 20.0
-    min_arm_area: int = 20
+    fraction: float = param(
+        0.1, doc="initial/final part of each profile used by the vision code", paper=0.1, gt=0, le=0.5
+    )
+    effector_threshold: float = param(
+        0.5, doc="threshold of target-effector (normalised distance)", paper=0.5, gt=0
+    )
+    side_threshold: float = param(
+        0.85, doc="threshold of target-near and target-far (normalised distance)", paper=0.85, gt=0
+    )
+    side_radius: float = param(
+        1.0, doc="distance of the near/far points from the image centre (corner distance 1)", gt=0
+    )
+    start_distance: float = param(
+        0.9, symbol="d_e", doc="d_e below which an observation starts (paper: 'a threshold')", gt=0
+    )
+    still_time: float = param(
+        0.8, unit="s", doc="stillness that ends an observation (longer than a grasp's pause)", gt=0
+    )
+    own_side: Literal["left", "right", "top", "bottom"] = param(
+        "bottom", doc="the image border the robot's own body is at (its body is below the view)"
+    )
+    body_dilate: int = param(5, unit="px", doc="dilation of the own-body mask before it hides motion", ge=1)
+    hand_radius: float = param(
+        14.0, unit="px", doc="radius round the expected own-hand location refined on the body mask", gt=0
+    )
+    target_move: float = param(
+        1.0, unit="px", doc="target displacement per frame that counts as activity", gt=0
+    )
+    motion_level: float = param(
+        20.0, doc="accumulated motion I_v that makes a pixel part of the other's moving arm", gt=0
+    )
+    min_arm_area: int = param(20, unit="px", doc="smallest moving area counted as the other's arm", ge=1)
 
 
 @dataclass
@@ -97,6 +108,18 @@ class Observation:
     effector_px: np.ndarray
     window: tuple[int, int] | None
 
+    def target_moved(self, min_px: float = 6.0) -> bool:
+        """Whether the target moved in the image during the action (a seen effect).
+
+        True when the coded action's target track (where found) left its first position by more
+        than ``min_px`` pixels.
+        """
+        if self.code is None or self.window is None:
+            return False
+        xt = self.target_px[self.window[0] : self.window[1]]
+        xt = xt[np.all(np.isfinite(xt), axis=1)]
+        return len(xt) > 1 and float(np.max(np.linalg.norm(xt - xt[0], axis=1))) > min_px
+
 
 @dataclass
 class ActionObserver:
@@ -115,8 +138,8 @@ class ActionObserver:
     appearance: BodyAppearance
     shape: tuple[int, int]
     rng: np.random.Generator
-    motion: MotionParams = field(default_factory=MotionParams)
-    params: ObserverParams = field(default_factory=ObserverParams)
+    motion: MotionConfig = field(default_factory=MotionConfig)
+    params: ObserverConfig = field(default_factory=ObserverConfig)
 
     def begin(self, target: str, agent: str) -> None:
         """Start observing an action on ``target`` by ``agent`` (``"self"`` or ``"other"``)."""
@@ -196,6 +219,13 @@ class ActionObserver:
         self._xt.append(xt)
         self._xe.append(xe)
         self._act.append(bool(moving))
+
+    @property
+    def last_effector(self) -> np.ndarray:
+        """The effector position (x, y) [px] of the last frame added (NaN where not seen)."""
+        if not self._xe:
+            raise InputError("no frame has been added: call add() first")
+        return self._xe[-1]
 
     def _refine_hand(self, body: np.ndarray, pred: np.ndarray) -> np.ndarray:
         h, w = self.shape

@@ -17,15 +17,14 @@ that of the whole scene), which finds the body in any frame *without the motion 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import cv2
 import numpy as np
 
+from bodyschema.config import Config, param
 from bodyschema.errors import InputError
 
 __all__ = [
-    "BodyFilterParams",
+    "BodyFilterConfig",
     "CorrelationMap",
     "BodyAppearance",
     "hand_point",
@@ -37,35 +36,69 @@ __all__ = [
 BASELINE = 128.0
 
 
-@dataclass(frozen=True)
-class BodyFilterParams:
-    """Parameters of eq. (6) and of the appearance model.
+class BodyFilterConfig(Config):
+    """Parameters of eq. (6) and of the appearance model (the paper gives no values).
 
-    Attributes:
-        p_u: Joint speed above which the body counts as moving [rad/s].
-        p_l: Joint speed below which it counts as still [rad/s].
-        v_u: Accumulated-motion level that counts as seen motion, eq. (6).
-        alpha: Gain of ``C(t)`` per frame [grey levels].
-        gamma: Decay towards the baseline per frame.
-        margin: ``I_vp`` above ``128 + margin`` marks the body [grey levels].
-        bins: Colour histogram bins per RGB channel for the appearance model.
-        ratio: A colour is the body's when it is ``ratio`` times more frequent on the body than in
-            the scene.
-        min_area: Smallest body component kept [px].
-        still_frames: Frames the joints must have been still before seen motion counts against the
-            body (the accumulated motion image lags the joints by its decay).
+    The defaults are the values every action-mirroring result was made with (10 frames/s, arm
+    moves of about 0.6 s, each followed by a 1.6 s pause).  This module's own defaults used to
+    differ (``p_l`` 0.05, ``alpha`` 12, ``gamma`` 0.95) but no run ever used them: the experiment
+    set all three.  Measured on the quick preset, seed 0: the former values change no metric, only
+    Fig. 9b's map (``I_vp > 128 + margin`` covers 4828 instead of 5026 px).  ``min_area`` is in
+    the pixels of the frames given (the experiment states it for a 320-pixel-wide image).
     """
 
-    p_u: float = 0.3
-    p_l: float = 0.05
-    v_u: float = 20.0
-    alpha: float = 12.0
-    gamma: float = 0.95
-    margin: float = 40.0
-    bins: int = 8
-    ratio: float = 1.5
-    min_area: int = 30
-    still_frames: int = 5
+    p_u: float = param(
+        0.3,
+        unit="rad/s",
+        symbol="p_u",
+        doc="joint speed above which the body counts as moving, eq. (6)",
+        gt=0,
+    )
+    p_l: float = param(
+        0.1,
+        unit="rad/s",
+        symbol="p_l",
+        doc="joint speed below which the body counts as still, eq. (6) (the experiment's value; the "
+        "former default 0.05 changes no metric of the quick run)",
+        gt=0,
+    )
+    v_u: float = param(
+        20.0, symbol="v_u", doc="accumulated motion I_v that counts as seen motion, eq. (6)", gt=0
+    )
+    alpha: float = param(
+        6.0,
+        symbol="alpha",
+        doc="gain of C(t) per frame, eq. (6) [grey levels]; 6: a pixel seen moving through one 0.6 s "
+        "move (6 frames) gains about 35 < margin, so only motion that goes with the joints over "
+        "several moves marks the body (the former default 12 marks it after one move)",
+        gt=0,
+    )
+    gamma: float = param(
+        0.985,
+        symbol="gamma",
+        doc="decay of I_vp towards the baseline per frame, eq. (6); 0.985 is a half-life of 46 frames "
+        "(4.6 s at 10 frames/s), longer than a move and its pause (2.2 s), so the body stays marked "
+        "while it rests (the former default 0.95 halves the mark in 1.4 s, within one pause)",
+        gt=0,
+        lt=1,
+    )
+    margin: float = param(
+        40.0,
+        doc="I_vp above 128 + margin marks the body (below 128 - margin: another mover) [grey levels]",
+        gt=0,
+        lt=127,
+    )
+    bins: int = param(8, doc="colour histogram bins per RGB channel of the appearance model", ge=2, le=64)
+    ratio: float = param(
+        1.5, doc="a colour is the body's when this many times more frequent on it than in the scene", gt=1.0
+    )
+    min_area: int = param(30, unit="px", doc="smallest body component kept by the appearance model", ge=1)
+    still_frames: int = param(
+        5,
+        doc="frames the joints must have been still before seen motion counts against the body (the "
+        "accumulated motion image lags the joints by its decay)",
+        ge=0,
+    )
 
 
 class CorrelationMap:
@@ -76,8 +109,8 @@ class CorrelationMap:
         params: Filter parameters.
     """
 
-    def __init__(self, shape: tuple[int, int], params: BodyFilterParams | None = None) -> None:
-        self.params = params or BodyFilterParams()
+    def __init__(self, shape: tuple[int, int], params: BodyFilterConfig | None = None) -> None:
+        self.params = params or BodyFilterConfig()
         self.image = np.full(shape, BASELINE, dtype=np.float32)
         self.total = np.zeros(shape, dtype=np.float32)  # long-term sum of C(t) (no decay)
         self.seen = np.zeros(shape, dtype=np.float32)  # frames in which each pixel was seen moving
@@ -157,8 +190,8 @@ class BodyAppearance:
         params: Filter parameters (``bins``, ``ratio``, ``min_area``).
     """
 
-    def __init__(self, params: BodyFilterParams | None = None) -> None:
-        self.params = params or BodyFilterParams()
+    def __init__(self, params: BodyFilterConfig | None = None) -> None:
+        self.params = params or BodyFilterConfig()
         n = self.params.bins**3
         self.body_hist = np.zeros(n)
         self.scene_hist = np.zeros(n)

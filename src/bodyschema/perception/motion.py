@@ -28,10 +28,11 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
+from bodyschema.config import Config, param
 from bodyschema.errors import InputError
 
 __all__ = [
-    "MotionParams",
+    "MotionConfig",
     "MotionSegments",
     "flicker_image",
     "to_gray",
@@ -41,29 +42,28 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
-class MotionParams:
+class MotionConfig(Config):
     """Parameters of motion perception (the paper gives the equations, not the values).
 
-    Attributes:
-        flicker_threshold: Grey-level difference that counts as a bright flicker pixel [0-255].
-        n_samples: Points sampled from the bright flicker pixels per frame.
-        r0: Radius of each sampled point's initial disk [px].
-        min_members: Disks with fewer member points are dropped as noise.
-        gamma: Decay rate of the accumulated motion image per frame, eq. (4).
-        alpha: Gain of each point's kernel, eq. (4).
-        sigma: Width of the Gaussian kernel ``K``, eq. (5) [px].
-        fill_points: Random points interpolated inside each segment per frame.
+    Pixel sizes (``r0``, ``sigma``, ``fill_points``) are in the pixels of the frames the
+    functions are given; the action-mirroring experiment states them for a 320-pixel-wide image
+    and scales them to its camera.
     """
 
-    flicker_threshold: float = 18.0
-    n_samples: int = 200
-    r0: float = 4.0
-    min_members: int = 4
-    gamma: float = 0.5
-    alpha: float = 30.0
-    sigma: float = 2.5
-    fill_points: int = 300
+    flicker_threshold: float = param(
+        18.0, doc="grey-level difference of a bright flicker pixel, eq. (1) [0-255]", gt=0
+    )
+    n_samples: int = param(200, doc="points sampled from the bright flicker pixels per frame", ge=10)
+    r0: float = param(
+        4.0, unit="px", symbol="r_i", doc="initial disk radius of a sampled point, eq. (2)", gt=0
+    )
+    min_members: int = param(4, doc="disks with fewer member points are dropped as noise", ge=1)
+    gamma: float = param(
+        0.5, symbol="gamma", doc="decay of the accumulated motion image per frame, eq. (4)", gt=0, lt=1
+    )
+    alpha: float = param(30.0, symbol="alpha", doc="gain of each point's kernel, eq. (4)", gt=0)
+    sigma: float = param(2.5, unit="px", symbol="sigma", doc="width of the Gaussian kernel K, eq. (5)", gt=0)
+    fill_points: int = param(300, doc="random points interpolated inside each moving segment per frame", ge=1)
 
 
 def to_gray(frame: np.ndarray) -> np.ndarray:
@@ -151,7 +151,7 @@ def segment_motion(
     frame: np.ndarray,
     previous: np.ndarray,
     rng: np.random.Generator,
-    params: MotionParams | None = None,
+    params: MotionConfig | None = None,
     mask: np.ndarray | None = None,
 ) -> MotionSegments:
     """Segment the moving objects between two frames.
@@ -166,7 +166,7 @@ def segment_motion(
     Returns:
         The segmentation; no motion gives zero segments.
     """
-    p = params or MotionParams()
+    p = params or MotionConfig()
     fl = flicker_image(frame, previous)
     bright = fl > p.flicker_threshold
     if mask is not None:
@@ -197,7 +197,7 @@ class MotionImage:
     """
 
     shape: tuple[int, int]
-    params: MotionParams = field(default_factory=MotionParams)
+    params: MotionConfig = field(default_factory=MotionConfig)
 
     def __post_init__(self) -> None:
         self.image = np.zeros(self.shape, dtype=np.float32)

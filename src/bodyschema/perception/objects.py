@@ -23,10 +23,11 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
+from bodyschema.config import Config, param
 from bodyschema.errors import InputError, UnknownNameError
 
 __all__ = [
-    "CueParams",
+    "CueConfig",
     "CueChannels",
     "cue_channels",
     "ObjectTemplate",
@@ -43,25 +44,34 @@ N_CUES = 8
 _DEFAULT_UV = ((0.0, 0.0), (-0.10, 0.42), (-0.12, -0.30), (0.26, -0.12))
 
 
-@dataclass(frozen=True)
-class CueParams:
+class CueConfig(Config):
     """Parameters of the cues and of the search (the paper names the cues, not their values).
 
-    Attributes:
-        uv_prototypes: The four colour cues, points (U, V) in YUV space (R, G, B in [0, 1]).
-        edge_threshold: Sobel gradient magnitude that makes a pixel an edge [grey levels / px].
-        overlap: Each half of a split keeps this fraction of the parent's length (> 0.5 overlaps).
-        stop_factor: The search stops when the region is this many times the object's size.
-        min_score: Final matching score below which the object counts as not found.
-        refine: Pixels the final region is shifted by in the last local search.
+    ``refine`` is in the pixels of the frames given (the action-mirroring experiment states it for
+    a 320-pixel-wide image and scales it).
     """
 
-    uv_prototypes: tuple[tuple[float, float], ...] = _DEFAULT_UV
-    edge_threshold: float = 60.0
-    overlap: float = 0.62
-    stop_factor: float = 1.6
-    min_score: float = 0.35
-    refine: int = 3
+    uv_prototypes: tuple[tuple[float, float], ...] = param(
+        _DEFAULT_UV,
+        doc="the four colour cues c_1..c_4, points (U, V) in YUV space (R, G, B in [0, 1]): grey, "
+        "and saturated red, green and blue",
+    )
+    edge_threshold: float = param(
+        60.0, doc="Sobel gradient magnitude that makes a pixel an edge [grey levels / px]", gt=0
+    )
+    overlap: float = param(
+        0.62,
+        doc="each half of a split keeps this fraction of the parent's length (> 0.5 overlaps)",
+        gt=0.5,
+        lt=1,
+    )
+    stop_factor: float = param(
+        1.6, doc="the search stops when the region is this many times the object's size", gt=1
+    )
+    min_score: float = param(
+        0.35, doc="channel-matching score below which an object is not found", gt=0, lt=1
+    )
+    refine: int = param(3, unit="px", doc="shift of the final region in the last local search", ge=1)
 
 
 @dataclass
@@ -117,9 +127,9 @@ def _nearest_lut(proto: tuple[tuple[float, float], ...]) -> np.ndarray:
     return np.argmin(d, axis=2).astype(np.int64)
 
 
-def cue_channels(frame: np.ndarray, params: CueParams | None = None) -> CueChannels:
+def cue_channels(frame: np.ndarray, params: CueConfig | None = None) -> CueChannels:
     """Decompose an RGB frame (H, W, 3) uint8 into the eight cue channels."""
-    p = params or CueParams()
+    p = params or CueConfig()
     f = np.asarray(frame)
     if f.ndim != 3 or f.shape[2] != 3:
         raise InputError(f"frame of shape {f.shape}: expected (H, W, 3) RGB")
@@ -217,7 +227,7 @@ class ObjectMemory:
         params: Cue and search parameters.
     """
 
-    params: CueParams = field(default_factory=CueParams)
+    params: CueConfig = field(default_factory=CueConfig)
     templates: dict[str, ObjectTemplate] = field(default_factory=dict)
 
     def memorise(

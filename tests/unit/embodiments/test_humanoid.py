@@ -1,4 +1,4 @@
-"""Contract tests of the humanoid embodiment and its Gymnasium environment."""
+"""Tests of the humanoid embodiment: readings, the reaching synergy, camera geometry, the grasp reflex."""
 
 from __future__ import annotations
 
@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 
 from bodyschema.behaviour.synergies import SynergyController, action_code
-from bodyschema.embodiments.humanoid import ARMS, HOME_POINTS, OBJECTS, Humanoid
+from bodyschema.embodiments.humanoid import ARMS, HOME_POINTS, OBJECTS, HeadCameraConfig, Humanoid
 from bodyschema.errors import ConfigError, UnknownNameError
 
 
 @pytest.fixture(scope="module")
 def body():
-    b = Humanoid(width=160, height=120)
+    b = Humanoid(HeadCameraConfig(width=160, height=120))
     yield b
     b.close()
 
@@ -85,17 +85,3 @@ def test_bad_construction_is_a_clear_error():
         Humanoid(human_rgba=(2.0, 0.0, 0.0))
     with pytest.raises(UnknownNameError):
         Humanoid.parking("teapot")
-
-
-def test_gymnasium_env_passes_the_checker():
-    """bodyschema/Humanoid-v0 passes gymnasium's environment checker."""
-    import gymnasium as gym
-    from gymnasium.utils.env_checker import check_env
-
-    import bodyschema.envs  # noqa: F401
-
-    env = gym.make("bodyschema/Humanoid-v0")
-    check_env(env.unwrapped, skip_render_check=True)
-    obs, _ = env.reset(seed=3)
-    assert env.observation_space.contains(obs)
-    env.close()

@@ -17,7 +17,7 @@ from bodyschema.perception.action_features import (
     vision_code,
 )
 from bodyschema.perception.body_filter import BodyAppearance, CorrelationMap, hand_point, mask_iou
-from bodyschema.perception.motion import MotionImage, MotionParams, flicker_image, merge_disks, segment_motion
+from bodyschema.perception.motion import MotionConfig, MotionImage, flicker_image, merge_disks, segment_motion
 from bodyschema.perception.objects import ObjectMemory, cue_channels
 
 H, W = 120, 160
@@ -43,7 +43,7 @@ def test_two_moving_disks_give_two_centres():
     """Disk merging, eqs. (2)-(3): two separate movers give two segment centres, one at each mover."""
     prev = _scene([(30, 30, (230, 230, 230)), (120, 90, (230, 230, 230))])
     cur = _scene([(36, 30, (230, 230, 230)), (120, 96, (230, 230, 230))])
-    seg = segment_motion(cur, prev, np.random.default_rng(0), MotionParams(n_samples=150))
+    seg = segment_motion(cur, prev, np.random.default_rng(0), MotionConfig(n_samples=150))
     assert seg.count == 2
     c = seg.centres[np.argsort(seg.centres[:, 0])]
     assert np.linalg.norm(c[0] - (33, 30)) < 6 and np.linalg.norm(c[1] - (120, 93)) < 6

@@ -1,0 +1,141 @@
+"""Action mirroring: a humanoid discovers its arm, identifies objects and mirrors a demonstrator.
+
+Paper: "Active perception and action mirroring of the own and the others' actions"
+(``shared/papers/002_3ba0d73ae30e8ca9.txt``).  Every step runs from rendered frames, joint angles
+and finger taxels; the simulator's ground truth only grades (:mod:`.grading`).
+
+Paper step -> function -> paper section
+=======================================
+
+==  =============================================  =====================================  ===================
+#   step                                           function                               paper
+==  =============================================  =====================================  ===================
+1   body discovery: the arm babbles while the      ``protocol.discover_body``             III-B, III-C, Fig. 9
+    demonstrator's hand moves on its own; motion   (``behaviour.synergy_babbling``,
+    -> ``I_v`` -> ``I_vp`` marks the arm; its      ``perception.own_body.BodyFilter``)
+    appearance is stored and finds the body
+    without the motion cue
+1b  the hand's location at each babbled posture    ``protocol._hand_locations``           IV-C ("a
+    (the finger wiggle) -> the visuo-motor         (``perception.own_body.               correspondence
+    context                                        hand_from_wiggle``)                    ... hand")
+2   object discovery: the robot pushes the         ``protocol.discover_objects``          III-D, Fig. 5, 10
+    salient blob (a take decoded through the       (``perception.salience``,
+    context); the cue histograms of what moves     ``perception.objects.ObjectMemory``)
+    are voted and the principal cluster stored
+2b  identification by recursive binary search on   ``grading.Grader.identification_test``  III-D, Fig. 10
+    scenes with all objects, against the
+    segmentation rendering
+3   vocabulary: the robot executes Table II's      ``protocol.build_vocabulary``,         IV-C, Fig. 7,
+    codes (or random ones: action babbling),       ``protocol.execute_robot``             Table II, III
+    observes itself and stores (vision code,       (``behaviour.synergies``,
+    action code) pairs                             ``behaviour.target_states``)
+4   mirroring: the demonstrator acts; the robot    ``protocol.demonstrate``,              V-C, Table IV
+    detects the action from ``d_e``, codes it,     ``protocol.mirror_trials``
+    recalls the nearest stored code and executes   (``behaviour.demonstrator``,
+    it; success = the same effect on the object    ``models.mirror_memory``)
+5   how far (beyond the paper): demonstrators      ``protocol.how_far``                   --
+    slower/faster, elsewhere, unlike
+==  =============================================  =====================================  ===================
+
+Equations -> where they are implemented
+=======================================
+
+- (1) flicker image: ``perception.motion.flicker_image``; (2)-(3) disks and their merging:
+  ``perception.motion.merge_disks``, ``segment_motion``; (4)-(5) accumulated motion image:
+  ``perception.motion.MotionImage``.
+- (6) visuo-proprioceptive correlation map: ``perception.body_filter.CorrelationMap``; the stored
+  appearance: ``perception.body_filter.BodyAppearance``.
+- (7)-(11) distances and speeds of the visual features: ``perception.action_features.features``;
+  Table III's vision code: ``perception.action_features.vision_code``.
+- (12) ``T_i``: ``perception.action_features.touch_profile`` (the grasp reflex of
+  ``behaviour.synergies.SynergyController`` thresholds it); (13)-(14) joint speeds:
+  ``Session.proprio_speed``.
+- Table I-II synergy units and codes: ``behaviour.synergies``; target states decoded by the
+  visuo-motor context: ``behaviour.target_states``, ``models.visuomotor_context``; Fig. 7's mirror
+  (nearest vision code): ``models.mirror_memory``.
+
+Choices where the paper is silent (each is a config field or a named constant):
+
+- effects judged from the scene (MuJoCo state, used only for grading): see :mod:`.grading`;
+- the robot's near side is the image border below the view (its own body); the other's near side
+  is the border its moving arm enters from;
+- with ``robot.vocabulary=babbling`` the robot stores and recalls babbled codes under their own
+  names; the grader names them after the effect their executions had, for the confusion matrix;
+- the head camera renders 160x120 by default (pixel sizes are given for 320 px and scale).
+
+Modules: :mod:`.config` (the nested configs), :mod:`.session` (the run's state and clock),
+:mod:`.protocol` (the steps), :mod:`.grading` (ground truth), :mod:`.metrics` (the record).
+"""
+
+from __future__ import annotations
+
+from bodyschema.experiments.action_mirroring.config import ActionMirroringConfig
+from bodyschema.experiments.action_mirroring.protocol import run
+from bodyschema.experiments.registry import Comparison, ExperimentSpec, SweepPreset, register
+
+__all__ = ["ActionMirroringConfig", "run", "SPEC", "PAPER_CODES", "PAPER_SUCCESS"]
+
+# Table III of the paper: (initial, final) x (target-effector, target-near, target-far).
+PAPER_CODES = {
+    "hold": {"initial": [1, 1, 1], "final": [0, 1, 0]},
+    "place": {"initial": [0, 1, 0], "final": [1, 1, 1]},
+    "take": {"initial": [1, 1, 1], "final": [1, 0, 1]},
+}
+# Table IV: success / trials.
+PAPER_SUCCESS = {"hold": 0.6, "place": 0.6, "take": 0.8}
+
+SPEC = register(
+    ExperimentSpec(
+        name="action-mirroring",
+        title="Active perception and action mirroring of the own and the others' actions",
+        paper_file="002_3ba0d73ae30e8ca9.txt",
+        summary=(
+            "A two-arm humanoid finds its own arm by visuo-proprioceptive correlation, memorises objects it "
+            "moved, codes its own hold/place/take actions by their visual effect on the object, and "
+            "mirrors a human demonstrator's actions by recalling the nearest stored vision code; success "
+            "is judged from the scene."
+        ),
+        config_cls=ActionMirroringConfig,
+        run=run,
+        figures="bodyschema.plots.action_mirroring",
+        sweep_presets=(
+            SweepPreset(
+                "speed",
+                ("demonstrator.speed_scale=0.5,0.75,1.0,1.5,2.0",),
+                "mirroring success against the demonstrator's speed (x nominal)",
+            ),
+            SweepPreset(
+                "side",
+                ("demonstrator.side=left,right",),
+                "mirroring success with the demonstrator's left or right arm",
+            ),
+        ),
+        comparisons=(
+            Comparison(
+                "mirroring_success_rate",
+                "mirroring success, human demonstrations",
+                paper=10 / 15,
+                target=(">=", 0.95),
+            ),
+            Comparison("mirroring_success_by_action.hold", "hold", paper=0.6),
+            Comparison("mirroring_success_by_action.place", "place", paper=0.6),
+            Comparison("mirroring_success_by_action.take", "take", paper=0.8),
+            Comparison("body_mask_iou", "own-body mask IoU vs segmentation", target=(">=", 0.8)),
+            Comparison("object_identification_rate", "object identification rate", target=(">=", 0.95)),
+            Comparison("hand_tracking_error_px", "hand tracking error", unit="px"),
+        ),
+        paper={
+            "mirroring_success_rate": 10 / 15,
+            "mirroring_success_by_action": PAPER_SUCCESS,
+            "visual_codes": PAPER_CODES,
+        },
+        quick={
+            "body.babbling_moves": 40,
+            "objects.presentations": 1,
+            "objects.queries": 4,
+            "robot.trials_per_action": 2,
+            "demonstrator.trials_per_action": 2,
+            "robustness.trials_per_action": 0,
+        },
+    )
+)

@@ -1,0 +1,222 @@
+"""The action-mirroring experiment's configuration: the components' own configs, nested.
+
+Each section is the config of the component it sets, defined next to that component, extended
+where the protocol adds fields of its own for that step (so every dotted key names one field with
+one default):
+
+===============  ======================================================  ===========================
+section          component config (module)                               protocol's own fields
+===============  ======================================================  ===========================
+``camera``       ``HeadCameraConfig`` (embodiments.humanoid)              --
+``body``         ``BodyFilterConfig`` (perception.body_filter), eq. (6)   babbling schedule
+``motion``       ``MotionConfig`` (perception.motion), eqs. (1)-(5)       --
+``objects``      ``CueConfig`` (perception.objects) + ``salience``        presentations, queries
+``features``     ``ObserverConfig`` (perception.action_observer)          place point
+``robot``        ``SynergyTiming`` (behaviour.synergies)                  vocabulary
+``demonstrator`` ``DemonstratorStyle`` (behaviour.demonstrator)           trials, side, colour
+===============  ======================================================  ===========================
+
+Pixel sizes are stated for a 320-pixel-wide image (the paper's iCub camera) and scaled to the
+camera's width by :func:`at_camera_scale`, with the floors given there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from pydantic import Field, field_validator
+
+from bodyschema.behaviour.demonstrator import DemonstratorStyle
+from bodyschema.behaviour.synergies import ACTION_CODES, SynergyTiming
+from bodyschema.config import Config, param
+from bodyschema.embodiments.humanoid import HUMAN_HAND_RGBA, HeadCameraConfig
+from bodyschema.perception.action_observer import ObserverConfig
+from bodyschema.perception.body_filter import BodyFilterConfig
+from bodyschema.perception.motion import MotionConfig
+from bodyschema.perception.objects import CueConfig
+from bodyschema.perception.salience import SalienceConfig
+
+__all__ = [
+    "ActionMirroringConfig",
+    "BodyConfig",
+    "ObjectsConfig",
+    "FeatureConfig",
+    "RobotConfig",
+    "DemonstratorConfig",
+    "RobustnessConfig",
+    "CameraScaled",
+    "at_camera_scale",
+    "REFERENCE_WIDTH",
+]
+
+ACTIONS = tuple(ACTION_CODES)
+REFERENCE_WIDTH = 320  # image width [px] for which the pixel sizes of the configs are stated
+
+
+class BodyConfig(BodyFilterConfig):
+    """Body discovery by visuo-proprioceptive correlation (eq. 6): the filter and the babbling."""
+
+    babbling_moves: int = param(
+        100, doc="random arm movements (half on the table); the paper babbles 'a few seconds'", ge=8
+    )
+    move_time: float = param(0.6, unit="s", doc="duration of one random movement", gt=0.1)
+    pause_time: float = param(
+        1.6, unit="s", doc="pause after each movement (the body must also be seen still)", gt=0.1
+    )
+    train_fraction: float = param(
+        0.4, doc="part of the babbling at which Fig. 9's snapshot of I_v and I_vp is taken", gt=0.05, lt=1.0
+    )
+
+
+class ObjectsConfig(CueConfig):
+    """Object discovery (pokes) and identification: the cues, the search and the salient blob."""
+
+    presentations: int = param(2, doc="pokes per object while its cues are voted", ge=1)
+    queries: int = param(20, doc="test scenes with all objects for the identification rate", ge=0)
+    position_jitter: float = param(
+        0.03, unit="m", doc="spread of object positions round the workspace centre", ge=0
+    )
+    salience: SalienceConfig = Field(default_factory=SalienceConfig)
+
+
+class FeatureConfig(ObserverConfig):
+    """Visual features, action observation and the vision code (Table III)."""
+
+    place_x: float = param(
+        0.0, doc="where the robot places, normalised image x (paper: 'quasi centre in sight')"
+    )
+    place_y: float = param(0.0, doc="where the robot places, normalised image y")
+
+
+class RobotConfig(SynergyTiming):
+    """The robot's own actions: the synergies' timing and the vocabulary it learns."""
+
+    trials_per_action: int = param(
+        5, doc="self-executed actions per action stored in the mirror", paper=5, ge=1
+    )
+    vocabulary: Literal["manual", "babbling"] = param(
+        "manual", doc="'manual': Table II's codes as in the paper; 'babbling': random codes (action babbling)"
+    )
+    babbling_codes: int = param(30, doc="random codes executed when vocabulary=babbling", ge=1)
+
+
+class DemonstratorConfig(DemonstratorStyle):
+    """The human demonstrator: how it moves, where it stands, what it looks like."""
+
+    trials_per_action: int = param(20, doc="demonstrations per action (paper: 5)", paper=5, ge=1)
+    side: Literal["opposite", "left", "right"] = param(
+        "opposite",
+        doc="where the demonstrator stands: across the table, or 40 degrees towards the robot's left/right",
+    )
+    rgba: list[float] = param(
+        list(HUMAN_HAND_RGBA), doc="colour of the demonstrator's hand (skin by default)"
+    )
+
+    @field_validator("rgba")
+    @classmethod
+    def _rgba(cls, v: list[float]) -> list[float]:
+        if len(v) not in (3, 4) or not all(0.0 <= float(x) <= 1.0 for x in v):
+            raise ValueError(f"expected 3 or 4 numbers in [0, 1], e.g. [0.9, 0.68, 0.55, 1], got {v}")
+        return [float(x) for x in v]
+
+
+class RobustnessConfig(Config):
+    """Demonstrators that differ from the default ('show how far'; beyond the paper)."""
+
+    trials_per_action: int = param(3, doc="demonstrations per action and condition (0 skips the study)", ge=0)
+    speeds: list[float] = param([0.5, 1.5, 2.0], doc="speed scales tried")
+    sides: list[str] = param(["left", "right"], doc="sides tried")
+    rgbas: list[list[float]] = param(
+        [[0.88, 0.88, 0.9, 1.0], [0.8, 0.15, 0.15, 1.0]],
+        doc="hand colours tried: the robot's own white, and a red glove like the red ball",
+    )
+
+
+class ActionMirroringConfig(Config):
+    """The action-mirroring experiment's settings (defaults: the paper's where it gives them)."""
+
+    actions: list[str] = param(list(ACTIONS), doc="actions demonstrated (Table II)")
+    camera: HeadCameraConfig = Field(default_factory=HeadCameraConfig)
+    body: BodyConfig = Field(default_factory=BodyConfig)
+    motion: MotionConfig = Field(default_factory=MotionConfig)
+    objects: ObjectsConfig = Field(default_factory=ObjectsConfig)
+    features: FeatureConfig = Field(default_factory=FeatureConfig)
+    robot: RobotConfig = Field(default_factory=RobotConfig)
+    demonstrator: DemonstratorConfig = Field(default_factory=DemonstratorConfig)
+    robustness: RobustnessConfig = Field(default_factory=RobustnessConfig)
+
+    @field_validator("actions")
+    @classmethod
+    def _actions(cls, v: list[str]) -> list[str]:
+        bad = [a for a in v if a not in ACTION_CODES]
+        if bad or not v:
+            raise ValueError(f"unknown action(s) {bad}; expected a non-empty subset of {list(ACTION_CODES)}")
+        return list(v)
+
+
+@dataclass(frozen=True)
+class CameraScaled:
+    """The components' configs with their pixel sizes scaled to the camera.
+
+    Attributes:
+        px: Camera width / :data:`REFERENCE_WIDTH`.
+        motion: Motion perception (``r0``, ``sigma``, ``fill_points`` scaled).
+        body_filter: The body filter (``min_area`` scaled).
+        observer: Action observation (``body_dilate``, ``hand_radius``, ``target_move``,
+            ``min_arm_area`` scaled).
+        cues: Cues and search (``refine`` scaled).
+        salience: The poked blob (every size scaled).
+    """
+
+    px: float
+    motion: MotionConfig
+    body_filter: BodyFilterConfig
+    observer: ObserverConfig
+    cues: CueConfig
+    salience: SalienceConfig
+
+
+def _part(cls: type[Config], section: Config, **update: Any) -> Any:
+    """The ``cls`` part of a section that extends it, with ``update`` applied."""
+    values = {k: getattr(section, k) for k in cls.model_fields}
+    values.update(update)
+    return cls.model_validate(values)
+
+
+def at_camera_scale(cfg: ActionMirroringConfig) -> CameraScaled:
+    """Scale every pixel size (stated for a 320-px-wide image) to ``cfg.camera.width``.
+
+    Lengths scale with ``px`` = width / 320, areas and point counts with ``px**2``; each has a
+    floor so that a small image keeps a usable size.
+    """
+    px = cfg.camera.width / REFERENCE_WIDTH
+    m, b, f, o, s = cfg.motion, cfg.body, cfg.features, cfg.objects, cfg.objects.salience
+    return CameraScaled(
+        px=px,
+        motion=m.model_copy(
+            update={
+                "r0": m.r0 * px,
+                "sigma": m.sigma * px,
+                "fill_points": max(30, int(m.fill_points * px * px)),
+            }
+        ),
+        body_filter=_part(BodyFilterConfig, b, min_area=max(4, int(b.min_area * px * px))),
+        observer=_part(
+            ObserverConfig,
+            f,
+            body_dilate=max(1, int(round(f.body_dilate * px))),
+            hand_radius=f.hand_radius * px,
+            target_move=f.target_move * px,
+            min_arm_area=max(4, int(f.min_arm_area * px * px)),
+        ),
+        cues=_part(CueConfig, o, refine=max(1, int(round(o.refine * px)))),
+        salience=s.model_copy(
+            update={
+                "min_area": max(6, int(s.min_area * px * px)),
+                "max_jump": s.max_jump * px,
+                "min_move": s.min_move * px,
+                "min_points": max(3, int(s.min_points * px * px)),
+            }
+        ),
+    )

@@ -1,0 +1,396 @@
+"""The action-mirroring protocol: one function per paper step, in the paper's order.
+
+Each step assembles library parts (behaviour, perception, models) on the session's body; the
+ground truth it needs for grading comes from :mod:`.grading`, and nothing graded is fed back.
+See the package docstring for the map from paper sections to these functions.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from bodyschema.behaviour.demonstrator import DemonstratorStyle, IndependentMover, demonstrator_controller
+from bodyschema.behaviour.synergies import SynergyController, action_code, code_text, random_code
+from bodyschema.behaviour.synergy_babbling import BabblingMove, SynergyBabbling
+from bodyschema.embodiments.humanoid import OBJECTS, WORKSPACE
+from bodyschema.errors import ConfigError
+from bodyschema.experiments.action_mirroring.config import (
+    ActionMirroringConfig,
+    DemonstratorConfig,
+    RobustnessConfig,
+)
+from bodyschema.experiments.action_mirroring.grading import Grader
+from bodyschema.experiments.action_mirroring.metrics import HowFar, Trial, Vocabulary, profile_series, result
+from bodyschema.experiments.action_mirroring.session import CONTROL_DT, Session
+from bodyschema.experiments.registry import RunContext
+from bodyschema.perception.action_observer import ActionObserver
+from bodyschema.perception.objects import cue_channels
+from bodyschema.perception.own_body import hand_from_wiggle
+from bodyschema.perception.salience import PokedObject, salient_blob
+from bodyschema.results import RunResult
+
+__all__ = [
+    "discover_body",
+    "discover_objects",
+    "execute_robot",
+    "build_vocabulary",
+    "demonstrate",
+    "mirror_trials",
+    "how_far",
+    "run",
+]
+
+LEARN_AFTER_MOVES = 4  # the appearance is learned once the correlation map has seen this many moves
+WIGGLE_CORRELATION = 0.5  # long-term correlation of the body parts searched for the wiggling hand
+
+
+# ---------------------------------------------------------------------------------- 1. body discovery
+def discover_body(s: Session, g: Grader) -> dict[str, Any]:
+    """Step 1 (Fig. 9): babble the arm, find the body by eq. (6), learn its appearance and the hand.
+
+    The left arm babbles while the demonstrator's hand moves on its own; every frame updates the
+    body filter; at each pause the finger wiggle locates the hand, and the (posture, hand location)
+    pairs build the visuo-motor contexts.  Returns Fig. 9's images.
+    """
+    cfg, body = s.cfg, s.body
+    rng = s.streams["babbling"]
+    s.scene(None, rng)
+    cur = body.synergy_coords("left", body.home_point("left"))
+    t = s.timing
+    babbling = SynergyBabbling(
+        rng, cur, t.grasp_height, t.open_width, cfg.body.move_time, cfg.body.pause_time
+    )
+    mover = IndependentMover(body.home_point("human"), s.streams["independent-mover"])
+    n = cfg.body.babbling_moves
+    n_train = max(2, int(round(cfg.body.train_fraction * n)))
+    samples: list[tuple[np.ndarray, tuple[np.ndarray, np.ndarray] | None]] = []
+    fig: dict[str, Any] = {}
+    clock = 0.0
+    with s.ctx.phase("body discovery", n) as ph:
+        for i in range(n):
+            move = babbling.next_move(i, cur)
+            snapshot = i == n_train - 1 and "reference" not in fig
+            cur, clock, snap = _babble_move(s, move, mover, clock, i >= LEARN_AFTER_MOVES, snapshot)
+            fig.update(snap or {})
+            samples.append((cur.copy(), move.wiggle_frames()))
+            ph.advance()
+    workspace = s.body_filter.correlation.long_term_body()
+    _hand_locations(s, samples)
+    # Fig. 9 (c) and the body IoU on a fresh posture, with the mover's hand in view
+    final = body.camera_frame()
+    mask = s.appearance.segment(final)
+    g.body_iou(mask)
+    fig.update(final=final, body_mask=mask, **g.fig9_truth())
+    fig["hand_est"] = s.track.forward(cur) if len(s.track) >= 3 else np.full(2, np.nan)
+    fig["workspace"] = workspace
+    return fig
+
+
+def _babble_move(
+    s: Session, move: BabblingMove, mover: IndependentMover, clock: float, learn: bool, snapshot: bool
+) -> tuple[np.ndarray, float, dict[str, Any] | None]:
+    """One babbled move and its pause, tick by tick; the body filter sees every frame.
+
+    Returns:
+        The arm's final synergy coordinates, the clock [s], and Fig. 9's snapshot if asked for.
+    """
+    body = s.body
+    steps = int(round(CONTROL_DT / body.timestep))
+    t, tick, cur = 0.0, 0, move.start
+    snap: dict[str, Any] | None = None
+    while t < move.total - 1e-9:
+        t += CONTROL_DT
+        clock += CONTROL_DT
+        tick += 1
+        cur = move.coords(t)
+        body.set_arm_target("left", body.posture("left", *cur))
+        body.set_arm_target("human", body.posture_at("human", mover.update(clock)))
+        body.step(steps)
+        if tick % s.frame_every:
+            continue
+        frame = s.frame()
+        fingers = move.fingers(t, frame)
+        if fingers is not None:
+            body.set_fingers("left", fingers)
+        speed = float(np.linalg.norm(body.joint_velocities("left")))
+        seen = s.body_filter.observe(frame, speed, correlate=move.arm_only(t), learn=learn)
+        if seen and snapshot and snap is None and t > move.move_time * 0.8:
+            snap = {"reference": frame, **s.body_filter.snapshot()}
+    s.sim_time += move.total
+    return cur, clock, snap
+
+
+def _hand_locations(
+    s: Session, samples: list[tuple[np.ndarray, tuple[np.ndarray, np.ndarray] | None]]
+) -> None:
+    """The hand's location at every pause (the finger wiggle) -> the visuo-motor contexts."""
+    grasp_h = s.timing.grasp_height
+    for coords, frames in samples:
+        if frames is None:
+            continue
+        before, after = frames
+        own = s.body_filter.own_mask(after, WIGGLE_CORRELATION)  # parts that moved with the joints
+        hp = hand_from_wiggle(
+            before, after, own, s.streams["motion"], s.parts.motion, s.parts.observer.body_dilate
+        )
+        if hp is None:
+            continue
+        s.track.add(coords, hp)
+        if abs(coords[2] - grasp_h) < 1e-6:
+            s.reach.add(coords[:2], hp)
+
+
+# ---------------------------------------------------------------------------------- 2. objects
+def discover_objects(s: Session) -> None:
+    """Step 2 (Fig. 5, 10): push each object seen as the salient blob; memorise its voted cues."""
+    rng = s.streams["objects"]
+    with s.ctx.phase("objects", len(OBJECTS)) as ph:
+        for name in OBJECTS:
+            hists: list[np.ndarray] = []
+            size = (12, 12)
+            for _ in range(s.cfg.objects.presentations):
+                s.scene(name, rng)
+                frame = s.body.camera_frame()
+                ch = cue_channels(frame, s.memory.params)
+                blob = salient_blob(ch, s.appearance.segment(frame), s.parts.salience.min_area)
+                if blob is None:
+                    continue
+                centre, size = blob
+                _poke(s, centre, frame, hists)
+            if hists:
+                s.memory.memorise(name, np.stack(hists), size, rng)
+            ph.advance()
+
+
+def _poke(s: Session, centre: np.ndarray, frame: np.ndarray, hists: list[np.ndarray]) -> None:
+    """Push the blob seen at ``centre`` (a take decoded on it); vote the cues of what moves."""
+    ctl = s.robot_controller()
+    dec = s.decoder(centre)
+    ctl.start(action_code("take"), lambda state, c: np.asarray(dec(state, c, False)))
+    p = s.parts
+    poked = PokedObject(
+        centre, frame, s.appearance, s.memory.params, p.motion, p.salience, s.streams["motion"]
+    )
+
+    def on_frame(fr: np.ndarray, t: float) -> None:
+        h = poked.add(fr)
+        if h is not None:
+            hists.append(h)
+
+    s.simulate([ctl], on_frame)
+
+
+# ---------------------------------------------------------------------------------- the robot acts
+def execute_robot(
+    s: Session,
+    g: Grader,
+    code: Any,
+    target: str,
+    holding: float | None,
+    observer: ActionObserver | None,
+    log: dict[str, list[Any]] | None = None,
+) -> SynergyController:
+    """The robot executes ``code`` on ``target`` (observing itself when ``observer`` is given).
+
+    The target is located in the first frame; arm states are decoded through the visuo-motor
+    context; the own hand is predicted by the context and refined on the body mask.
+    """
+    ctl = s.robot_controller()
+    if holding is not None:
+        ctl.set_holding(True, holding)
+    det = s.memory.locate(s.body.camera_frame(), target)
+    dec = s.decoder(det.position if det is not None else None)
+    ctl.start(code, lambda state, c: dec(state, c, ctl.holding))
+    if observer is not None:
+        observer.begin(target, "self")
+    k = [0]
+
+    def on_frame(fr: np.ndarray, t: float) -> None:
+        if observer is not None:
+            observer.add(fr, t, own_hand=s.track.forward(ctl.coords), joint_speed=s.proprio_speed())
+            g.hand_error(observer.last_effector)
+            if k[0] % 10 == 5 and observer.last_body is not None:
+                g.body_iou(observer.last_body)
+        if log is not None:
+            log["t"].append(t)
+            log["touch"].append(s.body.finger_touch("left").sum(axis=1))
+        k[0] += 1
+
+    s.simulate([ctl], on_frame)
+    return ctl
+
+
+# ---------------------------------------------------------------------------------- 3. vocabulary
+def build_vocabulary(s: Session, g: Grader) -> Vocabulary:
+    """Step 3 (section IV-C, Fig. 7): execute codes, observe them, store (vision code, action code)."""
+    cfg = s.cfg
+    rng = s.streams["vocabulary"]
+    out = Vocabulary()
+    jobs: list[tuple[str, Any]] = []
+    if cfg.robot.vocabulary == "manual":
+        for a in cfg.actions:
+            jobs += [(a, action_code(a))] * cfg.robot.trials_per_action
+    else:
+        for _ in range(cfg.robot.babbling_codes):
+            jobs.append(("", random_code(rng, 3, "L")))
+    with s.ctx.phase("vocabulary", len(jobs)) as ph:
+        for label, code in jobs:
+            _self_action(s, g, label, code, rng, out)
+            ph.advance()
+    return out
+
+
+def _self_action(
+    s: Session, g: Grader, label: str, code: Any, rng: np.random.Generator, out: Vocabulary
+) -> None:
+    """One self-executed action, observed by the robot itself; ``label`` is "" for a babbled code."""
+    target = OBJECTS[int(rng.integers(len(OBJECTS)))]
+    start_holding = (
+        code[0][0] == "LA"
+        and code[0][1] == "TA"
+        and (label == "place" or (not label and rng.random() < 0.33))
+    )
+    s.scene(target, rng)
+    opening = s.put_in_hand("left", target) if start_holding else None
+    judge = g.judge(target, "left", start_holding)
+    obs = s.observer()
+    log: dict[str, list[Any]] = {"t": [], "touch": []}
+    execute_robot(s, g, code, target, opening, obs, log)
+    o = obs.finish()
+    effect = judge.effect()
+    if label:
+        name = graded = label
+    elif o.target_moved():  # babbling: keep only codes whose effect on the object was seen
+        name = "babble:" + code_text(code)
+        graded = g.babbled(name, effect)
+    else:
+        return
+    out.effects.append((graded, effect))
+    if o.code is not None:
+        s.mirror.store(o.code.ravel(), name, code)
+        out.codes.append((graded, o.code.ravel()))
+    if label and label not in out.profiles and o.profile is not None:
+        out.profiles[label] = profile_series(o)
+        out.touch[label] = {
+            "t": np.asarray(log["t"]),
+            "touch": np.asarray(log["touch"]),
+            "de_t": o.profile.t,
+            "d_e": o.profile.d_e,
+        }
+
+
+# ---------------------------------------------------------------------------------- 4. mirroring
+def demonstrate(
+    s: Session, g: Grader, action: str, rng: np.random.Generator, style: DemonstratorStyle
+) -> Trial:
+    """Step 4 (Table IV): one demonstration, its observation and recall, the robot's execution.
+
+    The robot detects the action from ``d_e``, codes what it saw, recalls the nearest stored code
+    and executes it from the same initial scene.
+    """
+    body = s.body
+    target = OBJECTS[int(rng.integers(len(OBJECTS)))]
+    pos = s.scene(target, rng)
+    holding = action == "place"
+    opening = s.put_in_hand("human", target) if holding else None
+    judge = g.judge(target, "human", holding)
+    place = WORKSPACE + rng.uniform(-0.02, 0.02, size=2)
+    ctl, speed, _ = demonstrator_controller(
+        body, "human", action, target, place, WORKSPACE, style, rng, s.timing, holding_opening=opening
+    )
+    obs = s.observer()
+    obs.begin(target, "other")
+    k = [0]
+
+    def on_frame(fr: np.ndarray, t: float) -> None:
+        obs.add(fr, t)
+        if k[0] % 12 == 6 and obs.last_body is not None:
+            g.body_iou(obs.last_body)
+        k[0] += 1
+
+    s.simulate([ctl], on_frame, limit=30.0)
+    o = obs.finish()
+    demo_effect = judge.effect()
+    rec = s.mirror.recall(None if o.code is None else o.code.ravel())
+    robot_effect = "none"
+    if rec is not None:  # the same initial scene, the robot in the demonstrator's initial state
+        body.reset(objects={target: pos} if pos is not None else {})
+        s.settle(0.1)
+        r_open = s.put_in_hand("left", target) if holding else None
+        r_judge = g.judge(target, "left", holding)
+        execute_robot(s, g, rec.code, target, r_open, None)
+        robot_effect = r_judge.effect()
+    recalled = g.recalled_name(rec.label) if rec is not None else "none"
+    return Trial(action, target, speed, o, recalled, demo_effect, robot_effect)
+
+
+def mirror_trials(
+    s: Session, g: Grader, n: int, style: DemonstratorStyle, rng: np.random.Generator, phase: str
+) -> list[Trial]:
+    """``n`` demonstrations of every configured action, in turn."""
+    trials = []
+    with s.ctx.phase(phase, n * len(s.cfg.actions)) as ph:
+        for _ in range(n):
+            for a in s.cfg.actions:
+                trials.append(demonstrate(s, g, a, rng, style))
+                ph.advance()
+    return trials
+
+
+# ---------------------------------------------------------------------------------- 5. how far
+def _conditions(r: RobustnessConfig, d: DemonstratorConfig) -> list[tuple[str, str, float, str, list[float]]]:
+    """(kind, name, speed, side, hand colour) of each demonstrator of the study."""
+    conds: list[tuple[str, str, float, str, list[float]]] = []
+    for v in r.speeds:
+        conds.append(("speed", f"{v:g}", float(v), d.side, d.rgba))
+    for side in r.sides:
+        conds.append(("side", side, d.speed_scale, side, d.rgba))
+    for k, rgba in enumerate(r.rgbas):
+        name = ["white (robot-like)", "red glove"][k] if k < 2 else str(rgba)
+        conds.append(("appearance", name, d.speed_scale, d.side, list(rgba)))
+    return conds
+
+
+def how_far(s: Session, g: Grader) -> HowFar:
+    """Step 5 (beyond the paper): mirroring demonstrators that are slower/faster, elsewhere, unlike."""
+    r, d = s.cfg.robustness, s.cfg.demonstrator
+    out = HowFar()
+    if r.trials_per_action == 0:
+        return out
+    rng = s.streams["robustness"]
+    for kind, name, speed, side, rgba in _conditions(r, d):
+        if (side, tuple(rgba)) != (s.body.side, tuple(d.rgba)) or kind != "speed":
+            s.replace_body(side, rgba)
+        style = d.model_copy(update={"speed_scale": speed})
+        trials = mirror_trials(s, g, r.trials_per_action, style, rng, f"how far: {kind} {name}")
+        out.kinds.append(kind)
+        out.names.append(name)
+        out.rates.append(float(np.mean([t.success for t in trials])))
+    s.replace_body(d.side, d.rgba)
+    return out
+
+
+# ---------------------------------------------------------------------------------- the run
+def run(cfg: ActionMirroringConfig, seed: int, ctx: RunContext) -> RunResult:
+    """Execute the protocol (steps 1-5) and assemble the run's record."""
+    t0 = time.perf_counter()
+    s = Session(cfg, seed, ctx)
+    g = Grader(s)
+    try:
+        fig9 = discover_body(s, g)
+        discover_objects(s)
+        ident = g.identification_test()
+        if len(s.memory.templates) < len(OBJECTS):
+            missing = sorted(set(OBJECTS) - set(s.memory.templates))
+            raise ConfigError(f"objects {missing} were never seen moving; raise objects.presentations")
+        vocab = build_vocabulary(s, g)
+        d = cfg.demonstrator
+        trials = mirror_trials(s, g, d.trials_per_action, d, s.streams["demonstrations"], "mirroring")
+        far = how_far(s, g)
+    finally:
+        s.body.close()
+    wall = time.perf_counter() - t0
+    return result(seed, cfg.actions, fig9, ident, vocab, trials, far, g, s, wall)
