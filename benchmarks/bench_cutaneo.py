@@ -9,17 +9,17 @@ time.  Not a test: it asserts nothing and measures this machine.
 from __future__ import annotations
 
 import argparse
-import math
 import time
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from bodyschema.behaviour.circular_reaction import MovementRanges, TouchRig, collect_movements
+from bodyschema.behaviour.circular_reaction import CircularReactionConfig, collect_movements
+from bodyschema.behaviour.touch import Toucher
 from bodyschema.embodiments.fingertip import Fingertip
-from bodyschema.models.feature_maps import CutaneoMotorCoordination, GaussianFeatureMap
-from bodyschema.perception.tactile_features import pattern_features
-from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray, TactileArraySpec
+from bodyschema.embodiments.touch_rig import TouchRig
+from bodyschema.models.feature_maps import CoordinationConfig, CutaneoMotorCoordination
+from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray, TactileArrayConfig
 
 
 def timed(fn, n: int) -> tuple[float, float]:  # type: ignore[no-untyped-def]
@@ -36,13 +36,12 @@ def main() -> None:
     args = ap.parse_args()
     with threadpool_limits(1):
         finger = Fingertip()
-        array = TactileArray(finger.grid_u, finger.grid_v, TactileArraySpec(), np.random.default_rng(0))
-        rig = TouchRig(finger, array)
-        rig.start(0.02, 0.0, 0.0, 13.0)
+        array = TactileArray(finger.grid_u, finger.grid_v, TactileArrayConfig(), np.random.default_rng(0))
+        toucher = Toucher(TouchRig(finger, array))
+        toucher.start(0.02, 0.0, 0.0, 13.0)
         pen = finger.penetration_field()
         frame = array.frame(pen)
-        maps = (GaussianFeatureMap(unit=1e-4), GaussianFeatureMap(unit=1e-4), GaussianFeatureMap(unit=0.03))
-        coord = CutaneoMotorCoordination(maps, np.random.default_rng(0))  # type: ignore[arg-type]
+        coord = CutaneoMotorCoordination.from_config(CoordinationConfig(), np.random.default_rng(0))
         n = 300
         rows = [
             (
@@ -51,14 +50,14 @@ def main() -> None:
             ),
             (
                 "frame period (20 ms robot)",
-                timed(lambda: finger.move(finger.command(), 1 / FRAME_RATE_HZ), n),
+                timed(lambda: finger.move(finger.command(), duration_s=1 / FRAME_RATE_HZ), n),
             ),
             # the public call is cached per simulation state; this is the computation itself
-            ("penetration field", timed(finger._compute_field, n)),
+            ("penetration field", timed(finger.field.compute, n)),
             ("array frame (EF, sites, FSR, noise, filter)", timed(lambda: array.frame(pen), n)),
             (
                 "features (eq. 1)",
-                timed(lambda: pattern_features(frame, rig.site_x, rig.site_y, 0.02, weights=rig.weights), n),
+                timed(lambda: toucher.features(frame), n),
             ),
             (
                 "learning step (eqs. 3-6)",
@@ -68,12 +67,13 @@ def main() -> None:
         print(f"{'stage':46s} {'wall ms':>9s} {'cpu ms':>9s}")
         for name, (w, c) in rows:
             print(f"{name:46s} {w * 1e3:9.3f} {c * 1e3:9.3f}")
-        mr = MovementRanges(math.radians(0.5), math.radians(2.0), 5e-5, 3e-4)
-        t0 = rig.robot_time
+        t0 = toucher.rig.robot_time
         w0, c0 = time.perf_counter(), time.process_time()
-        collect_movements(rig, np.random.default_rng(1), args.movements, mr)
+        collect_movements(
+            toucher, np.random.default_rng(1), args.movements, CircularReactionConfig(), (0.0102, 0.0298)
+        )
         wall, cpu = time.perf_counter() - w0, time.process_time() - c0
-        robot = rig.robot_time - t0
+        robot = toucher.rig.robot_time - t0
         print(
             f"\ncircular-reaction loop, {args.movements} movements (with restarts and presses):\n"
             f"  robot time {robot:.1f} s ({robot / args.movements * 1e3:.0f} ms per movement; "

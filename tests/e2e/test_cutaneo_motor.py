@@ -79,7 +79,8 @@ def test_quick_run_draws_the_figures(quick_run: tuple[dict, Path]) -> None:
 
 def test_issue_config_keys_exist_and_bad_values_fail() -> None:
     """sensor.noise_std, sensor.dead_taxel_fraction, training.iterations, contact.force_n exist;
-    a force above the 20 N range or an unknown key is a ConfigError naming the key."""
+    a force above the 20 N range or an unknown key is a ConfigError naming the key; the pad's
+    contact model is the fingertip's own setting (finger.pad.contact)."""
     cls = registry.get("cutaneo-motor").config_cls
     cfg = apply_overrides(
         cls(),
@@ -95,9 +96,18 @@ def test_issue_config_keys_exist_and_bad_values_fail() -> None:
         apply_overrides(cls(), ["contact.force_n=25"])
     with pytest.raises(ConfigError, match="did you mean"):
         apply_overrides(cls(), ["sensor.noise=0.1"])
-    assert apply_overrides(cls(), ["contact.model=point"]).contact.model == "point"
-    with pytest.raises(ConfigError, match="contact.model"):
-        apply_overrides(cls(), ["contact.model=rigid"])
+    assert apply_overrides(cls(), ["finger.pad.contact=point"]).finger.pad.contact == "point"
+    with pytest.raises(ConfigError, match="finger.pad.contact"):
+        apply_overrides(cls(), ["finger.pad.contact=rigid"])
+
+
+def test_the_two_moduli_are_named_apart() -> None:
+    """The pad's true modulus and the array's nominal one (before calibration) are two settings with
+    two owners; the nominal one is deliberately lower, so calibration has an error to find."""
+    cfg = registry.get("cutaneo-motor").config_cls()
+    assert cfg.sensor.nominal_modulus < cfg.finger.pad.modulus
+    with pytest.raises(ConfigError, match="did you mean"):
+        apply_overrides(cfg, ["sensor.foundation_modulu=1e8"])
 
 
 def test_cli_rejects_a_bad_key_with_exit_code_2(tmp_path: Path) -> None:
@@ -106,7 +116,7 @@ def test_cli_rejects_a_bad_key_with_exit_code_2(tmp_path: Path) -> None:
         [
             sys.executable,
             "-m",
-            "bodyschema.cli",
+            "bodyschema",
             "run",
             "cutaneo-motor",
             "--set",

@@ -4,225 +4,105 @@ Piaget's circular reaction as the paper applies it (Fig. 4): the finger makes ra
 along z, theta and alpha (x, y and gamma held), senses the tactile patterns before (T_t) and after
 (T_t+1), and the sign of each encoder's change is the teacher of the motor maps (eq. 6).
 
-:class:`TouchRig` couples the fingertip embodiment and its tactile array: it senses one 50 Hz frame
-(simulating the frame period), reads the wrist force sensor beside it, and keeps the robot time.
-:func:`collect_movements` and :func:`train_coordination` run the protocol.
+Movements are chained in short walks from random starts (a random cone height, pose offset and
+force), restarting when the pose leaves the working range or the contact is lost.
+:class:`CircularReactionConfig` holds the movements' and the starts' ranges; :func:`collect_movements`
+records movements (test sets, Table I) and :func:`train_coordination` learns from them.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 
-from bodyschema.embodiments.fingertip import Fingertip
+from bodyschema.behaviour.touch import Touch, Toucher
+from bodyschema.config import Config, param
+from bodyschema.embodiments.touch_rig import MICRO_MOVEMENT_JOINTS
 from bodyschema.errors import InputError
 from bodyschema.models.feature_maps import CutaneoMotorCoordination
-from bodyschema.perception.tactile_features import (
-    FeatureChange,
-    PatternFeatures,
-    feature_change,
-    pattern_features,
-)
-from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray
+from bodyschema.perception.tactile_features import FeatureChange, feature_change
 
 __all__ = [
-    "Touch",
-    "TouchRig",
-    "MovementRanges",
-    "StartRanges",
+    "CircularReactionConfig",
     "sample_micro_movement",
     "collect_movements",
     "train_coordination",
 ]
 
-# index of each micro-movement component in the wrist pose (x, y, z, gamma, theta, alpha)
-_POSE_INDEX = {"alpha": 5, "theta": 4, "z": 2}
-_ORDER = ("alpha", "theta", "z")
 
+class CircularReactionConfig(Config):
+    """Random feature-enhancement micro-movements and where their walks start (paper silent on sizes)."""
 
-@dataclass
-class Touch:
-    """One sensed frame with the force readings beside it.
-
-    Attributes:
-        pattern: Tactile frame (16, 16), full-scale units.
-        features: Its centroid and intensity, or ``None`` without contact.
-        force_ft: Wrist force/torque sensor's normal force, N.
-        force_ef: Integral of the elastic-foundation pressure over the pad, N.
-        encoders: Wrist joint positions (6,), m and rad.
-    """
-
-    pattern: np.ndarray
-    features: PatternFeatures | None
-    force_ft: float
-    force_ef: float
-    encoders: np.ndarray
-
-
-@dataclass
-class TouchRig:
-    """The fingertip and its tactile array, sensed together.
-
-    Args:
-        finger: The embodiment.
-        array: The tactile array on its pad grid.
-        floor: Noise floor subtracted before computing features (full-scale units).
-        max_force: Safety threshold of the force/torque sensor, N (paper 20 N).
-    """
-
-    finger: Fingertip
-    array: TactileArray
-    floor: float = 0.02
-    max_force: float = 20.0
-    area_weighted: bool = True
-    force_log: list[tuple[float, float]] = field(default_factory=list)
-    time_offset: float = 0.0
-
-    def __post_init__(self) -> None:
-        self.site_x = self.array.layout.x  # the robot's belief of where its sites are
-        self.site_y = self.array.layout.y
-        areas = self.array.layout.cell_areas()
-        self.weights = areas / areas.mean() if self.area_weighted else None
+    angle_min_deg: float = param(0.5, unit="deg", gt=0, doc="smallest rotation along theta/alpha")
+    angle_max_deg: float = param(
+        2.0,
+        unit="deg",
+        gt=0,
+        doc="largest rotation; above ~2 deg a rotation about the contact presses the curved pad in "
+        "as much as the smallest z step lifts it",
+    )
+    z_min_mm: float = param(0.05, unit="mm", gt=0, doc="smallest shift along z")
+    z_max_mm: float = param(0.3, unit="mm", gt=0, doc="largest shift along z")
+    start_angle_deg: float = param(4.0, unit="deg", ge=0, doc="random offset of theta/alpha at a start")
+    walk: int = param(8, ge=1, doc="movements chained from one random start")
+    start_force_min_n: float = param(4.0, unit="N", gt=0, doc="smallest force of random starts")
+    start_force_max_n: float = param(16.0, unit="N", gt=0, le=20, doc="largest force of random starts")
+    angle_limit_deg: float = param(
+        9.0, unit="deg", gt=0, doc="offset of theta or alpha from the start pose that ends a walk"
+    )
+    force_low_n: float = param(1.5, unit="N", ge=0, doc="force below which a walk ends (contact nearly lost)")
 
     @property
-    def robot_time(self) -> float:
-        """Robot time used so far (all simulated physics, across resets), s."""
-        return self.time_offset + self.finger.sim_time
+    def angle_range(self) -> tuple[float, float]:
+        """Smallest and largest rotation, rad."""
+        return math.radians(self.angle_min_deg), math.radians(self.angle_max_deg)
 
-    def sense(self, frames: int = 1) -> Touch:
-        """Hold the pose for ``frames`` frame periods; read the mean frame and the wrist force.
-
-        Averaging the frames of a still touch divides the array's noise by sqrt(frames).
-
-        Raises:
-            InputError: If ``frames`` < 1.
-        """
-        if frames < 1:
-            raise InputError(f"frames={frames}: a touch is sensed over at least one frame")
-        patterns = []
-        for _ in range(frames):
-            self.finger.move(self.finger.command(), duration=1.0 / FRAME_RATE_HZ)
-            pen = self.finger.penetration_field()
-            patterns.append(self.array.frame(pen))
-            f_ft = self.finger.normal_force()
-            f_ef = self.array.total_force(pen)
-            if f_ft > 0.5:
-                self.force_log.append((f_ft, f_ef))
-        pattern = np.mean(patterns, axis=0)
-        feats = pattern_features(pattern, self.site_x, self.site_y, floor=self.floor, weights=self.weights)
-        return Touch(pattern, feats, f_ft, f_ef, self.finger.encoders())
-
-    def start(self, radius: float, theta: float, alpha: float, force: float, frames: int = 1) -> Touch:
-        """Touch the cone point of local ``radius`` (m) with offsets from the standard pose.
-
-        Args:
-            radius: Local cone radius, m.
-            theta: Offset of theta from the standard pose, rad.
-            alpha: Offset of alpha from the standard pose (the generatrix slope), rad.
-            force: Pressing force, N.
-            frames: Frames averaged into the returned touch (see :meth:`sense`).
-
-        Raises:
-            InputError: For a force outside (0, max_force] or a radius not in the scene.
-        """
-        if not 0 < force <= self.max_force:
-            raise InputError(
-                f"pressing force {force} N is outside the sensor's range (0, {self.max_force}] N"
-            )
-        pose = self.finger.standard_pose(radius)
-        pose[4] += theta
-        pose[5] += alpha
-        self.time_offset += self.finger.sim_time
-        self.finger.reset(pose)
-        self.finger.press(force)
-        return self.sense(frames)
-
-    def micro_move(self, delta: np.ndarray) -> Touch:
-        """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and sense."""
-        cmd = self.finger.command()
-        for k, name in enumerate(_ORDER):
-            cmd[_POSE_INDEX[name]] += float(delta[k])
-        self.finger.move(cmd)
-        return self.sense()
+    @property
+    def z_range(self) -> tuple[float, float]:
+        """Smallest and largest z shift, m."""
+        return self.z_min_mm * 1e-3, self.z_max_mm * 1e-3
 
 
-@dataclass(frozen=True)
-class MovementRanges:
-    """Magnitudes of random micro-movements (drawn uniformly, random sign).
-
-    Attributes:
-        angle_min: Smallest rotation, rad.
-        angle_max: Largest rotation, rad.
-        z_min: Smallest shift along z, m.
-        z_max: Largest shift along z, m.
-    """
-
-    angle_min: float = math.radians(0.5)
-    angle_max: float = math.radians(3.0)
-    z_min: float = 0.00005
-    z_max: float = 0.0003
-
-
-@dataclass(frozen=True)
-class StartRanges:
-    """Where random movement sequences start (uniform ranges).
-
-    Attributes:
-        r_min: Smallest cone radius, m.
-        r_max: Largest cone radius, m.
-        angle: Largest offset of theta and alpha from the standard pose, rad.
-        f_min: Smallest pressing force, N.
-        f_max: Largest pressing force, N.
-        walk: Movements per sequence before starting afresh.
-        angle_limit: Offsets beyond which a sequence is restarted, rad.
-        f_low: Force below which a sequence is restarted, N.
-    """
-
-    r_min: float = 0.0102
-    r_max: float = 0.0298
-    angle: float = math.radians(4.0)
-    f_min: float = 4.0
-    f_max: float = 16.0
-    walk: int = 8
-    angle_limit: float = math.radians(9.0)
-    f_low: float = 1.5
-
-
-def sample_micro_movement(rng: np.random.Generator, ranges: MovementRanges) -> np.ndarray:
+def sample_micro_movement(rng: np.random.Generator, config: CircularReactionConfig) -> np.ndarray:
     """A random micro-movement (d_alpha, d_theta, d_z), shape (3,), rad, rad, m."""
     sign = rng.choice([-1.0, 1.0], size=3)
-    mag = np.array(
-        [
-            rng.uniform(ranges.angle_min, ranges.angle_max),
-            rng.uniform(ranges.angle_min, ranges.angle_max),
-            rng.uniform(ranges.z_min, ranges.z_max),
-        ]
-    )
+    a_min, a_max = config.angle_range
+    z_min, z_max = config.z_range
+    mag = np.array([rng.uniform(a_min, a_max), rng.uniform(a_min, a_max), rng.uniform(z_min, z_max)])
     return sign * mag
 
 
 class _Walker:
     """Chains random micro-movements, restarting when the pose leaves the working range."""
 
-    def __init__(self, rig: TouchRig, rng: np.random.Generator, moves: MovementRanges, starts: StartRanges):
-        self.rig, self.rng, self.moves, self.starts = rig, rng, moves, starts
+    def __init__(
+        self,
+        toucher: Toucher,
+        rng: np.random.Generator,
+        config: CircularReactionConfig,
+        radii: tuple[float, float],
+    ) -> None:
+        if not 0 < radii[0] <= radii[1]:
+            raise InputError(f"start radii {radii} m: expected 0 < r_min <= r_max")
+        self.toucher, self.rng, self.config, self.radii = toucher, rng, config, radii
+        self.angle = math.radians(config.start_angle_deg)
+        self.angle_limit = math.radians(config.angle_limit_deg)
         self.left = 0
         self.touch: Touch | None = None
         self.ref = np.zeros(6)
 
     def _restart(self) -> None:
-        s = self.starts
+        c = self.config
         for _ in range(20):
-            r = self.rng.uniform(s.r_min, s.r_max)
-            th, al = self.rng.uniform(-s.angle, s.angle, size=2)
-            f = self.rng.uniform(s.f_min, s.f_max)
-            self.ref = self.rig.finger.standard_pose(r)
-            touch = self.rig.start(r, th, al, f)
+            r = self.rng.uniform(self.radii[0], self.radii[1])
+            th, al = self.rng.uniform(-self.angle, self.angle, size=2)
+            f = self.rng.uniform(c.start_force_min_n, c.start_force_max_n)
+            self.ref = self.toucher.finger.standard_pose(r)
+            touch = self.toucher.start(r, th, al, f)
             if touch.features is not None:
-                self.touch, self.left = touch, s.walk
+                self.touch, self.left = touch, c.walk
                 return
         raise InputError("circular reaction: no contact after 20 random starts; check the scene")
 
@@ -232,45 +112,52 @@ class _Walker:
         if self.left <= 0 or self.touch is None:
             self._restart()
         assert self.touch is not None
+        finger = self.toucher.finger
         before = self.touch
-        f_before = self.rig.finger.penetration_field() if fields is not None else None
-        delta = sample_micro_movement(self.rng, self.moves)
-        after = self.rig.micro_move(delta)
+        f_before = finger.penetration_field() if fields is not None else None
+        delta = sample_micro_movement(self.rng, self.config)
+        after = self.toucher.micro_move(delta)
         if fields is not None:
             assert f_before is not None
-            fields[:] = [f_before, self.rig.finger.penetration_field()]
+            fields[:] = [f_before, finger.penetration_field()]
         self.left -= 1
         self.touch = after
         enc = after.encoders - before.encoders
-        teacher = np.sign(np.array([enc[5], enc[4], enc[2]]))
+        teacher = np.sign(np.array([enc[j] for j in MICRO_MOVEMENT_JOINTS]))
         off = after.encoders - self.ref
-        s = self.starts
+        limit = self.toucher.max_force
         if (
             after.features is None
-            or after.force_ft > self.rig.max_force
-            or after.force_ft < s.f_low
-            or abs(off[4]) > s.angle_limit
-            or abs(off[5]) > s.angle_limit
+            or after.force_ft > limit
+            or after.force_ft < self.config.force_low_n
+            or abs(off[4]) > self.angle_limit
+            or abs(off[5]) > self.angle_limit
         ):
             self.left = 0  # restart next time
         change = feature_change(before.features, after.features)
-        if change is None or after.force_ft > self.rig.max_force:
+        if change is None or after.force_ft > limit:
             return None
         return change, teacher, delta, before, after
 
 
 def collect_movements(
-    rig: TouchRig,
+    toucher: Toucher,
     rng: np.random.Generator,
     n: int,
-    moves: MovementRanges | None = None,
-    starts: StartRanges | None = None,
+    config: CircularReactionConfig,
+    radii: tuple[float, float],
     on_step: Callable[[], None] | None = None,
     keep_fields: bool = False,
 ) -> dict[str, np.ndarray]:
     """Record ``n`` random micro-movements with contact before and after.
 
     Args:
+        toucher: The fingertip with its array, felt through eq. (1).
+        rng: Generator of the starts and the movements.
+        n: Movements to record.
+        config: Ranges of the movements and the starts.
+        radii: Smallest and largest cone radius a walk starts on, m.
+        on_step: Called after each recorded movement (progress).
         keep_fields: Also return the penetration fields before and after each movement, so the
             same touches can be sensed again through another (e.g. degraded) array.
 
@@ -279,7 +166,7 @@ def collect_movements(
         ``delta`` (n, 3) commanded movements, both in (alpha, theta, z) order; with ``keep_fields``
         also ``field_before`` and ``field_after`` (n, nv, nu), m.
     """
-    walker = _Walker(rig, rng, moves or MovementRanges(), starts or StartRanges())
+    walker = _Walker(toucher, rng, config, radii)
     ch: list[np.ndarray] = []
     te: list[np.ndarray] = []
     de: list[np.ndarray] = []
@@ -306,25 +193,26 @@ def collect_movements(
 
 def train_coordination(
     coord: CutaneoMotorCoordination,
-    rig: TouchRig,
+    toucher: Toucher,
     rng: np.random.Generator,
     iterations: int,
     test_set: dict[str, np.ndarray],
+    config: CircularReactionConfig,
+    radii: tuple[float, float],
     eval_every: int = 100,
-    moves: MovementRanges | None = None,
-    starts: StartRanges | None = None,
     on_step: Callable[[], None] | None = None,
 ) -> dict[str, np.ndarray]:
     """Learn the motor maps by circular reaction for ``iterations`` movements (eq. 6).
 
     Every ``eval_every`` iterations the maps are scored on the fixed ``test_set`` (the paper's
-    "fixed number of randomly generated test cases", Fig. 11).
+    "fixed number of randomly generated test cases", Fig. 11).  ``config`` and ``radii`` are those
+    of :func:`collect_movements`.
 
     Returns:
         ``iteration`` (E,), ``errors`` (E, 3) fraction not correct (wrong or undetermined) and
         ``wrong`` (E, 3), per degree of freedom (alpha, theta, z).
     """
-    walker = _Walker(rig, rng, moves or MovementRanges(), starts or StartRanges())
+    walker = _Walker(toucher, rng, config, radii)
     its, errs, wrongs = [], [], []
 
     def evaluate(it: int) -> None:

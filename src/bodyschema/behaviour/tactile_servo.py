@@ -6,28 +6,101 @@ direction of each micro-movement.
 
 * :func:`servo_to_pattern` (Fig. 14): move so that the sensed pattern becomes more similar to a
   target pattern, until the Euclidean distance is at most a threshold or a maximum number of moves.
+* :func:`servo_to_prototype` (Fig. 14 as a classification aid): servo towards the most similar of
+  the class prototypes, then restore the standard pressure with the wrist force loop and centre the
+  contact again (:func:`restore_force_and_centre`), so the pattern is judged at the force the
+  classifier was trained at.
 * :func:`rotate_until_shift` (Fig. 15): rotate along theta, in the direction the theta unit gives
   for a desired shift of the contact centroid along y, until that shift is reached or the force
   reaches the safety threshold.
+
+:class:`TactileServoConfig` and :class:`RotationConfig` hold their parameters and defaults.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from bodyschema.behaviour.circular_reaction import Touch, TouchRig
+from bodyschema.behaviour.touch import Touch, Toucher
+from bodyschema.config import Config, param
+from bodyschema.errors import InputError
 from bodyschema.models.feature_maps import CutaneoMotorCoordination
-from bodyschema.perception.tactile_features import PatternFeatures
+from bodyschema.perception.tactile_features import PatternFeatures, pattern_distance
 
-__all__ = ["ServoResult", "servo_to_pattern", "RotationResult", "rotate_until_shift", "pattern_distance"]
+__all__ = [
+    "TactileServoConfig",
+    "ServoResult",
+    "servo_to_pattern",
+    "servo_to_target",
+    "PrototypeServo",
+    "servo_to_prototype",
+    "restore_force_and_centre",
+    "RotationConfig",
+    "RotationResult",
+    "rotate_until_shift",
+]
 
 
-def pattern_distance(a: np.ndarray, b: np.ndarray) -> float:
-    """Euclidean distance between two tactile patterns (full-scale units)."""
-    return float(np.linalg.norm(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)))
+class TactileServoConfig(Config):
+    """Tactile servoing towards a target pattern (Fig. 14)."""
+
+    max_moves: int = param(30, ge=1, doc="largest number of movements of one servo run")
+    distance_threshold: float = param(
+        0.3,
+        gt=0,
+        unit="full scale",
+        paper=2.0,
+        doc="stop distance; the paper's 2 is in unknown units, ours is in full-scale units over 256 sites",
+    )
+    angle_step_deg: float = param(1.0, unit="deg", gt=0, doc="first rotation step")
+    z_step_mm: float = param(0.1, unit="mm", gt=0, doc="first z step")
+    reselect: bool = param(
+        True, doc="choose the most similar prototype after every move (paper: once, at the start)"
+    )
+    restore_force: bool = param(
+        True,
+        doc="after the tactile servo, bring the pressure back to the standard force with the wrist "
+        "force loop before classifying: a pattern's intensity confounds force with curvature, so "
+        "matching a prototype's intensity alone can settle at the wrong force",
+    )
+    rounds: int = param(
+        3,
+        ge=1,
+        doc="servo-and-press rounds (with restore_force): after the force is restored the tactile servo "
+        "centres the contact again with the rotations only (to refine_threshold, or until the maps "
+        "can resolve no further change), then the force is restored once more",
+    )
+    refine_tau: float = param(
+        0.15,
+        gt=0,
+        doc="output threshold the later rounds act on (below the maps' tau: centring needs the "
+        "small changes the maps call undetermined; the shrinking steps stop oscillation)",
+    )
+    refine_threshold: float = param(
+        0.02, gt=0, unit="full scale", doc="stop distance of the later rounds (small: run to the maps' limit)"
+    )
+
+    @property
+    def angle_step(self) -> float:
+        """First rotation step, rad."""
+        return math.radians(self.angle_step_deg)
+
+    @property
+    def z_step(self) -> float:
+        """First z step, m."""
+        return self.z_step_mm * 1e-3
+
+
+class RotationConfig(Config):
+    """Active curvature measurement: rotate along theta until a centroid shift (Fig. 15)."""
+
+    target_shift_mm: float = param(2.0, unit="mm", gt=0, doc="prefixed centroid shift along y")
+    step_deg: float = param(0.5, unit="deg", gt=0, doc="rotation step along theta")
+    max_steps: int = param(80, ge=1, doc="largest number of steps")
 
 
 @dataclass
@@ -60,15 +133,15 @@ def _desired_change(
 
 
 def servo_to_pattern(
-    rig: TouchRig,
+    toucher: Toucher,
     coord: CutaneoMotorCoordination,
     targets: np.ndarray,
     target_features: list[PatternFeatures | None],
     start: Touch,
     threshold: float,
-    max_moves: int = 30,
-    angle_step: float = math.radians(1.0),
-    z_step: float = 0.0001,
+    max_moves: int,
+    angle_step: float,
+    z_step: float,
     reselect: bool = True,
     select_by_shape: bool = False,
     move: tuple[bool, bool, bool] = (True, True, True),
@@ -81,11 +154,10 @@ def servo_to_pattern(
     whose output unit is determined moves one step in the direction it gives.  Step sizes adapt
     per degree of freedom: halved when the direction reverses (the target was overshot), grown by
     a fifth while it persists.  The run stops at the threshold, after ``max_moves`` movements, or
-    when every output is undetermined (no change the maps can still resolve); the robot then
-    returns to the pose with the smallest distance.
+    when every output is undetermined; the robot then returns to the pose of smallest distance.
 
     Args:
-        rig: The fingertip and its array, touching the surface.
+        toucher: The fingertip and its array, touching the surface.
         coord: The learned coordination.
         targets: Candidate target patterns, shape (K, 16, 16) (one target: K = 1).
         target_features: Their features.
@@ -107,26 +179,11 @@ def servo_to_pattern(
     Returns:
         Distances, number of moves, whether the threshold was reached and the final touch.
     """
-    targets = np.asarray(targets, dtype=float)
-    if targets.ndim == 2:
-        targets = targets[None]
+    choose = _Targets(targets, select_by_shape)
     res = ServoResult()
-
-    flat = targets.reshape(len(targets), -1)
-    shapes = flat / np.maximum(flat.sum(axis=1, keepdims=True), 1e-9)
-
-    def nearest(t: Touch) -> tuple[int, float]:
-        d = np.linalg.norm(flat - t.pattern.ravel(), axis=1)
-        if select_by_shape:
-            tp = t.pattern.ravel()
-            k = int(np.argmin(np.linalg.norm(shapes - tp / max(tp.sum(), 1e-9), axis=1)))
-        else:
-            k = int(np.argmin(d))
-        return k, float(d[k])
-
     cur = start
-    k, dist = nearest(cur)
-    best, best_dist, best_cmd = cur, dist, rig.finger.command()
+    k, dist = choose.nearest(cur.pattern)
+    best, best_dist, best_cmd = cur, dist, toucher.finger.command()
     res.distances.append(dist)
     steps = np.array([angle_step, angle_step, z_step], dtype=float)
     last = np.zeros(3)
@@ -134,39 +191,213 @@ def servo_to_pattern(
         tf = target_features[k]
         if cur.features is None or tf is None:
             break
-        want = _desired_change(cur.features, tf)
-        if tau is None:
-            dirs = coord.directions(want)
-        else:
-            u = coord.outputs(want)
-            dirs = np.where(np.abs(u) > tau, np.sign(u), 0.0)
-        dirs = dirs * np.asarray(move, dtype=float)
+        dirs = _directions(coord, _desired_change(cur.features, tf), tau) * np.asarray(move, dtype=float)
         if not np.any(dirs):
             break
-        flip = (dirs != 0) & (dirs == -last)
-        keep = (dirs != 0) & (dirs == last)
-        steps[flip] *= 0.5
-        steps[keep] *= 1.2
-        cur = rig.micro_move(dirs * steps)
+        _adapt_steps(steps, dirs, last)
+        cur = toucher.micro_move(dirs * steps)
         res.moves += 1
         last = np.where(dirs != 0, dirs, last)
-        if cur.features is None or cur.force_ft > rig.max_force:
+        if cur.features is None or cur.force_ft > toucher.max_force:
             break
-        if reselect:
-            k, dist = nearest(cur)
-        else:
-            dist = pattern_distance(cur.pattern, targets[k])
+        k, dist = choose.nearest(cur.pattern) if reselect else (k, choose.distance(cur.pattern, k))
         res.distances.append(dist)
         if dist < best_dist:
-            best, best_dist, best_cmd = cur, dist, rig.finger.command()
+            best, best_dist, best_cmd = cur, dist, toucher.finger.command()
     if best is not cur:
-        rig.finger.move(best_cmd)
+        toucher.finger.move(best_cmd)
         res.moves += 1
-        best = rig.sense()
-        k, best_dist = nearest(best) if reselect else (k, pattern_distance(best.pattern, targets[k]))
+        best = toucher.sense()
+        k, best_dist = choose.nearest(best.pattern) if reselect else (k, choose.distance(best.pattern, k))
     res.final = best
     res.converged = best_dist <= threshold
     return res
+
+
+class _Targets:
+    """Candidate target patterns: the nearest one (by distance or by shape) and distances to them."""
+
+    def __init__(self, targets: np.ndarray, by_shape: bool) -> None:
+        t = np.asarray(targets, dtype=float)
+        self.targets = t[None] if t.ndim == 2 else t
+        self.flat = self.targets.reshape(len(self.targets), -1)
+        self.shapes = self.flat / np.maximum(self.flat.sum(axis=1, keepdims=True), 1e-9)
+        self.by_shape = by_shape
+
+    def nearest(self, pattern: np.ndarray) -> tuple[int, float]:
+        """Index of the chosen target and the plain distance to it."""
+        d = np.linalg.norm(self.flat - pattern.ravel(), axis=1)
+        if self.by_shape:
+            tp = pattern.ravel()
+            k = int(np.argmin(np.linalg.norm(self.shapes - tp / max(tp.sum(), 1e-9), axis=1)))
+        else:
+            k = int(np.argmin(d))
+        return k, float(d[k])
+
+    def distance(self, pattern: np.ndarray, k: int) -> float:
+        """Distance to target ``k``."""
+        return pattern_distance(pattern, self.targets[k])
+
+
+def _directions(coord: CutaneoMotorCoordination, want: np.ndarray, tau: float | None) -> np.ndarray:
+    """Directions (alpha, theta, z) the maps give for a desired change, at the maps' tau or ``tau``."""
+    if tau is None:
+        return coord.directions(want)
+    u = coord.outputs(want)
+    return np.where(np.abs(u) > tau, np.sign(u), 0.0)
+
+
+def _adapt_steps(steps: np.ndarray, dirs: np.ndarray, last: np.ndarray) -> None:
+    """Halve a step whose direction reversed (overshoot); grow it by a fifth while it persists."""
+    flip = (dirs != 0) & (dirs == -last)
+    keep = (dirs != 0) & (dirs == last)
+    steps[flip] *= 0.5
+    steps[keep] *= 1.2
+
+
+def _servo_kwargs(config: TactileServoConfig) -> dict[str, Any]:
+    return {"max_moves": config.max_moves, "angle_step": config.angle_step, "z_step": config.z_step}
+
+
+def servo_to_target(
+    toucher: Toucher,
+    coord: CutaneoMotorCoordination,
+    target: Touch,
+    start: Touch,
+    config: TactileServoConfig,
+) -> ServoResult:
+    """Servo from ``start`` until the pattern is within ``config.distance_threshold`` of ``target``'s.
+
+    Linking two patterns of one surface taken at different poses and pressures (section 5).
+    """
+    return servo_to_pattern(
+        toucher,
+        coord,
+        target.pattern,
+        [target.features],
+        start,
+        config.distance_threshold,
+        reselect=False,
+        **_servo_kwargs(config),
+    )
+
+
+@dataclass
+class PrototypeServo:
+    """Outcome of servoing towards class prototypes.
+
+    Attributes:
+        first_choice: The prototype most similar to the start pattern (the paper's initial choice).
+        servo: The tactile servo run.
+        tactile_pattern: Still press where the tactile servo left the finger, (16, 16).
+        final: Still press after the force was restored (= ``tactile_pattern`` without
+            ``restore_force``).
+        moves: Movements made in all rounds.
+    """
+
+    first_choice: int
+    servo: ServoResult
+    tactile_pattern: np.ndarray
+    final: Touch
+    moves: int
+
+
+def servo_to_prototype(
+    toucher: Toucher,
+    coord: CutaneoMotorCoordination,
+    prototypes: np.ndarray,
+    prototype_features: list[PatternFeatures | None],
+    start: Touch,
+    config: TactileServoConfig,
+    force: float,
+    frames: int,
+) -> PrototypeServo:
+    """Fig. 14: servo towards the most similar prototype, then (``restore_force``) press and centre.
+
+    Args:
+        toucher: The fingertip and its array, touching the surface at ``start``.
+        coord: The learned coordination.
+        prototypes: One pattern per class, shape (K, 16, 16).
+        prototype_features: Their features.
+        start: The touch at the start pose.
+        config: Servo parameters (``reselect``: choose again after every move, by shape).
+        force: The standard pressing force the prototypes were taken at, N.
+        frames: Frames averaged into the still presses that are returned.
+    """
+    k = int(np.argmin([pattern_distance(start.pattern, p) for p in prototypes]))
+    if config.reselect:
+        res = servo_to_pattern(
+            toucher,
+            coord,
+            prototypes,
+            prototype_features,
+            start,
+            config.distance_threshold,
+            select_by_shape=True,
+            **_servo_kwargs(config),
+        )
+    else:
+        res = servo_to_pattern(
+            toucher,
+            coord,
+            prototypes[k],
+            [prototype_features[k]],
+            start,
+            config.distance_threshold,
+            reselect=False,
+            **_servo_kwargs(config),
+        )
+    # the finger rests at the best pose found (or at the start): a still press there
+    final = toucher.sense(frames)
+    tactile = final.pattern
+    moves = res.moves
+    if config.restore_force:
+        moves += restore_force_and_centre(toucher, coord, prototypes, prototype_features, config, force)
+        final = toucher.sense(frames)
+    return PrototypeServo(k, res, tactile, final, moves)
+
+
+def restore_force_and_centre(
+    toucher: Toucher,
+    coord: CutaneoMotorCoordination,
+    prototypes: np.ndarray,
+    prototype_features: list[PatternFeatures | None],
+    config: TactileServoConfig,
+    force: float,
+) -> int:
+    """Bring the pressure back to ``force`` with the wrist force loop, centring in between.
+
+    ``config.rounds`` presses; between two presses the tactile servo centres the contact on the most
+    similar prototype (by shape) with the rotations only, acting on outputs above
+    ``config.refine_tau``, until ``config.refine_threshold`` or no resolvable change is left.  A
+    pattern's intensity confounds force with curvature, so the tactile servo alone can settle at
+    the wrong force; the wrist force loop cannot centre the contact: together they can.
+
+    Returns:
+        The number of movements the centring made.
+    """
+    moves = 0
+    for rnd in range(config.rounds):
+        toucher.finger.press(force)
+        now = toucher.sense()
+        if rnd == config.rounds - 1:
+            break
+        again = servo_to_pattern(
+            toucher,
+            coord,
+            prototypes,
+            prototype_features,
+            now,
+            config.refine_threshold,
+            select_by_shape=True,
+            move=(True, True, False),
+            tau=config.refine_tau,
+            **_servo_kwargs(config),
+        )
+        moves += again.moves
+        if again.moves == 0 or again.final is None:
+            break
+    return moves
 
 
 @dataclass
@@ -191,30 +422,34 @@ class RotationResult:
 
 
 def rotate_until_shift(
-    rig: TouchRig,
+    toucher: Toucher,
     coord: CutaneoMotorCoordination,
     start: Touch,
-    target_shift: float,
-    step: float = math.radians(0.5),
-    max_steps: int = 80,
-    force_limit: float = 20.0,
+    config: RotationConfig,
 ) -> RotationResult:
-    """Rotate along theta until the centroid moves ``target_shift`` m along y or the force limit.
+    """Rotate along theta until the centroid moves ``config.target_shift_mm`` along y or the force limit.
 
     The rotation's direction is the sign the theta output unit gives for the desired shift (the
-    F^y feature map driven by the shift one movement can make towards ``target_shift``), not a
-    known kinematic relation.
+    F^y feature map driven by the shift one movement can make towards the target), not a known
+    kinematic relation.  The rotation stops at the wrist sensor's safety threshold
+    (``toucher.max_force``, the paper's 20 N), after ``config.max_steps`` steps or on losing contact.
+
+    Raises:
+        InputError: If ``start`` has no contact.
     """
     if start.features is None:
-        raise ValueError("rotate_until_shift needs a start touch with contact")
+        raise InputError("rotate_until_shift needs a start touch with contact")
+    target_shift = config.target_shift_mm * 1e-3
+    step = math.radians(config.step_deg)
+    force_limit = toucher.max_force
     request = float(np.clip(target_shift, -MAX_REQUEST[1], MAX_REQUEST[1]))
     u = coord.directions(np.array([0.0, request, 0.0]))[1]
     sign = float(u) if u != 0 else 1.0
     y0 = start.features.yc
     angles, shifts = [], []
     rot, shift, force, by_force = 0.0, 0.0, start.force_ft, False
-    for _ in range(max_steps):
-        t = rig.micro_move(np.array([0.0, sign * step, 0.0]))
+    for _ in range(config.max_steps):
+        t = toucher.micro_move(np.array([0.0, sign * step, 0.0]))
         rot += sign * step
         if t.features is None:
             break

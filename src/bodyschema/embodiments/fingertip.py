@@ -28,17 +28,25 @@ Readings:
   frame, with the finger's own weight removed (a tared sensor).
 * :meth:`Fingertip.normal_force` -- the pressing force along the pad normal, N (positive pressing).
 * :meth:`Fingertip.penetration_field` -- how deep the touched objects intrude into the undeformed pad
-  at every point of a regular grid over the pad, m, shape ``(len(grid_v), len(grid_u))``.  This is
-  the raw input of the tactile array (MuJoCo's ``touch_grid`` bins contact *points*; a convex cone
-  on a pad would light a single taxel, so the field is computed from the contacted geoms' geometry
-  at the pose MuJoCo's contact solver settled to).  Computed once per simulation state.
+  at every point of a regular grid over the pad, m, shape ``(len(grid_v), len(grid_u))``
+  (:class:`~bodyschema.embodiments.fingertip_pad.PadField`).  This is the raw input of a tactile
+  array mounted on the pad.  Computed once per simulation state.
 * :meth:`Fingertip.foundation_force` -- the normal force the elastomer carries with a penetration
   field (modulus times overlap volume), N; :meth:`Fingertip.contact_force` -- the force of MuJoCo's
   pad contact along the pad normal, N.
+* :meth:`Fingertip.camera_frame` -- the side camera (an attached
+  :class:`~bodyschema.sensors.camera.Camera` showing geom group 3, the finger's), RGB (240, 320, 3).
 
-The pad's contact is an elastic foundation (see :class:`PadSpec`): after every movement MuJoCo's
-point contact takes the stiffness at which its force equals the foundation's over the current
-overlap, so the wrist sensor feels what the pad's pressure integrates to.
+Commands and time (the :class:`~bodyschema.embodiments.base.Embodiment` protocol):
+:meth:`Fingertip.move` servoes the wrist to a pose and lets it settle (``settle_s``);
+:meth:`Fingertip.press` lowers it to a normal force; ``step(n)`` advances the physics with the
+current set-points; ``time`` is the robot time since the last :meth:`Fingertip.reset`.
+
+The pad's contact is an elastic foundation (see
+:class:`~bodyschema.embodiments.fingertip_pad.PadConfig`): after every movement MuJoCo's point
+contact takes the stiffness at which its force equals the foundation's over the current overlap, so
+the wrist sensor feels what the pad's pressure integrates to.  A tactile array is mounted on the pad
+by :class:`~bodyschema.embodiments.touch_rig.TouchRig`.
 
 The embodiment knows nothing of learning: it moves when commanded and returns readings.
 """
@@ -46,17 +54,21 @@ The embodiment knows nothing of learning: it moves when commanded and returns re
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from string import Template
 
 import numpy as np
-from scipy.spatial import ConvexHull
+from pydantic import Field
 
 from bodyschema._mujoco import load_model, mujoco
+from bodyschema.config import Config, param
+from bodyschema.embodiments.base import MujocoBody
+from bodyschema.embodiments.fingertip_pad import PadConfig, PadField
 from bodyschema.errors import ConfigError, InputError, SensorError
+from bodyschema.sensors.camera import Camera
 
-__all__ = ["ConeSpec", "PadSpec", "Fingertip", "default_cones", "JOINTS"]
+__all__ = ["ConeSpec", "FingertipConfig", "PadConfig", "Fingertip", "default_cones", "JOINTS"]
 
 JOINTS: tuple[str, ...] = ("x", "y", "z", "gamma", "theta", "alpha")
 _XML = Path(__file__).with_name("fingertip.xml")
@@ -113,109 +125,41 @@ def default_cones() -> tuple[ConeSpec, ...]:
     )
 
 
-@dataclass(frozen=True)
-class PadSpec:
-    """The elastomer pad and its contact.
+class FingertipConfig(Config):
+    """The servoed wrist, its force/torque sensor and the pad (paper silent on all but the 20 N)."""
 
-    The pad is an ellipsoid whose lowest point is the wrist pivot.  Near that point its surface is a
-    paraboloid with radii ``radius_x`` across the finger and ``radius_y`` along it (a fingertip is
-    flatter along its axis).
-
-    The elastomer is an elastic (Winkler) foundation: the pressure at a pad point is ``modulus``
-    times the depth by which the touched surface intrudes there, so the force it carries is the
-    modulus times the overlap volume, which depends on the depth *and* on the shape of the contact
-    (a 10 mm cone pressed 0.9 mm deep carries 30 % less than a 30 mm one).  MuJoCo resolves the
-    contact as one soft point whose force depends on its depth only; with ``contact="foundation"``
-    (default) the point's stiffness is the foundation's: after every movement the overlap volume is
-    integrated over the pad grid and the stiffness scaled so that MuJoCo's contact force equals
-    ``modulus`` times that volume (a lumped elastic-foundation contact; the depth law of ``solimp``
-    is close to the foundation's square law, so the scale is nearly independent of depth and one
-    refresh per movement keeps them together: over the experiment's frames the wrist sensor and
-    the pressure integral differ by 0.02 % (median), at most 2 %).  ``contact="point"`` keeps
-    MuJoCo's fixed point contact, whose force differs from the foundation's by 11 % (median) and
-    up to about 40 % across the cones.
-    The friction and torques of the contact remain those of the point contact.  One scale serves
-    every object the pad touches at once (their total force is matched), and it is kept within
-    0.2-5 times the point law; a contact beyond that shows in the force-consistency check.
-
-    Attributes:
-        radius_x: Pad curvature radius across the finger (along x_f), m.
-        radius_y: Pad curvature radius along the finger's major axis (y_f), m.
-        depth: Ellipsoid semi-axis along the pad normal, m.
-        modulus: Winkler modulus of the elastomer (Young's modulus over thickness), Pa/m.
-        contact: ``"foundation"`` or ``"point"`` (see above).
-        solref: MuJoCo contact ``solref`` (time constant, damping ratio) of the pad at unit scale;
-            the pad has contact priority, so its values are used unmixed.
-        solimp: MuJoCo contact ``solimp`` of the pad: force grows about as the square of the
-            penetration over 1-20 N and 13 N gives about 0.9 mm.
-        grid_pitch: Pitch of the penetration grid over the pad, m.
-        grid_half_u: Half extent of the grid across the finger, m.
-        grid_half_v: Half extent of the grid along the finger, m.
-    """
-
-    radius_x: float = 0.025
-    radius_y: float = 0.060
-    depth: float = 0.020
-    modulus: float = 2.5e8
-    contact: str = "foundation"
-    solref: tuple[float, float] = (0.004, 1.0)
-    solimp: tuple[float, float, float, float, float] = (0.1, 0.95, 0.005, 0.5, 1.0)
-    grid_pitch: float = 0.0007
-    grid_half_u: float = 0.0160
-    grid_half_v: float = 0.0165
-
-    def __post_init__(self) -> None:
-        if self.contact not in ("foundation", "point"):
-            raise ConfigError(f"pad contact {self.contact!r}: expected 'foundation' or 'point'")
-        if not self.modulus > 0:
-            raise ConfigError(f"pad modulus {self.modulus} Pa/m: expected a positive value")
-
-    @property
-    def semi_axes(self) -> tuple[float, float, float]:
-        """Ellipsoid semi-axes (a_x, a_y, a_z), m."""
-        return (
-            math.sqrt(self.radius_x * self.depth),
-            math.sqrt(self.radius_y * self.depth),
-            self.depth,
-        )
+    timestep: float = param(0.002, unit="s", gt=0, le=0.005, doc="physics step (stiff servos need <= 5 ms)")
+    kp_lin: float = param(5.0e4, unit="N/m", gt=0, doc="stiffness of the three slide servos")
+    kp_rot: float = param(200.0, unit="N m/rad", gt=0, doc="stiffness of the three hinge servos")
+    settle_s: float = param(0.06, unit="s", gt=0, doc="time a movement takes to settle (servo bandwidth)")
+    force_limit_n: float = param(
+        20.0, unit="N", gt=0, paper=20.0, doc="safety threshold of the wrist F/T sensor (paper: 20 N)"
+    )
+    pad: PadConfig = Field(default_factory=PadConfig)
 
 
-@dataclass
-class _Halfspaces:
-    """A convex geom as intersection of half-spaces a . x + b <= 0 in its own frame."""
-
-    a: np.ndarray  # (F, 3)
-    b: np.ndarray  # (F,)
-
-
-@dataclass
-class Fingertip:
+class Fingertip(MujocoBody):
     """The fingertip embodiment (see the module docstring for poses and readings).
 
     Args:
-        cones: The cones of the scene.
+        config: Wrist, sensor and pad (:class:`FingertipConfig`).
+        cones: The cones of the scene (default: :func:`default_cones`).
         objects_xml: Extra MJCF placed in the worldbody (any static or moving objects; geoms in
             groups 0-2 are touchable; the model's compiler reads angles in radians).
-        pad: Pad geometry and its contact.
-        timestep: Physics step, s.
-        kp_lin: Stiffness of the three slide servos, N/m.
-        kp_rot: Stiffness of the three hinge servos, N m/rad.
-        settle_s: Time a movement is given to settle, s.
     """
 
-    cones: tuple[ConeSpec, ...] = field(default_factory=default_cones)
-    objects_xml: str = ""
-    pad: PadSpec = field(default_factory=PadSpec)
-    timestep: float = 0.002
-    kp_lin: float = 5.0e4
-    kp_rot: float = 200.0
-    settle_s: float = 0.06
-
-    def __post_init__(self) -> None:
-        if self.timestep <= 0 or self.timestep > 0.005:
-            raise ConfigError(
-                f"timestep={self.timestep}: expected 0 < timestep <= 0.005 s (stiff servos need it)"
-            )
+    def __init__(
+        self,
+        config: FingertipConfig | None = None,
+        *,
+        cones: tuple[ConeSpec, ...] | None = None,
+        objects_xml: str = "",
+    ) -> None:
+        self.config = config or FingertipConfig()
+        self.pad = self.config.pad
+        self.settle_s = self.config.settle_s
+        self.cones = default_cones() if cones is None else tuple(cones)
+        self.objects_xml = objects_xml
         self.model = load_model(self._xml())
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -227,24 +171,9 @@ class Fingertip:
         self._site = m.site("ft_sensor").id
         # mass hanging below the sensor, for taring (kg) and its centre of mass in the site frame
         self._tool_mass = float(m.body_mass[self._finger_bid])
-        ax, ay, az = self.pad.semi_axes
-        self._axes = np.array([ax, ay, az])
-        self.grid_u = np.arange(-self.pad.grid_half_u, self.pad.grid_half_u + 1e-12, self.pad.grid_pitch)
-        self.grid_v = np.arange(-self.pad.grid_half_v, self.pad.grid_half_v + 1e-12, self.pad.grid_pitch)
-        uu, vv = np.meshgrid(self.grid_u, self.grid_v)  # (nv, nu)
-        inside = 1.0 - (uu / ax) ** 2 - (vv / ay) ** 2
-        if np.any(inside <= 0.05):
-            raise ConfigError(
-                "pad grid extends beyond the pad ellipsoid; enlarge pad.radius_x/radius_y or shrink the grid"
-            )
-        zz = az - az * np.sqrt(inside)  # pad surface height above the pivot, in the finger frame
-        self._grid_pts = np.stack([uu, vv, zz], axis=-1).reshape(-1, 3)
-        nrm = np.stack([uu / ax**2, vv / ay**2, (zz - az) / az**2], axis=-1).reshape(-1, 3)
-        self._grid_nin = -nrm / np.linalg.norm(nrm, axis=1, keepdims=True)  # into the finger
-        self._grid_pts_t = np.ascontiguousarray(self._grid_pts.T)
-        self._hulls: dict[int, _Halfspaces | None] = {}
-        self._pad_centre = np.array([0.0, 0.0, az])
-        self.cell_area = float(self.pad.grid_pitch**2)
+        self.field = PadField(self.model, self.data, self.pad)
+        self.grid_u, self.grid_v = self.field.grid_u, self.field.grid_v
+        self.cell_area = self.field.cell_area
         # lumped foundation contact: MuJoCo's point-contact stiffness times ``contact_scale``
         tc, zeta = self.pad.solref
         self._stiffness0, self._damping0 = 1.0 / (tc * zeta) ** 2, 2.0 / tc
@@ -253,6 +182,10 @@ class Fingertip:
             self._set_contact_scale(1.0)
         self._state = 0  # bumped whenever the simulation state changes (keys the field cache)
         self._field_cache: tuple[int, np.ndarray] | None = None
+        # the side camera; the finger's geoms are in group 3 (kept out of the touch rays): show them
+        option = mujoco.MjvOption()
+        option.geomgroup[3] = 1
+        self.camera = self.attach(Camera(self.model, "side", 320, 240, scene_option=option))
         self.reset()
 
     # ------------------------------------------------------------------ model
@@ -269,7 +202,7 @@ class Fingertip:
             )
         ax, ay, az = self.pad.semi_axes
         return Template(_XML.read_text(encoding="utf-8")).substitute(
-            timestep=repr(self.timestep),
+            timestep=repr(self.config.timestep),
             cone_assets="\n".join(assets),
             cone_geoms="\n".join(geoms),
             objects=self.objects_xml,
@@ -277,8 +210,8 @@ class Fingertip:
             pad_az=f"{az:.6g}",
             pad_solref=" ".join(f"{v:g}" for v in self.pad.solref),
             pad_solimp=" ".join(f"{v:g}" for v in self.pad.solimp),
-            kp_lin=f"{self.kp_lin:g}",
-            kp_rot=f"{self.kp_rot:g}",
+            kp_lin=f"{self.config.kp_lin:g}",
+            kp_rot=f"{self.config.kp_rot:g}",
         )
 
     # ------------------------------------------------------------------ motion
@@ -297,10 +230,13 @@ class Fingertip:
         mujoco.mj_forward(self.model, self.data)
         self._state += 1
 
-    @property
-    def sim_time(self) -> float:
-        """Simulated robot time since the last reset, s."""
-        return float(self.data.time)
+    def step(self, n: int = 1) -> None:
+        """Advance the physics ``n`` steps with the current set-points.
+
+        The pad's foundation stiffness is refreshed by :meth:`move`, once per movement, not here.
+        """
+        super().step(n)
+        self._state += 1
 
     def _check_pose(self, pose: np.ndarray) -> None:
         if pose.shape != (6,) or not np.all(np.isfinite(pose)):
@@ -317,14 +253,19 @@ class Fingertip:
         """The current servo set-points, shape (6,)."""
         return self.data.ctrl[:6].copy()
 
-    def move(self, pose: np.ndarray, duration: float | None = None) -> None:
-        """Servo the wrist to ``pose`` and let it settle for ``duration`` s (default ``settle_s``)."""
+    def move(self, pose: np.ndarray, duration_s: float | None = None) -> None:
+        """Servo the wrist to ``pose`` and let it settle for ``duration_s`` (default ``settle_s``).
+
+        With the foundation contact the pad's stiffness is refreshed once at the end of the movement.
+
+        Raises:
+            InputError: For a pose outside the wrist's range.
+            SensorError: If the simulation diverged.
+        """
         pose = np.asarray(pose, dtype=float)
         self._check_pose(pose)
         self.data.ctrl[:6] = pose
-        n = max(1, int(round((self.settle_s if duration is None else duration) / self.timestep)))
-        mujoco.mj_step(self.model, self.data, n)
-        self._state += 1
+        self.step(self.steps_for(self.settle_s if duration_s is None else duration_s))
         if not np.all(np.isfinite(self.data.qpos)):
             raise SensorError("the fingertip simulation diverged (non-finite joint positions)")
         if self.pad.contact == "foundation":
@@ -463,9 +404,7 @@ class Fingertip:
     # ------------------------------------------------------------------ penetration field
     def grid_points_world(self) -> tuple[np.ndarray, np.ndarray]:
         """Pad grid points and inward normals in the world frame, each shape (nv * nu, 3)."""
-        rot = self.data.xmat[self._finger_bid].reshape(3, 3)
-        pos = self.data.xpos[self._finger_bid]
-        return self._grid_pts @ rot.T + pos, self._grid_nin @ rot.T
+        return self.field.points_world()
 
     def penetration_field(self) -> np.ndarray:
         """Depth by which touched objects intrude into the undeformed pad, shape (nv, nu), m.
@@ -477,140 +416,14 @@ class Fingertip:
         """
         if self._field_cache is not None and self._field_cache[0] == self._state:
             return self._field_cache[1].copy()
-        out = self._compute_field()
+        out = self.field.compute()
         self._field_cache = (self._state, out)
         return out.copy()
 
-    def _compute_field(self) -> np.ndarray:
-        d = self.data
-        nv, nu = len(self.grid_v), len(self.grid_u)
-        field_ = np.zeros(nv * nu)
-        touched: dict[int, tuple[np.ndarray, np.ndarray, float]] = {}
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = int(c.geom[0]), int(c.geom[1])
-            if self._pad_gid not in (g1, g2) or c.dist >= 0:
-                continue
-            other = g2 if g1 == self._pad_gid else g1
-            if other not in touched or -c.dist > touched[other][2]:
-                touched[other] = (c.pos.copy(), c.frame[:3].copy(), -float(c.dist))
-        if not touched:
-            return field_.reshape(nv, nu)
-        rot = self.data.xmat[self._finger_bid].reshape(3, 3)
-        org = self.data.xpos[self._finger_bid]
-        for gid in sorted(touched):
-            cpos, cnormal, depth = touched[gid]
-            # With n pointing from the pad into the object, a convex object lies beyond its tangent
-            # plane s = -depth/2 (s measured along n from the contact point, midway between the
-            # surfaces): only pad points with s >= -depth/2 can be inside it (finger frame; the
-            # margin absorbs the collision's tolerance).
-            c_l, n_l = (cpos - org) @ rot, cnormal @ rot
-            if float(n_l @ (self._pad_centre - c_l)) > 0.0:
-                n_l = -n_l
-            near = np.flatnonzero(n_l @ self._grid_pts_t >= float(c_l @ n_l) - (0.5 * depth + 1e-4))
-            if near.size == 0:
-                continue
-            pts = self._grid_pts[near] @ rot.T + org
-            nin = self._grid_nin[near] @ rot.T
-            off = pts - cpos
-            reach = math.sqrt(float(np.max(np.einsum("ij,ij->i", off, off)))) + depth
-            pen = self._geom_penetration(gid, pts, nin, cpos, reach)
-            field_[near] = np.maximum(field_[near], pen)
-        return field_.reshape(nv, nu)
-
-    def _geom_penetration(
-        self, gid: int, pts: np.ndarray, nin: np.ndarray, cpos: np.ndarray, reach: float
-    ) -> np.ndarray:
-        m, d = self.model, self.data
-        rot = d.geom_xmat[gid].reshape(3, 3)
-        pos = d.geom_xpos[gid]
-        gtype = int(m.geom_type[gid])
-        out = np.zeros(len(pts))
-        if gtype == mujoco.mjtGeom.mjGEOM_SPHERE:
-            p, n = (pts - pos) @ rot, nin @ rot  # into the geom frame
-            r = m.geom_size[gid, 0]
-            pn = np.einsum("ij,ij->i", p, n)
-            disc = pn**2 - (np.einsum("ij,ij->i", p, p) - r * r)
-            inside = np.einsum("ij,ij->i", p, p) < r * r
-            out[inside] = (-pn + np.sqrt(np.maximum(disc, 0.0)))[inside]
-            return out
-        hs = self._halfspaces(gid)
-        if hs is None:
-            return self._ray_penetration(pts, nin)
-        # faces whose plane passes farther than ``reach`` from the contact cannot bound these points
-        faces = np.flatnonzero(hs.a @ ((cpos - pos) @ rot) + hs.b >= -reach)
-        a, b = hs.a[faces], hs.b[faces]
-        # points and directions in the geom frame as columns: (F, P) arrays reduce along axis 0
-        p_t = rot.T @ (pts - pos).T
-        s = a @ p_t + b[:, None]  # (F, P), <= 0 inside
-        inside = s.max(axis=0) <= 0.0
-        if not inside.any():
-            return out
-        # distance along n to each face's plane; faces n moves away from (a . n <= 0) are never
-        # reached (a bounded convex body always has a face ahead, so the minimum is finite)
-        an = a @ (rot.T @ nin[inside].T)
-        out[inside] = (-s[:, inside] / np.maximum(an, 1e-12)).min(axis=0)
-        return out
-
-    def _halfspaces(self, gid: int) -> _Halfspaces | None:
-        if gid in self._hulls:
-            return self._hulls[gid]
-        m = self.model
-        gtype = int(m.geom_type[gid])
-        hs: _Halfspaces | None
-        if gtype == mujoco.mjtGeom.mjGEOM_MESH:
-            mid = int(m.geom_dataid[gid])
-            adr, num = int(m.mesh_vertadr[mid]), int(m.mesh_vertnum[mid])
-            eq = ConvexHull(np.asarray(m.mesh_vert[adr : adr + num], dtype=float)).equations
-            # The hull's triangles share planes (a cone's facets and end caps, a box's faces) up to
-            # the float32 rounding of MuJoCo's vertices; a convex hull has one face per outward
-            # normal, so keep one triangle per normal (to 1e-4 rad: about 1 um over 10 cm).
-            eq = eq[np.sort(np.unique(np.round(eq[:, :3], 4), axis=0, return_index=True)[1])]
-            hs = _Halfspaces(eq[:, :3].copy(), eq[:, 3].copy())
-        elif gtype == mujoco.mjtGeom.mjGEOM_BOX:
-            sx, sy, sz = m.geom_size[gid]
-            a = np.vstack([np.eye(3), -np.eye(3)])
-            hs = _Halfspaces(a, -np.array([sx, sy, sz, sx, sy, sz]))
-        elif gtype == mujoco.mjtGeom.mjGEOM_PLANE:
-            hs = _Halfspaces(np.array([[0.0, 0.0, 1.0]]), np.array([0.0]))
-        else:
-            hs = None
-        self._hulls[gid] = hs
-        return hs
-
-    def _ray_penetration(self, pts: np.ndarray, nin: np.ndarray, depth: float = 0.006) -> np.ndarray:
-        """Penetration by ray casts from inside the pad outwards (any geom type; slower)."""
-        m, d = self.model, self.data
-        out = np.zeros(len(pts))
-        group = np.array([1, 1, 1, 0, 0, 0], dtype=np.uint8)
-        gid = np.zeros(1, dtype=np.int32)
-        for k in range(len(pts)):
-            origin = pts[k] + depth * nin[k]
-            dist = mujoco.mj_ray(m, d, origin, -nin[k], group, 1, self._finger_bid, gid)
-            if 0.0 <= dist < depth:
-                out[k] = depth - dist
-        return out
-
     # ------------------------------------------------------------------ camera
-    def camera_frame(self, width: int = 320, height: int = 240) -> np.ndarray:
-        """RGB frame of the side camera, shape (height, width, 3), uint8 (for videos)."""
-        renderer = getattr(self, "_renderer", None)
-        if renderer is None or (renderer.width, renderer.height) != (width, height):
-            if renderer is not None:
-                renderer.close()
-            renderer = mujoco.Renderer(self.model, height, width)
-            self._renderer = renderer
-        opt = mujoco.MjvOption()
-        opt.geomgroup[3] = 1  # the finger's geoms (group 3, kept out of the touch rays) are shown
-        renderer.update_scene(self.data, camera="side", scene_option=opt)
-        return renderer.render().copy()
-
-    def close(self) -> None:
-        """Release the renderer, if one was made."""
-        renderer = getattr(self, "_renderer", None)
-        if renderer is not None:
-            renderer.close()
-            self._renderer = None
+    def camera_frame(self) -> np.ndarray:
+        """RGB frame of the side camera, shape (240, 320, 3), uint8 (for videos and ``render``)."""
+        return self.camera.frame(self.data)
 
     # ------------------------------------------------------------------ ground truth
     def contact_depth(self) -> float:

@@ -26,15 +26,20 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from bodyschema.behaviour.circular_reaction import Touch, TouchRig
 from bodyschema.embodiments.fingertip import Fingertip
-from bodyschema.sensors.tactile_array import TactileArray, TactileArraySpec
+from bodyschema.embodiments.touch_rig import TouchReading, TouchRig
+from bodyschema.errors import ConfigError
+from bodyschema.perception.tactile_features import ArrayFeatures, PatternFeatures
+from bodyschema.sensors.tactile_array import TactileArray, TactileArrayConfig
 
 __all__ = ["FingertipEnv"]
 
 
 class FingertipEnv(gym.Env):
     """Gymnasium wrapper of the fingertip embodiment and its tactile array.
+
+    The array is taken as calibrated: its modulus is the pad's (the experiment calibrates its own
+    against the wrist sensor instead).
 
     Args:
         render_mode: ``None`` or ``"rgb_array"`` (320 x 240 side view).
@@ -46,15 +51,16 @@ class FingertipEnv(gym.Env):
 
     def __init__(self, render_mode: str | None = None, target_force: float = 13.0, max_steps: int = 50):
         if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode={render_mode!r}: expected None or 'rgb_array'")
+            raise ConfigError(f"render_mode={render_mode!r}: expected None or 'rgb_array'")
         self.render_mode = render_mode
         self.target_force = float(target_force)
         self.max_steps = int(max_steps)
         self.finger = Fingertip()
-        array = TactileArray(
-            self.finger.grid_u, self.finger.grid_v, TactileArraySpec(), np.random.default_rng(0)
-        )
+        config = TactileArrayConfig()
+        array = TactileArray(self.finger.grid_u, self.finger.grid_v, config, np.random.default_rng(0))
+        array.calibrate(self.finger.pad.modulus)
         self.rig = TouchRig(self.finger, array)
+        self.features = ArrayFeatures(array.layout, config.floor)
         self.scale = np.array([math.radians(2.0), math.radians(2.0), 0.0003])
         self.observation_space = spaces.Dict(
             {
@@ -64,16 +70,16 @@ class FingertipEnv(gym.Env):
         )
         self.action_space = spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
         self._steps = 0
-        self._touch: Touch | None = None
+        self._touch: TouchReading | None = None
 
-    def _obs(self, t: Touch) -> dict[str, np.ndarray]:
+    def _obs(self, t: TouchReading) -> dict[str, np.ndarray]:
         return {
             "tactile": np.clip(t.pattern, 0.0, 1.0).astype(np.float32),
             "wrench": np.clip(self.finger.wrist_wrench(), -100.0, 100.0).astype(np.float32),
         }
 
-    def _info(self, t: Touch) -> dict[str, Any]:
-        return {"force": t.force_ft, "contact": t.features is not None, "episode_time": self.finger.sim_time}
+    def _info(self, t: TouchReading, feats: PatternFeatures | None) -> dict[str, Any]:
+        return {"force": t.force_ft, "contact": feats is not None, "episode_time": self.finger.time}
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):  # type: ignore[override]
         super().reset(seed=seed)
@@ -84,7 +90,7 @@ class FingertipEnv(gym.Env):
         force = float(rng.uniform(5.0, 16.0))
         self._touch = self.rig.start(radius, float(th), float(al), force)
         self._steps = 0
-        return self._obs(self._touch), self._info(self._touch)
+        return self._obs(self._touch), self._info(self._touch, self.features(self._touch.pattern))
 
     def step(self, action: np.ndarray):  # type: ignore[override]
         a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
@@ -92,19 +98,20 @@ class FingertipEnv(gym.Env):
         self._touch = t
         self._steps += 1
         f = t.force_ft
-        if t.features is None:
+        feats = self.features(t.pattern)
+        if feats is None:
             reward, terminated = -2.0, True
         else:
-            c = math.hypot(t.features.xc, t.features.yc)
+            c = math.hypot(feats.xc, feats.yc)
             reward = -(abs(f - self.target_force) / self.target_force + c / 0.005)
             terminated = f > self.rig.max_force
         truncated = self._steps >= self.max_steps
-        return self._obs(t), float(reward), bool(terminated), bool(truncated), self._info(t)
+        return self._obs(t), float(reward), bool(terminated), bool(truncated), self._info(t, feats)
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
             return None
-        return self.finger.camera_frame(320, 240)
+        return self.finger.camera_frame()
 
     def close(self) -> None:
         self.finger.close()

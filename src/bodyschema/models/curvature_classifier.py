@@ -6,6 +6,10 @@ one global factor (the inverse standard deviation of all training values), not s
 standardising each site would blow the noise of the silent peripheral sites up to the size of the
 contact's signal (measured: 70-85 % held-out accuracy per site against 95-98 % globally, 0.5 %
 noise).  Ten classes split 10-30 mm evenly (2 mm per class).
+
+:func:`class_prototypes` chooses the reference database of the tactile servo (paper section 5:
+"for each curvature class, one of the training patterns of the classifying network was chosen as a
+prototypical pattern"): the training pattern of each class nearest to the class mean.
 """
 
 from __future__ import annotations
@@ -18,14 +22,67 @@ import numpy as np
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.neural_network import MLPClassifier
 
+from bodyschema.config import Config, param
 from bodyschema.errors import InputError
+from bodyschema.perception.tactile_features import pattern_distance
 
-__all__ = ["CurvatureClassifier", "radius_class", "class_edges"]
+__all__ = [
+    "CurvatureClassifier",
+    "CurvatureClassifierConfig",
+    "radius_class",
+    "class_edges",
+    "class_prototypes",
+]
 
 
-def class_edges(r_min: float = 0.010, r_max: float = 0.030, n_classes: int = 10) -> np.ndarray:
-    """Class boundaries, shape (n_classes + 1,), m."""
+class CurvatureClassifierConfig(Config):
+    """The 256-8-5-10 back-propagation network and how it is trained."""
+
+    hidden: tuple[int, ...] = param((8, 5), paper=[8, 5], doc="hidden layer sizes (paper: 8 and 5 units)")
+    l2: float = param(
+        3.0,
+        ge=0,
+        doc="L2 penalty (scikit-learn alpha), chosen by 5-fold cross-validation on training patterns "
+        "of the cutaneo-motor run (0.3: 0.85-0.97, one fold stuck; 1: 0.96-0.97; 3: 0.96-0.98)",
+    )
+    restarts: int = param(
+        5,
+        ge=1,
+        doc="initial weights tried until the network learns: with a strong L2 penalty L-BFGS on the "
+        "8-5 bottleneck can stop at zero weights (chance loss); one try would keep such a network",
+    )
+    max_iter: int = param(5000, ge=1, doc="L-BFGS iterations")
+
+
+def class_edges(r_min: float, r_max: float, n_classes: int) -> np.ndarray:
+    """Class boundaries, shape (n_classes + 1,), m (the paper: 10 classes over 10-30 mm)."""
     return np.linspace(r_min, r_max, n_classes + 1)
+
+
+def class_prototypes(patterns: np.ndarray, labels: np.ndarray, n_classes: int) -> np.ndarray:
+    """One prototypical pattern per class: the member nearest (Euclidean) to its class mean.
+
+    Args:
+        patterns: Training patterns, shape (B, 16, 16).
+        labels: Their classes 0..n_classes-1, shape (B,).
+        n_classes: Number of classes.
+
+    Returns:
+        Shape (n_classes, 16, 16), row k a member of class k.
+
+    Raises:
+        InputError: If a class has no pattern.
+    """
+    pats = np.asarray(patterns, dtype=float)
+    lab = np.asarray(labels)
+    out = []
+    for k in range(n_classes):
+        members = pats[lab == k]
+        if len(members) == 0:
+            raise InputError(f"class {k} has no training pattern to choose a prototype from")
+        mean = members.mean(axis=0)
+        out.append(members[int(np.argmin([pattern_distance(m, mean) for m in members]))])
+    return np.array(out)
 
 
 def radius_class(radius: float | np.ndarray, edges: np.ndarray) -> np.ndarray:
@@ -44,30 +101,20 @@ class CurvatureClassifier:
     """A 256-8-5-10 back-propagation network on tactile patterns.
 
     Args:
-        hidden: Hidden layer sizes (paper: 8 and 5).
-        seed: Seed of the network's initial weights.
-        l2: L2 penalty (scikit-learn ``alpha``).
-        max_iter: Training iterations.
-        restarts: Initial weights tried in turn until a network learns: with a strong L2 penalty,
-            L-BFGS on the 8-5 bottleneck sometimes stops within a few iterations at the all-zero
-            point, whose training loss is chance (ln of the number of classes).  A network whose
-            loss is not 10 % below chance is discarded; if none learns, the lowest loss is kept.
+        config: Layers and training (:class:`CurvatureClassifierConfig`).  Initial weights are tried
+            in turn (``config.restarts``) until a network learns: with a strong L2 penalty, L-BFGS
+            on the 8-5 bottleneck sometimes stops within a few iterations at the all-zero point,
+            whose training loss is chance (ln of the number of classes).  A network whose loss is
+            not 10 % below chance is discarded; if none learns, the lowest loss is kept.
+        seed: Seed of the first network's initial weights (the k-th try uses ``seed + k``).
     """
 
-    def __init__(
-        self,
-        hidden: tuple[int, ...] = (8, 5),
-        seed: int = 0,
-        l2: float = 3.0,
-        max_iter: int = 5000,
-        restarts: int = 1,
-    ) -> None:
-        if restarts < 1:
-            raise InputError(f"restarts={restarts}: train at least one network")
-        self.hidden = tuple(hidden)
+    def __init__(self, config: CurvatureClassifierConfig | None = None, seed: int = 0) -> None:
+        self.config = config or CurvatureClassifierConfig()
+        self.hidden = tuple(self.config.hidden)
         self.seed = int(seed)
-        self.restarts = int(restarts)
-        self.net = self._make(self.seed, l2, max_iter)
+        self.restarts = int(self.config.restarts)
+        self.net = self._make(self.seed, self.config.l2, self.config.max_iter)
         self.scale = 1.0
         self.fitted = False
         self.attempts = 0

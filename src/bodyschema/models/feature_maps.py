@@ -14,6 +14,10 @@ u_theta; the log intensity ratio p drives F^p and u_z.
 Features enter in each map's own units (``unit``): sigma = 1 and A = 1 as in the paper then mean one
 unit of the feature.  A feature beyond the sensitivity range is clipped to the border unit's centre,
 so a large change still drives the map's edge instead of silencing it.  Pure NumPy.
+
+:class:`CoordinationConfig` holds the parameters of all three pathways (the paper's N, sigma, A,
+tau, epsilon and our sensitivity ranges) with their one default; :meth:`CutaneoMotorCoordination.
+from_config` builds the maps from it.  :func:`direction_scores` is Table I's tally.
 """
 
 from __future__ import annotations
@@ -22,11 +26,63 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bodyschema.config import Config, param
 from bodyschema.errors import ConfigError, InputError
 
-__all__ = ["GaussianFeatureMap", "MotorMap", "CutaneoMotorCoordination", "DOFS"]
+__all__ = [
+    "GaussianFeatureMap",
+    "MotorMap",
+    "CutaneoMotorCoordination",
+    "CoordinationConfig",
+    "DOFS",
+    "direction_scores",
+]
 
 DOFS: tuple[str, ...] = ("alpha", "theta", "z")  # output units, fed by F^x, F^y, F^p
+
+
+class CoordinationConfig(Config):
+    """Feature and motor maps, eqs. (3)-(6): the paper's N, sigma, A, epsilon and our ranges."""
+
+    n_units: int = param(100, ge=2, symbol="N_x=N_y=N_p", paper=100, doc="units per feature map")
+    sigma: float = param(1.0, gt=0, symbol="sigma", paper=1.0, doc="tuning width, map units")
+    amplitude: float = param(1.0, gt=0, symbol="A", paper=1.0, doc="tuning amplitude")
+    centroid_unit_mm: float = param(0.1, unit="mm", gt=0, doc="one map unit of x^c, y^c (0.1 mm)")
+    centroid_range: float = param(50.0, gt=0, doc="x_sup = -x_inf, y_sup = -y_inf in map units (+-5 mm)")
+    intensity_unit: float = param(0.03, gt=0, doc="one map unit of p = log(p_t+1/p_t)")
+    intensity_range: float = param(50.0, gt=0, doc="p_sup = -p_inf in map units (+-1.5)")
+    tau: float = param(0.5, gt=0, symbol="tau", doc="output threshold; paper gives no value")
+    init_scale: float = param(0.5, ge=0, doc="initial weights uniform in [-s, s] (Fig. 6 left)")
+    epsilon: float = param(0.05, gt=0, le=1, symbol="epsilon", paper=0.05, doc="learning rate, eq. (6)")
+
+    def maps(self) -> tuple[GaussianFeatureMap, GaussianFeatureMap, GaussianFeatureMap]:
+        """The feature maps F^x, F^y (centroid shifts, m) and F^p (log intensity ratio)."""
+        cu = self.centroid_unit_mm * 1e-3
+        c, p = self.centroid_range, self.intensity_range
+        return (
+            GaussianFeatureMap(self.n_units, -c, c, self.sigma, self.amplitude, cu),
+            GaussianFeatureMap(self.n_units, -c, c, self.sigma, self.amplitude, cu),
+            GaussianFeatureMap(self.n_units, -p, p, self.sigma, self.amplitude, self.intensity_unit),
+        )
+
+
+def direction_scores(estimate: np.ndarray, teacher: np.ndarray) -> dict[str, np.ndarray]:
+    """Table I's tally: fractions correct / uncertain / wrong per degree of freedom.
+
+    Args:
+        estimate: Estimated directions, +1, -1 or 0 (undetermined), shape (B, 3).
+        teacher: True signs (the encoders'), shape (B, 3).
+
+    Returns:
+        ``{"correct", "uncertain", "wrong"}`` each of shape (3,) in DOFS order.
+    """
+    d = np.asarray(estimate, dtype=float)
+    s = np.asarray(teacher, dtype=float)
+    return {
+        "correct": np.mean(d == s, axis=0),
+        "uncertain": np.mean(d == 0, axis=0),
+        "wrong": np.mean((d != 0) & (d != s), axis=0),
+    }
 
 
 @dataclass
@@ -42,11 +98,11 @@ class GaussianFeatureMap:
         unit: Size of one map unit in the feature's own SI unit (e.g. 1e-4 m for 0.1 mm).
     """
 
-    n_units: int = 100
-    f_inf: float = -40.0
-    f_sup: float = 40.0
-    sigma: float = 1.0
-    amplitude: float = 1.0
+    n_units: int
+    f_inf: float
+    f_sup: float
+    sigma: float
+    amplitude: float
     unit: float = 1.0
 
     def __post_init__(self) -> None:
@@ -86,7 +142,7 @@ class MotorMap:
 
     fmap: GaussianFeatureMap
     weights: np.ndarray
-    tau: float = 0.5
+    tau: float
 
     def __post_init__(self) -> None:
         self.weights = np.asarray(self.weights, dtype=float).copy()
@@ -120,15 +176,18 @@ class CutaneoMotorCoordination:
         init_scale: Half range of the uniform random initial weights.
         tau: Output threshold.
         epsilon: Learning rate of eq. (6).
+
+    Build it with :meth:`from_config` for the defaults of :class:`CoordinationConfig`.
     """
 
     def __init__(
         self,
         maps: tuple[GaussianFeatureMap, GaussianFeatureMap, GaussianFeatureMap],
         rng: np.random.Generator,
-        init_scale: float = 0.5,
-        tau: float = 0.5,
-        epsilon: float = 0.05,
+        *,
+        init_scale: float,
+        tau: float,
+        epsilon: float,
     ) -> None:
         if not 0 < epsilon <= 1:
             raise ConfigError(f"epsilon={epsilon}: expected 0 < epsilon <= 1 (paper 0.05)")
@@ -136,6 +195,11 @@ class CutaneoMotorCoordination:
         self.motor = tuple(
             MotorMap(fm, rng.uniform(-init_scale, init_scale, fm.n_units), tau=tau) for fm in maps
         )
+
+    @classmethod
+    def from_config(cls, config: CoordinationConfig, rng: np.random.Generator) -> CutaneoMotorCoordination:
+        """The three pathways of ``config``, with random initial weights from ``rng``."""
+        return cls(config.maps(), rng, init_scale=config.init_scale, tau=config.tau, epsilon=config.epsilon)
 
     def weights(self) -> np.ndarray:
         """Motor-map weights, shape (3, N): rows alpha, theta, z."""
@@ -167,10 +231,4 @@ class CutaneoMotorCoordination:
         Returns:
             ``{"correct", "uncertain", "wrong"}`` each of shape (3,) in DOFS order.
         """
-        d = self.directions(change)
-        s = np.asarray(teacher, dtype=float)
-        return {
-            "correct": np.mean(d == s, axis=0),
-            "uncertain": np.mean(d == 0, axis=0),
-            "wrong": np.mean((d != 0) & (d != s), axis=0),
-        }
+        return direction_scores(self.directions(change), teacher)

@@ -7,6 +7,11 @@ proportional to position, and a shift measured in metres means the same everywhe
 
 A pattern without contact has no centroid; :func:`pattern_features` then returns ``None`` (the
 defined "no contact" result), never a NaN.
+
+:class:`ArrayFeatures` binds eq. (1) to one array: the sites' nominal positions (what the robot
+believes, even after the array is remounted), their cell-area weights and the array's noise floor.
+:func:`pattern_distance` is the Euclidean similarity of two patterns the tactile servo and the
+prototype choice use (paper section 5).
 """
 
 from __future__ import annotations
@@ -16,8 +21,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from bodyschema.errors import InputError
+from bodyschema.sensors.tactile_array import ArtsLayout
 
-__all__ = ["PatternFeatures", "pattern_features", "feature_change", "FeatureChange"]
+__all__ = [
+    "PatternFeatures",
+    "pattern_features",
+    "feature_change",
+    "FeatureChange",
+    "ArrayFeatures",
+    "pattern_distance",
+]
 
 
 @dataclass(frozen=True)
@@ -109,3 +122,30 @@ def feature_change(before: PatternFeatures | None, after: PatternFeatures | None
         after.yc - before.yc,
         float(np.log(after.intensity / before.intensity)),
     )
+
+
+def pattern_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Euclidean distance between two tactile patterns (full-scale units)."""
+    return float(np.linalg.norm(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)))
+
+
+class ArrayFeatures:
+    """Eq. (1) on the frames of one array: ``features(pattern) -> PatternFeatures | None``.
+
+    Args:
+        layout: The array's nominal site layout (the robot's belief of where its sites are; a
+            remounted array keeps it).
+        floor: The array's noise floor, full-scale units (subtracted before the sums).
+        area_weighted: Weight each site by its cell area over the mean cell area (see
+            :func:`pattern_features`); without, the plain sums of eq. (1).
+    """
+
+    def __init__(self, layout: ArtsLayout, floor: float = 0.0, area_weighted: bool = True) -> None:
+        self.site_x = layout.x
+        self.site_y = layout.y
+        self.floor = float(floor)
+        areas = layout.cell_areas()
+        self.weights = areas / areas.mean() if area_weighted else None
+
+    def __call__(self, pattern: np.ndarray) -> PatternFeatures | None:
+        return pattern_features(pattern, self.site_x, self.site_y, floor=self.floor, weights=self.weights)

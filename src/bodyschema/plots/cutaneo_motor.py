@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.plots import new_figure, save_figure
+from bodyschema.plots import new_figure, plt, save_figure
 from bodyschema.results import RunResult
 
 __all__ = [
@@ -264,8 +264,6 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
     out: list[Path] = []
 
     def fig_of(size: tuple[float, float]) -> Any:
-        from bodyschema.plots import plt
-
         return plt.figure(figsize=size, constrained_layout=True)
 
     for name, fn, size in (

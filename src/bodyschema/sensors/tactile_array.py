@@ -29,16 +29,24 @@ extents are exactly 29.2 and 30.7 mm.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from scipy import ndimage, sparse
 
+from bodyschema.config import Config, param
 from bodyschema.errors import ConfigError, InputError
 from bodyschema.sensors import check_finite
 
-__all__ = ["ArtsLayout", "TactileArraySpec", "TactileArray", "gap_profile"]
+__all__ = [
+    "ArtsLayout",
+    "TactileArrayConfig",
+    "TactileArray",
+    "gap_profile",
+    "fit_modulus",
+    "FRAME_RATE_HZ",
+]
 
 N_SITES = 16
 FRAME_RATE_HZ = 50.0
@@ -127,63 +135,69 @@ class ArtsLayout:
         return np.meshgrid(self.x, self.y, indexing="ij")
 
 
-@dataclass(frozen=True)
-class TactileArraySpec:
-    """Parameters of the array's physics and electronics (SI units).
+class TactileArrayConfig(Config):
+    """The ARTS array (paper Fig. 8) and its electronics: the one place their parameters and defaults live.
 
-    Attributes:
-        foundation_modulus: Winkler modulus k_w of the elastomer, Pa/m (E / thickness).
-        spread: Standard deviation of the elastomer's pressure spread, m.
-        p_sat: Saturation pressure of the piezoresistive response, Pa.
-        p_min: Pressure below which a site does not respond, Pa.
-        gain_std: Standard deviation of the per-site gain mismatch (fraction).
-        noise_std: Standard deviation of the additive noise, fraction of full scale.
-        dead_fraction: Fraction of sites that read zero.
-        mount_rotation_deg: Rotation of the array on the pad about the pad normal, degrees.
-        gain_drift: Common multiplicative drift of all gains (0 = none; 0.2 = +20 %).
-        adc_bits: Resolution of the converter, bits.
-        prefilter_sigma: The paper's Gaussian pre-filter, in sites (0 = off).
-        max_force: Upper end of the usable range, N (paper 20 N).
+    The paper gives the layout and the force range; the electronics' values are ours (each field says
+    why).  :class:`TactileArray` converts the units (kPa, mm) to SI once, at construction.
+
+    Two moduli, on purpose: the elastomer's *true* Winkler modulus belongs to the pad of the body it is
+    mounted on (``embodiments.fingertip_pad.PadConfig.modulus``, 2.5e8 Pa/m); ``nominal_modulus`` is
+    what the array's read-out assumes before it is calibrated against a force sensor (a datasheet
+    value, 20 % below the pad's), so that calibrating against the wrist force/torque sensor has an
+    error to find and a run without calibration shows the cost of skipping it.
     """
 
-    foundation_modulus: float = 2.5e8
-    spread: float = 0.0006
-    p_sat: float = 2.0e5
-    p_min: float = 2.0e3
-    gain_std: float = 0.05
-    noise_std: float = 0.005
-    dead_fraction: float = 0.0
-    mount_rotation_deg: float = 0.0
-    gain_drift: float = 0.0
-    adc_bits: int = 10
-    prefilter_sigma: float = 0.7
-    max_force: float = 20.0
-
-    def __post_init__(self) -> None:
-        checks = {
-            "foundation_modulus": self.foundation_modulus > 0,
-            "spread": self.spread >= 0,
-            "p_sat": self.p_sat > 0,
-            "p_min": self.p_min >= 0,
-            "gain_std": 0 <= self.gain_std < 0.5,
-            "noise_std": 0 <= self.noise_std < 0.5,
-            "dead_fraction": 0 <= self.dead_fraction < 1,
-            "adc_bits": 4 <= self.adc_bits <= 16,
-            "prefilter_sigma": self.prefilter_sigma >= 0,
-            "max_force": self.max_force > 0,
-        }
-        for name, ok in checks.items():
-            if not ok:
-                raise ConfigError(f"tactile array {name}={getattr(self, name)!r} is out of range")
+    noise_std: float = param(
+        0.005,
+        unit="full scale",
+        ge=0,
+        lt=0.5,
+        doc="additive Gaussian noise per site; paper silent: 0.5 % of full scale, a good FSR array",
+    )
+    dead_taxel_fraction: float = param(
+        0.0, unit="", ge=0, lt=1, doc="fraction of sites reading zero before any damage"
+    )
+    gain_std: float = param(0.05, unit="", ge=0, lt=0.5, doc="per-site gain mismatch; paper silent: 5 %")
+    saturation_kpa: float = param(
+        200.0, unit="kPa", gt=0, doc="pressure scale of the piezoresistive saturation 1 - exp(-p/p_sat)"
+    )
+    threshold_kpa: float = param(
+        2.0, unit="kPa", ge=0, doc="pressure below which a site is silent (0.1 N range end)"
+    )
+    spread_mm: float = param(0.6, unit="mm", ge=0, doc="elastomer pressure spread (Gaussian s.d.)")
+    prefilter_sigma: float = param(
+        0.7, unit="sites", ge=0, doc="the paper's Gaussian pre-filter; width not given: 0.7 sites"
+    )
+    adc_bits: int = param(10, unit="bit", ge=4, le=16, doc="converter resolution; paper silent")
+    nominal_modulus: float = param(
+        2.0e8,
+        unit="Pa/m",
+        gt=0,
+        doc="Winkler modulus the read-out assumes before calibration: a datasheet value, deliberately "
+        "20 % below the pad's true one (finger.pad.modulus, 2.5e8) so that the calibration against "
+        "the F/T sensor has an error to find",
+    )
+    floor: float = param(
+        0.02,
+        unit="full scale",
+        ge=0,
+        doc="noise floor: readings up to it are noise and are subtracted before features (4 x noise_std)",
+    )
 
 
 class TactileArray:
     """A 16 x 16 ARTS array attached to a pad grid.
 
+    Besides its configuration the array has a state that calibration and damage change:
+    ``modulus`` (the Winkler modulus it assumes, Pa/m; starts at ``config.nominal_modulus``),
+    ``dead_fraction``, ``mount_rotation_deg`` (rotation on the pad about its normal) and ``gain_drift``
+    (common multiplicative drift of all gains; 0.2 = +20 %).
+
     Args:
         grid_u: Pad grid coordinates across the finger, shape (nu,), m.
         grid_v: Pad grid coordinates along the finger, shape (nv,), m.
-        spec: Physics and electronics.
+        config: Physics and electronics.
         rng: Generator for the sensor's fixed imperfections (gains, dead sites) and its noise.
         layout: Site layout.
     """
@@ -192,7 +206,7 @@ class TactileArray:
         self,
         grid_u: np.ndarray,
         grid_v: np.ndarray,
-        spec: TactileArraySpec,
+        config: TactileArrayConfig,
         rng: np.random.Generator,
         layout: ArtsLayout | None = None,
     ) -> None:
@@ -200,33 +214,40 @@ class TactileArray:
         self.grid_v = np.asarray(grid_v, dtype=float)
         self.layout = layout or ArtsLayout()
         self.rng = rng
+        self.config = config
         self.pitch = float(self.grid_u[1] - self.grid_u[0])
         self.cell_area = self.pitch * float(self.grid_v[1] - self.grid_v[0])
         self.frames_read = 0
-        self._gain_base = 1.0 + spec.gain_std * rng.standard_normal((N_SITES, N_SITES))
+        # the electronics in SI units
+        self.spread = config.spread_mm * 1e-3
+        self.p_sat = config.saturation_kpa * 1e3
+        self.p_min = config.threshold_kpa * 1e3
+        self._gain_base = 1.0 + config.gain_std * rng.standard_normal((N_SITES, N_SITES))
         self._dead_order = rng.permutation(N_SITES * N_SITES)
-        self.spec = spec
-        self._configure(spec)
+        self.modulus = float(config.nominal_modulus)
+        self.dead_fraction = float(config.dead_taxel_fraction)
+        self.mount_rotation_deg = 0.0
+        self.gain_drift = 0.0
+        self._configure()
 
     # ------------------------------------------------------------------ set-up
-    def _configure(self, spec: TactileArraySpec) -> None:
-        self.spec = spec
+    def _configure(self) -> None:
         xs, ys = self.layout.grid()
-        a = math.radians(spec.mount_rotation_deg)
+        a = math.radians(self.mount_rotation_deg)
         ca, sa = math.cos(a), math.sin(a)
         # physical positions of the sites on the pad (the robot keeps believing the nominal layout)
         self.site_u = ca * xs - sa * ys
         self.site_v = sa * xs + ca * ys
-        self._weights = self._sampling_matrix(self.site_u.ravel(), self.site_v.ravel(), spec.spread)
-        self.gain = self._gain_base * (1.0 + spec.gain_drift)
-        n_dead = int(round(spec.dead_fraction * N_SITES * N_SITES))
+        self._weights = self._sampling_matrix(self.site_u.ravel(), self.site_v.ravel(), self.spread)
+        self.gain = self._gain_base * (1.0 + self.gain_drift)
+        n_dead = int(round(self.dead_fraction * N_SITES * N_SITES))
         dead = np.zeros(N_SITES * N_SITES, dtype=bool)
         dead[self._dead_order[:n_dead]] = True
         self.dead = dead.reshape(N_SITES, N_SITES)
         # the paper's Gaussian pre-filter, separable: scipy's filter (zero outside the array)
         # applied to the unit vectors gives the matrix K with filtered = K @ frame @ K.T
         eye = np.eye(N_SITES)
-        sigma = max(spec.prefilter_sigma, 1e-6)
+        sigma = max(self.config.prefilter_sigma, 1e-6)
         self._prefilter = ndimage.gaussian_filter1d(eye, sigma, axis=0, mode="constant")
 
     def _sampling_matrix(self, su: np.ndarray, sv: np.ndarray, spread: float) -> sparse.csr_matrix:
@@ -255,10 +276,15 @@ class TactileArray:
         )
 
     def calibrate(self, foundation_modulus: float) -> None:
-        """Set the foundation modulus found by calibrating against a force sensor, Pa/m."""
+        """Set the foundation modulus found by calibrating against a force sensor, Pa/m.
+
+        Raises:
+            ConfigError: For a modulus that is not positive.
+        """
         if not foundation_modulus > 0:
             raise ConfigError(f"foundation modulus {foundation_modulus} Pa/m: expected a positive value")
-        self._configure(replace(self.spec, foundation_modulus=float(foundation_modulus)))
+        self.modulus = float(foundation_modulus)
+        self._configure()
 
     def damage(
         self,
@@ -269,27 +295,51 @@ class TactileArray:
         """Age or damage the sensor in place (dead sites, a rotated mounting, a gain drift).
 
         Dead sites are taken in a fixed random order, so a larger fraction keeps the earlier ones dead.
+
+        Raises:
+            ConfigError: For a dead fraction outside [0, 1) or a drift of -100 % or less.
         """
-        changes: dict[str, Any] = {
-            k: v
-            for k, v in (
-                ("dead_fraction", dead_fraction),
-                ("mount_rotation_deg", mount_rotation_deg),
-                ("gain_drift", gain_drift),
-            )
-            if v is not None
-        }
-        self._configure(replace(self.spec, **changes))
+        if dead_fraction is not None and not 0 <= dead_fraction < 1:
+            raise ConfigError(f"dead_fraction={dead_fraction}: expected 0 <= fraction < 1")
+        if gain_drift is not None and not gain_drift > -1:
+            raise ConfigError(f"gain_drift={gain_drift}: expected a drift above -1 (-100 %)")
+        if dead_fraction is not None:
+            self.dead_fraction = float(dead_fraction)
+        if mount_rotation_deg is not None:
+            self.mount_rotation_deg = float(mount_rotation_deg)
+        if gain_drift is not None:
+            self.gain_drift = float(gain_drift)
+        self._configure()
+
+    def another(self, rng: np.random.Generator, **changes: Any) -> TactileArray:
+        """Another array of the same make and calibration, with ``changes`` to its configuration.
+
+        It has its own gains, dead sites and noise (from ``rng``), this array's layout and modulus, and
+        no damage.  E.g. ``array.another(rng, noise_std=0.04)``: a noisier array of the same calibration.
+
+        Raises:
+            ConfigError: For an unknown field or a bad value in ``changes``.
+        """
+        other = TactileArray(self.grid_u, self.grid_v, self.config.replace(**changes), rng, self.layout)
+        other.calibrate(self.modulus)
+        return other
+
+    def close(self) -> None:
+        """Nothing to release (the array holds no renderer or file); lets a body attach it."""
 
     # ------------------------------------------------------------------ physics
     def pressure(self, penetration: np.ndarray) -> np.ndarray:
         """Elastic-foundation pressure of a penetration field, same shape, Pa."""
         pen = self._check(penetration)
-        return self.spec.foundation_modulus * np.maximum(pen, 0.0)
+        return self.modulus * np.maximum(pen, 0.0)
 
     def total_force(self, penetration: np.ndarray) -> float:
         """Normal force carried by the pad, N: the pressure integrated over the grid cells."""
         return float(self.pressure(penetration).sum() * self.cell_area)
+
+    def overlap_volume(self, penetration: np.ndarray) -> float:
+        """Integral of the penetration over the pad grid, m^3 (the force is modulus x volume)."""
+        return float(np.asarray(penetration, dtype=float).sum() * self.cell_area)
 
     def site_pressure(self, penetration: np.ndarray) -> np.ndarray:
         """Pressure under each site, shape (16, 16), Pa (before the electronics)."""
@@ -311,6 +361,10 @@ class TactileArray:
         """One 50 Hz frame, shape (16, 16), in [0, 1] of full scale (see the module docstring)."""
         return self.frames(penetration, 1, prefilter=prefilter)[0]
 
+    def still_pattern(self, penetration: np.ndarray, n: int) -> np.ndarray:
+        """The mean of ``n`` frames of a still press, shape (16, 16) (noise / sqrt(n))."""
+        return self.frames(penetration, n).mean(axis=0)
+
     def frames(self, penetration: np.ndarray, n: int, *, prefilter: bool = True) -> np.ndarray:
         """``n`` successive frames of a still penetration field, shape (n, 16, 16).
 
@@ -319,17 +373,36 @@ class TactileArray:
         """
         if n < 1:
             raise InputError(f"n={n}: read at least one frame")
-        sp = self.spec
+        cfg = self.config
         p = self.site_pressure(penetration)
-        r = np.where(p >= sp.p_min, 1.0 - np.exp(-p / sp.p_sat), 0.0) * self.gain
+        r = np.where(p >= self.p_min, 1.0 - np.exp(-p / self.p_sat), 0.0) * self.gain
         r = np.where(self.dead, 0.0, r)
         out = np.broadcast_to(r, (n, N_SITES, N_SITES))
-        if sp.noise_std > 0:
-            out = out + sp.noise_std * self.rng.standard_normal(out.shape)
+        if cfg.noise_std > 0:
+            out = out + cfg.noise_std * self.rng.standard_normal(out.shape)
             out = np.where(self.dead, 0.0, out)
-        levels = 2**sp.adc_bits - 1
+        levels = 2**cfg.adc_bits - 1
         out = np.round(np.clip(out, 0.0, 1.0) * levels) / levels
-        if prefilter and sp.prefilter_sigma > 0:
+        if prefilter and cfg.prefilter_sigma > 0:
             out = self._prefilter @ out @ self._prefilter.T
         self.frames_read += n
         return out
+
+
+def fit_modulus(overlap_volumes: np.ndarray, forces: np.ndarray) -> float:
+    """Least-squares Winkler modulus from presses measured by a reference force sensor, Pa/m.
+
+    The model is the elastic foundation's ``F = k_w * V`` (a line through the origin), with ``V`` the
+    overlap volume of each press (:meth:`TactileArray.overlap_volume`, m^3) and ``F`` the reference
+    force, N; ``k_w = (V . F) / (V . V)``.
+
+    Raises:
+        InputError: For arrays of different lengths or without a press of positive volume.
+    """
+    v = np.asarray(overlap_volumes, dtype=float)
+    f = np.asarray(forces, dtype=float)
+    if v.shape != f.shape or v.ndim != 1:
+        raise InputError(f"calibration: {v.shape} volumes against {f.shape} forces; expected equal 1-D")
+    if not float(v @ v) > 0:
+        raise InputError("calibration: no press had contact (all overlap volumes are zero)")
+    return float(v @ f / (v @ v))

@@ -1,14 +1,15 @@
-"""Contract tests of the fingertip embodiment, its force sensor and its Gymnasium environment."""
+"""The fingertip embodiment: its wrist, force sensor, penetration field and elastic-foundation contact."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from bodyschema.behaviour.circular_reaction import TouchRig, collect_movements
-from bodyschema.embodiments.fingertip import JOINTS, Fingertip, PadSpec
-from bodyschema.errors import InputError
-from bodyschema.sensors.tactile_array import TactileArray, TactileArraySpec
+from bodyschema.config import apply_overrides
+from bodyschema.embodiments.fingertip import JOINTS, Fingertip, FingertipConfig, PadConfig
+from bodyschema.embodiments.touch_rig import TouchRig
+from bodyschema.errors import ConfigError, InputError
+from bodyschema.sensors.tactile_array import TactileArray, TactileArrayConfig
 
 
 @pytest.fixture(scope="module")
@@ -16,11 +17,11 @@ def finger() -> Fingertip:
     return Fingertip()
 
 
-def rig_of(finger: Fingertip, seed: int = 0, **spec: float) -> TouchRig:
-    return TouchRig(
-        finger,
-        TactileArray(finger.grid_u, finger.grid_v, TactileArraySpec(**spec), np.random.default_rng(seed)),
+def rig_of(finger: Fingertip, seed: int = 0, **config: float) -> TouchRig:
+    array = TactileArray(
+        finger.grid_u, finger.grid_v, TactileArrayConfig(**config), np.random.default_rng(seed)
     )
+    return TouchRig(finger, array)
 
 
 def test_model_names_and_readings(finger: Fingertip) -> None:
@@ -71,7 +72,7 @@ def test_pressure_integral_matches_force_sensor(finger: Fingertip) -> None:
 def test_point_contact_ignores_the_contact_area() -> None:
     """MuJoCo's plain point contact (``contact="point"``) carries the same force at the same depth on
     a sharp and a flat cone, unlike the elastomer: the foundation contact is what makes them agree."""
-    finger = Fingertip(pad=PadSpec(contact="point"))
+    finger = Fingertip(FingertipConfig(pad=PadConfig(contact="point")))
     rel = []
     for r in (0.011, 0.029):
         finger.reset(finger.standard_pose(r))
@@ -90,13 +91,6 @@ def test_same_commands_same_trajectory() -> None:
         f.move(f.command() + np.array([0, 0, -1e-4, 0, 0.02, -0.01]))
         out.append(np.concatenate([f.encoders(), f.wrist_wrench()]))
     assert np.array_equal(out[0], out[1])
-
-
-def test_same_seed_same_movements(finger: Fingertip) -> None:
-    """Circular-reaction movements with the same seed give identical feature changes and teachers."""
-    a = collect_movements(rig_of(finger), np.random.default_rng(3), 5)
-    b = collect_movements(rig_of(finger), np.random.default_rng(3), 5)
-    assert np.array_equal(a["change"], b["change"]) and np.array_equal(a["teacher"], b["teacher"])
 
 
 def test_bad_requests_raise_clear_errors(finger: Fingertip) -> None:
@@ -128,22 +122,8 @@ def test_any_mjcf_object_can_be_touched(obj: str) -> None:
     assert force == pytest.approx(6.0, abs=0.1)
     assert pen.max() == pytest.approx(f.contact_depth(), rel=0.05)
     assert (pen > 0).sum() > 20
-    f.move(f.command(), duration=0.02)
+    f.move(f.command(), duration_s=0.02)
     assert f.foundation_force(f.penetration_field()) == pytest.approx(f.normal_force(), rel=0.03)
-
-
-def test_gymnasium_environment_passes_the_checker() -> None:
-    """bodyschema/Fingertip-v0 is registered and passes gymnasium's environment checker."""
-    import gymnasium as gym
-    from gymnasium.utils.env_checker import check_env
-
-    import bodyschema.envs  # noqa: F401
-
-    env = gym.make("bodyschema/Fingertip-v0")
-    check_env(env.unwrapped, skip_render_check=True)
-    obs, info = env.reset(seed=2)
-    assert obs["tactile"].shape == (16, 16) and info["contact"]
-    env.close()
 
 
 def test_penetration_field_loses_no_overlap_to_its_speed_ups() -> None:
@@ -174,6 +154,41 @@ def test_penetration_field_loses_no_overlap_to_its_speed_ups() -> None:
         pts, nin = f.grid_points_world()
         full = np.zeros(len(pts))
         for gid in touched:
-            full = np.maximum(full, f._geom_penetration(gid, pts, nin, f.data.geom_xpos[gid].copy(), 1.0))
+            full = np.maximum(
+                full, f.field.geom_penetration(gid, pts, nin, f.data.geom_xpos[gid].copy(), 1.0)
+            )
         assert (field > 0).sum() > 20
         assert np.array_equal(field.ravel(), full)
+
+
+def test_step_advances_time_and_renews_the_field(finger: Fingertip) -> None:
+    """step(n) advances robot time by n timesteps and the penetration field is read anew afterwards
+    (the finger sinks under its servo's command, so a cached field would be stale)."""
+    finger.reset(finger.standard_pose(0.02))
+    finger.press(8.0)
+    cmd = finger.command()
+    cmd[2] -= 2e-4
+    finger.data.ctrl[:6] = cmd  # a new set-point, then raw physics steps
+    before, t0 = finger.penetration_field(), finger.time
+    finger.step(25)
+    assert finger.time == pytest.approx(t0 + 25 * finger.timestep)
+    assert finger.penetration_field().max() > before.max() + 5e-5
+    assert finger.steps_for(finger.settle_s) == 30
+
+
+def test_camera_frame_shows_the_finger(finger: Fingertip) -> None:
+    """The side camera shows the finger's geoms (group 3, hidden by MuJoCo's default scene option):
+    the elastomer's orange appears in the frame, and only where the finger is."""
+    finger.reset(finger.standard_pose(0.02))
+    img = finger.camera_frame().astype(int)
+    assert img.shape == (240, 320, 3)
+    orange = (img[..., 0] > img[..., 2] + 60) & (img[..., 0] > 120)
+    assert 200 < orange.sum() < 0.2 * img.shape[0] * img.shape[1]
+
+
+def test_config_bounds_are_checked() -> None:
+    """A timestep above 5 ms or an unknown pad contact model is refused with the key named."""
+    with pytest.raises(ConfigError, match="timestep"):
+        apply_overrides(FingertipConfig(), ["timestep=0.01"])
+    with pytest.raises(ConfigError, match="pad.contact"):
+        apply_overrides(FingertipConfig(), ["pad.contact=rigid"])

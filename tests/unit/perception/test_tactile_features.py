@@ -10,7 +10,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from bodyschema.errors import InputError
-from bodyschema.perception.tactile_features import feature_change, pattern_features
+from bodyschema.perception.tactile_features import (
+    ArrayFeatures,
+    feature_change,
+    pattern_distance,
+    pattern_features,
+)
+from bodyschema.sensors.tactile_array import ArtsLayout
 
 X = np.arange(16) * 1.5e-3  # a uniform synthetic layout, m
 Y = np.arange(16) * 2.0e-3
@@ -71,8 +77,6 @@ def test_bad_patterns_raise_input_error(bad: np.ndarray) -> None:
 
 def test_area_weights_make_intensity_independent_of_site_density() -> None:
     """With cell-area weights, the same pressure seen on dense or sparse sites has the same intensity."""
-    from bodyschema.sensors.tactile_array import ArtsLayout
-
     lay = ArtsLayout()
     xs, ys = lay.grid()
     areas = lay.cell_areas()
@@ -89,3 +93,24 @@ def test_area_weights_make_intensity_independent_of_site_density() -> None:
     assert abs(math.log(side.intensity / centre.intensity)) < 0.05
     assert abs(math.log(plain_s.intensity / plain_c.intensity)) > 0.2
     assert side.xc == pytest.approx(0.006, abs=3e-4)
+
+
+def test_array_features_are_eq1_with_the_arrays_layout_floor_and_weights() -> None:
+    """ArrayFeatures(layout, floor) gives pattern_features with the nominal site positions, the
+    floor and cell-area weights; without weights, the plain sums."""
+    lay = ArtsLayout()
+    pat = blob(5.0, 9.0) + 0.01
+    areas = lay.cell_areas()
+    expected = pattern_features(pat, lay.x, lay.y, floor=0.02, weights=areas / areas.mean())
+    assert ArrayFeatures(lay, floor=0.02)(pat) == expected
+    assert ArrayFeatures(lay, floor=0.02, area_weighted=False)(pat) == pattern_features(
+        pat, lay.x, lay.y, 0.02
+    )
+    assert ArrayFeatures(lay, floor=0.02)(np.full((16, 16), 0.015)) is None
+
+
+def test_pattern_distance_is_a_metric_on_patterns() -> None:
+    """Zero for a pattern and itself, symmetric, and the Euclidean norm of the difference."""
+    a, b = blob(5.0, 5.0), blob(9.0, 6.0)
+    assert pattern_distance(a, a) == 0.0
+    assert pattern_distance(a, b) == pattern_distance(b, a) == pytest.approx(np.sqrt(((a - b) ** 2).sum()))

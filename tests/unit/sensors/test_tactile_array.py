@@ -9,7 +9,13 @@ import pytest
 
 from bodyschema.errors import ConfigError, InputError, SensorError
 from bodyschema.perception.tactile_features import pattern_features
-from bodyschema.sensors.tactile_array import ArtsLayout, TactileArray, TactileArraySpec, gap_profile
+from bodyschema.sensors.tactile_array import (
+    ArtsLayout,
+    TactileArray,
+    TactileArrayConfig,
+    fit_modulus,
+    gap_profile,
+)
 
 GU = np.arange(-0.016, 0.016 + 1e-12, 0.0005)
 GV = np.arange(-0.0165, 0.0165 + 1e-12, 0.0005)
@@ -22,7 +28,7 @@ def paraboloid_field(delta0: float, r1: float, r2: float, cu: float = 0.0, cv: f
 
 
 def array(**kw: float) -> TactileArray:
-    return TactileArray(GU, GV, TactileArraySpec(**kw), np.random.default_rng(0))
+    return TactileArray(GU, GV, TactileArrayConfig(**kw), np.random.default_rng(0))
 
 
 def test_layout_matches_the_paper() -> None:
@@ -46,7 +52,7 @@ def test_impossible_layout_is_refused() -> None:
 def test_pressure_integral_is_the_elastic_foundation_force() -> None:
     """Winkler foundation pressed by a paraboloid: integral of p = k pi delta^2 sqrt(R1 R2)."""
     k = 2.0e8
-    arr = array(foundation_modulus=k)
+    arr = array(nominal_modulus=k)
     pen = paraboloid_field(0.001, 0.025, 0.015)
     expected = k * math.pi * 0.001**2 * math.sqrt(0.025 * 0.015)
     assert arr.total_force(pen) == pytest.approx(expected, rel=0.01)
@@ -106,6 +112,47 @@ def test_bad_fields_are_refused() -> None:
 def test_same_generator_same_frames() -> None:
     """Gains, dead sites and noise come only from the generator passed in."""
     pen = paraboloid_field(0.001, 0.025, 0.02)
-    a = TactileArray(GU, GV, TactileArraySpec(), np.random.default_rng(4)).frame(pen)
-    b = TactileArray(GU, GV, TactileArraySpec(), np.random.default_rng(4)).frame(pen)
+    a = TactileArray(GU, GV, TactileArrayConfig(), np.random.default_rng(4)).frame(pen)
+    b = TactileArray(GU, GV, TactileArrayConfig(), np.random.default_rng(4)).frame(pen)
     assert np.array_equal(a, b)
+
+
+def test_calibration_fit_recovers_the_modulus_of_noisy_presses() -> None:
+    """F = k V through the origin: the least-squares k of presses with 1 % force noise is within 1 %
+    of the true one; mismatched or empty calibrations are refused."""
+    rng = np.random.default_rng(5)
+    k = 2.5e8
+    volumes = rng.uniform(1e-8, 8e-8, 20)
+    forces = k * volumes * (1 + 0.01 * rng.standard_normal(20))
+    assert fit_modulus(volumes, forces) == pytest.approx(k, rel=0.01)
+    with pytest.raises(InputError):
+        fit_modulus(volumes[:3], forces)
+    with pytest.raises(InputError):
+        fit_modulus(np.zeros(3), np.ones(3))
+
+
+def test_calibration_moves_the_pressure_integral_from_nominal_to_calibrated() -> None:
+    """An array starts at its nominal modulus; overlap_volume x calibrated modulus is its force."""
+    arr = array(noise_std=0.0)
+    pen = paraboloid_field(0.001, 0.025, 0.015)
+    assert arr.modulus == TactileArrayConfig().nominal_modulus
+    nominal = arr.total_force(pen)
+    arr.calibrate(2.5e8)
+    assert arr.total_force(pen) == pytest.approx(nominal * 2.5e8 / arr.config.nominal_modulus)
+    assert arr.total_force(pen) == pytest.approx(2.5e8 * arr.overlap_volume(pen))
+    with pytest.raises(ConfigError):
+        arr.calibrate(-1.0)
+
+
+def test_another_array_keeps_the_calibration_but_not_the_gains() -> None:
+    """another(rng, ...) is an array of the same make and calibration with its own imperfections:
+    the same pressure integral, a different frame; the changed setting is applied and checked."""
+    arr = array()
+    arr.calibrate(2.4e8)
+    pen = paraboloid_field(0.001, 0.025, 0.02)
+    other = arr.another(np.random.default_rng(9), noise_std=0.04)
+    assert other.modulus == arr.modulus and other.config.noise_std == 0.04
+    assert other.total_force(pen) == arr.total_force(pen)
+    assert not np.array_equal(other.gain, arr.gain)
+    with pytest.raises(ConfigError, match="noise_std"):
+        arr.another(np.random.default_rng(9), noise_std=0.9)

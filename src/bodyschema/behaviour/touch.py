@@ -1,0 +1,87 @@
+"""The robot's touch primitives, each felt through the tactile features (paper 001, eq. 1).
+
+A :class:`Toucher` pairs a :class:`~bodyschema.embodiments.touch_rig.TouchRig` (the fingertip with its
+array: moves and raw readings) with :class:`~bodyschema.perception.tactile_features.ArrayFeatures`
+(the contact centroid and intensity of a frame).  Circular reaction, the tactile servo and the
+active curvature estimate act through it: press at a cone height, hold still, make a micro-movement,
+and get a :class:`Touch` back, the reading with its features.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bodyschema.embodiments.fingertip import Fingertip
+from bodyschema.embodiments.touch_rig import TouchReading, TouchRig
+from bodyschema.perception.tactile_features import ArrayFeatures, PatternFeatures
+
+__all__ = ["Touch", "Toucher"]
+
+
+@dataclass
+class Touch:
+    """One sensed frame with its features and the force readings beside it.
+
+    Attributes:
+        pattern: Tactile frame (16, 16), full-scale units.
+        features: Its centroid and intensity, or ``None`` without contact.
+        force_ft: Wrist force/torque sensor's normal force, N.
+        force_ef: Integral of the elastic-foundation pressure over the pad, N.
+        encoders: Wrist joint positions (6,), m and rad.
+    """
+
+    pattern: np.ndarray
+    features: PatternFeatures | None
+    force_ft: float
+    force_ef: float
+    encoders: np.ndarray
+
+
+class Toucher:
+    """Touch primitives of a rig, felt through eq. (1).
+
+    Args:
+        rig: The fingertip and its array.
+        area_weighted: Weight the sites by their cell areas in eq. (1) (see
+            :func:`~bodyschema.perception.tactile_features.pattern_features`).
+
+    The noise floor subtracted before the features is the array's (``rig.array.config.floor``).
+    """
+
+    def __init__(self, rig: TouchRig, area_weighted: bool = True) -> None:
+        self.rig = rig
+        self.features = ArrayFeatures(rig.array.layout, rig.array.config.floor, area_weighted)
+
+    @property
+    def finger(self) -> Fingertip:
+        """The body."""
+        return self.rig.finger
+
+    @property
+    def max_force(self) -> float:
+        """Safety threshold of the wrist F/T sensor, N."""
+        return self.rig.max_force
+
+    def feel(self, reading: TouchReading) -> Touch:
+        """A reading with its features."""
+        return Touch(
+            reading.pattern,
+            self.features(reading.pattern),
+            reading.force_ft,
+            reading.force_ef,
+            reading.encoders,
+        )
+
+    def sense(self, frames: int = 1) -> Touch:
+        """Hold still for ``frames`` frame periods and feel their mean (see :meth:`TouchRig.sense`)."""
+        return self.feel(self.rig.sense(frames))
+
+    def start(self, radius: float, theta: float, alpha: float, force: float, frames: int = 1) -> Touch:
+        """Press the cone point of ``radius`` (m) with offsets (rad) at ``force`` (N) and feel it."""
+        return self.feel(self.rig.start(radius, theta, alpha, force, frames))
+
+    def micro_move(self, delta: np.ndarray) -> Touch:
+        """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and feel one frame."""
+        return self.feel(self.rig.micro_move(delta))

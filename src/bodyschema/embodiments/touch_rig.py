@@ -1,0 +1,135 @@
+"""The fingertip with a tactile array mounted on its pad, sensed together (paper 001, Figs. 7-9).
+
+A :class:`TouchRig` is a body with an attached sensor: the
+:class:`~bodyschema.embodiments.fingertip.Fingertip` and a
+:class:`~bodyschema.sensors.tactile_array.TactileArray` on its pad grid (any array on any fingertip
+with a pad grid).  It reads one 50 Hz frame of the array with the wrist force/torque sensor beside it,
+holding the pose for the frame period, and keeps the robot time across resets.  It returns raw
+readings; features of the frames (eq. 1) are perception's
+(:class:`~bodyschema.perception.tactile_features.ArrayFeatures`).
+
+Readings (:class:`TouchReading`)::
+
+    field     shape     meaning
+    pattern   (16, 16)  the array's frame, full-scale units (the mean of ``frames`` frames)
+    force_ft  ()        wrist F/T sensor's normal force, N
+    force_ef  ()        the array's elastic-foundation pressure integral, N
+    encoders  (6,)      wrist joint positions, m and rad
+
+Commands: :meth:`TouchRig.start` (reset at a cone height and press to a force), :meth:`TouchRig.sense`
+(hold still), :meth:`TouchRig.micro_move` (a feature-enhancement micro-movement along alpha, theta
+and z), each followed by a reading.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bodyschema.embodiments.fingertip import Fingertip
+from bodyschema.errors import InputError
+from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray
+
+__all__ = ["TouchReading", "TouchRig", "MICRO_MOVEMENT_JOINTS"]
+
+# the wrist joints a micro-movement (d_alpha, d_theta, d_z) moves, in that order (pose indices)
+MICRO_MOVEMENT_JOINTS: tuple[int, int, int] = (5, 4, 2)
+
+
+@dataclass
+class TouchReading:
+    """One sensed frame with the force readings beside it (see the module docstring)."""
+
+    pattern: np.ndarray
+    force_ft: float
+    force_ef: float
+    encoders: np.ndarray
+
+
+class TouchRig:
+    """The fingertip and the tactile array on its pad.
+
+    Args:
+        finger: The body.
+        array: The array, on ``finger``'s pad grid (it is attached to the finger).
+
+    Attributes:
+        max_force: Safety threshold of the wrist F/T sensor, N (``finger.config.force_limit_n``).
+        force_log: ``(force_ft, force_ef)`` of every frame that pressed more than 0.5 N.
+    """
+
+    def __init__(self, finger: Fingertip, array: TactileArray) -> None:
+        if array.grid_u.shape != finger.grid_u.shape or array.grid_v.shape != finger.grid_v.shape:
+            raise InputError(
+                f"the array's grid ({len(array.grid_v)} x {len(array.grid_u)}) is not the pad's "
+                f"({len(finger.grid_v)} x {len(finger.grid_u)}); build it on finger.grid_u, finger.grid_v"
+            )
+        self.finger = finger
+        self.array = finger.attach(array)
+        self.max_force = float(finger.config.force_limit_n)
+        self.force_log: list[tuple[float, float]] = []
+        self.time_offset = 0.0
+
+    @property
+    def robot_time(self) -> float:
+        """Robot time used so far (all simulated physics, across resets), s."""
+        return self.time_offset + self.finger.time
+
+    def sense(self, frames: int = 1) -> TouchReading:
+        """Hold the pose for ``frames`` frame periods; read the mean frame and the wrist force.
+
+        Averaging the frames of a still touch divides the array's noise by sqrt(frames).
+
+        Raises:
+            InputError: If ``frames`` < 1.
+        """
+        if frames < 1:
+            raise InputError(f"frames={frames}: a touch is sensed over at least one frame")
+        patterns = []
+        for _ in range(frames):
+            self.finger.move(self.finger.command(), duration_s=1.0 / FRAME_RATE_HZ)
+            pen = self.finger.penetration_field()
+            patterns.append(self.array.frame(pen))
+            f_ft = self.finger.normal_force()
+            f_ef = self.array.total_force(pen)
+            if f_ft > 0.5:
+                self.force_log.append((f_ft, f_ef))
+        return TouchReading(np.mean(patterns, axis=0), f_ft, f_ef, self.finger.encoders())
+
+    def start(self, radius: float, theta: float, alpha: float, force: float, frames: int = 1) -> TouchReading:
+        """Touch the cone point of local ``radius`` (m) with offsets from the standard pose.
+
+        Args:
+            radius: Local cone radius, m.
+            theta: Offset of theta from the standard pose, rad.
+            alpha: Offset of alpha from the standard pose (the generatrix slope), rad.
+            force: Pressing force, N.
+            frames: Frames averaged into the returned reading (see :meth:`sense`).
+
+        Raises:
+            InputError: For a force outside (0, max_force] or a radius not in the scene.
+        """
+        if not 0 < force <= self.max_force:
+            raise InputError(
+                f"pressing force {force} N is outside the sensor's range (0, {self.max_force}] N"
+            )
+        pose = self.finger.standard_pose(radius)
+        pose[4] += theta
+        pose[5] += alpha
+        self.time_offset += self.finger.time
+        self.finger.reset(pose)
+        self.finger.press(force)
+        return self.sense(frames)
+
+    def micro_move(self, delta: np.ndarray) -> TouchReading:
+        """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and sense one frame."""
+        cmd = self.finger.command()
+        for k, joint in enumerate(MICRO_MOVEMENT_JOINTS):
+            cmd[joint] += float(delta[k])
+        self.finger.move(cmd)
+        return self.sense()
+
+    def close(self) -> None:
+        """Close the finger (and the array attached to it)."""
+        self.finger.close()

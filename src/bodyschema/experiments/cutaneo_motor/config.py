@@ -1,0 +1,153 @@
+"""Configuration of the cutaneo-motor experiment: the components' own configs, nested, and the protocol's.
+
+Sections and who owns them (each parameter has its one default where its component is defined):
+
+=============  ==========================================================  ============================
+section        owner                                                       what
+=============  ==========================================================  ============================
+``finger``     :class:`~bodyschema.embodiments.fingertip.FingertipConfig`   wrist servos, F/T limit, pad
+``sensor``     :class:`~bodyschema.sensors.tactile_array.TactileArrayConfig` the ARTS array (+ ``calibrate``)
+``movement``   :class:`~bodyschema.behaviour.circular_reaction.CircularReactionConfig`  micro-movements
+``maps``       :class:`~bodyschema.models.feature_maps.CoordinationConfig`  eqs. (3)-(6)
+``classifier`` :class:`~bodyschema.models.curvature_classifier.CurvatureClassifierConfig`  256-8-5-10
+``servo``      :class:`~bodyschema.behaviour.tactile_servo.TactileServoConfig` (+ the trials)  Fig. 14
+``estimation`` :class:`~bodyschema.behaviour.tactile_servo.RotationConfig` (+ the radii)  Fig. 15
+``contact``, ``training``, ``curvature``, ``adaptation``, ``robustness``: this experiment's protocol
+=============  ==========================================================  ============================
+
+Where a section extends a component's config with the protocol's fields (``sensor``, ``servo``,
+``estimation``), it subclasses it, so the component's fields and defaults are not copied.
+"""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from bodyschema.behaviour.circular_reaction import CircularReactionConfig
+from bodyschema.behaviour.tactile_servo import RotationConfig, TactileServoConfig
+from bodyschema.config import Config, param
+from bodyschema.embodiments.fingertip import FingertipConfig
+from bodyschema.models.curvature_classifier import CurvatureClassifierConfig
+from bodyschema.models.feature_maps import CoordinationConfig
+from bodyschema.sensors.tactile_array import TactileArrayConfig
+
+__all__ = [
+    "CutaneoMotorConfig",
+    "SensorConfig",
+    "ContactConfig",
+    "TrainingConfig",
+    "CurvatureConfig",
+    "ServoConfig",
+    "EstimationConfig",
+    "AdaptationConfig",
+    "RobustnessConfig",
+    "CALIBRATION_FORCES_N",
+    "CALIBRATION_RADII",
+]
+
+# Step 0 presses the reference cones at these forces (N), on this many radii spread over the classes.
+CALIBRATION_FORCES_N: tuple[float, ...] = (3.0, 8.0, 13.0, 18.0)
+CALIBRATION_RADII = 5
+
+
+class SensorConfig(TactileArrayConfig):
+    """The ARTS array (paper Fig. 8) and whether step 0 calibrates it."""
+
+    calibrate: bool = param(True, doc="fit the foundation modulus to the force/torque sensor first")
+
+
+class ContactConfig(Config):
+    """The standard pressing force."""
+
+    force_n: float = param(
+        13.0, unit="N", gt=0, le=20, symbol="F", paper=13.0, doc="pressure of the standard conditions"
+    )
+
+
+class TrainingConfig(Config):
+    """Circular reaction: how long, and how it is measured."""
+
+    iterations: int = param(4000, ge=1, paper=4000, doc="learning movements")
+    eval_every: int = param(100, ge=1, doc="movements between learning-curve points")
+    n_test: int = param(300, ge=10, doc="fixed test movements of the learning curve (Fig. 11)")
+    n_eval: int = param(1000, ge=10, doc="fresh movements of Table I")
+
+
+class CurvatureConfig(Config):
+    """Curvature classification: the paper's classes and the patterns of the standard conditions."""
+
+    n_classes: int = param(10, ge=2, paper=10, doc="classes over the radius range")
+    r_min_mm: float = param(10.0, unit="mm", gt=0, paper=10.0, doc="smallest radius")
+    r_max_mm: float = param(30.0, unit="mm", gt=0, paper=30.0, doc="largest radius")
+    train_per_class: int = param(60, ge=2, doc="training patterns per class (random heights)")
+    frames_per_pattern: int = param(
+        8,
+        ge=1,
+        doc="frames averaged into one pattern of a still press (noise / sqrt(frames)); the paper "
+        "gives only its spatial pre-filter",
+    )
+    test_per_class: int = param(30, ge=1, doc="held-out patterns per class (other random heights)")
+
+
+class ServoConfig(TactileServoConfig):
+    """Tactile servoing (Fig. 14): the servo's parameters and its trials from random poses."""
+
+    trials: int = param(100, ge=1, doc="servo trials from random poses")
+    link_trials: int = param(100, ge=1, doc="linking trials (two poses, same curvature)")
+    start_angle_deg: float = param(4.0, unit="deg", ge=0, doc="random theta/alpha offset of a start")
+    start_force_min_n: float = param(7.0, unit="N", gt=0, doc="smallest force of a start")
+    start_force_max_n: float = param(18.0, unit="N", gt=0, le=20, doc="largest force of a start")
+
+
+class EstimationConfig(RotationConfig):
+    """Active curvature estimation (Fig. 15): the rotation and the cones it is measured on."""
+
+    n_calibration: int = param(6, ge=2, doc="known cone radii fitting rotation-per-shift to curvature")
+    high_force_n: float = param(
+        18.0, unit="N", gt=0, le=20, doc="start force of the second series (Fig. 15's force-stopped case)"
+    )
+    n_test: int = param(20, ge=1, doc="radii estimated")
+
+
+class AdaptationConfig(Config):
+    """Damage after learning and renewed circular reaction."""
+
+    iterations: int = param(3000, ge=1, doc="learning movements after the damage")
+    dead_fraction: float = param(0.15, ge=0, lt=1, doc="sites dead after the damage")
+    mount_rotation_deg: float = param(180.0, unit="deg", doc="array remounted rotated about the pad normal")
+    gain_drift: float = param(-0.2, gt=-1, doc="common gain drift of all sites (aging)")
+    recovery_fraction: float = param(
+        0.95, gt=0, le=1, doc="recovered when every DoF's correct rate reaches this fraction of before"
+    )
+
+
+class RobustnessConfig(Config):
+    """Degraded sensors (no relearning): how far Table I and classification hold up."""
+
+    noise_levels: list[float] = param(
+        [0.005, 0.01, 0.02, 0.04, 0.08], unit="full scale", doc="noise_std values"
+    )
+    dead_levels: list[float] = param([0.0, 0.1, 0.2, 0.3, 0.5], doc="dead-site fractions")
+    n_movements: int = param(300, ge=10, doc="recorded movements re-sensed per condition")
+
+
+class CutaneoMotorConfig(Config):
+    """Paper 001: Rucci & Dario, development of cutaneo-motor coordination."""
+
+    finger: FingertipConfig = Field(default_factory=FingertipConfig)
+    sensor: SensorConfig = Field(default_factory=SensorConfig)
+    contact: ContactConfig = Field(default_factory=ContactConfig)
+    movement: CircularReactionConfig = Field(default_factory=CircularReactionConfig)
+    maps: CoordinationConfig = Field(default_factory=CoordinationConfig)
+    training: TrainingConfig = Field(default_factory=TrainingConfig)
+    curvature: CurvatureConfig = Field(default_factory=CurvatureConfig)
+    classifier: CurvatureClassifierConfig = Field(default_factory=CurvatureClassifierConfig)
+    servo: ServoConfig = Field(default_factory=ServoConfig)
+    estimation: EstimationConfig = Field(default_factory=EstimationConfig)
+    adaptation: AdaptationConfig = Field(default_factory=AdaptationConfig)
+    robustness: RobustnessConfig = Field(default_factory=RobustnessConfig)
+
+    @property
+    def radius_range(self) -> tuple[float, float]:
+        """The classes' radius range, m."""
+        return self.curvature.r_min_mm * 1e-3, self.curvature.r_max_mm * 1e-3

@@ -1,0 +1,79 @@
+"""Every use of ground truth in the cutaneo-motor experiment, and it only grades.
+
+The robot never sees what is here: the true class of a test press or of a servo trial's surface,
+the true radius of a cone whose curvature it estimates, the pad's true Winkler modulus.  These
+functions take the protocol's records (what the robot answered) and the truth, and return scores;
+nothing they return feeds a decision of the robot (they run after the protocol).
+
+What is *not* ground truth, and so is not here: the encoders' signs that grade Table I are the
+robot's own proprioception (its teacher in eq. 6); the classes of the *training* presses and the
+radii of the calibration cones are the experimenter's knowledge of where the finger was put, which
+the paper's supervised classifier and its curvature calibration use as well.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from bodyschema.models.curvature_classifier import class_edges, radius_class
+
+__all__ = [
+    "accuracy",
+    "curvature_accuracy",
+    "servo_grades",
+    "estimate_error_mm",
+    "robustness_accuracies",
+    "calibration_error",
+]
+
+
+def accuracy(predicted: np.ndarray, labels: np.ndarray) -> float:
+    """Fraction of answers equal to the true classes."""
+    return float(np.mean(np.asarray(predicted) == np.asarray(labels)))
+
+
+def curvature_accuracy(curvature: dict[str, Any]) -> float:
+    """Held-out classification accuracy (section 5): predictions against the test presses' classes."""
+    return accuracy(curvature["predicted"], curvature["test"]["labels"])
+
+
+def servo_grades(
+    servo: dict[str, np.ndarray], r_min: float, r_max: float, n_classes: int
+) -> dict[str, np.ndarray]:
+    """Per servo trial: whether each of the classifier's answers and the first prototype were right.
+
+    Args:
+        servo: The protocol's servo records (``radius``, ``before``, ``tactile``, ``final``, ``choice``).
+        r_min: Smallest radius of the classes, m.
+        r_max: Largest radius of the classes, m.
+        n_classes: Number of classes.
+
+    Returns:
+        Boolean arrays ``success`` (after servoing and restoring the force), ``success_before`` (at
+        the start), ``success_tactile_only`` (after the tactile servo alone) and
+        ``prototype_class_right`` (the first prototype chosen is of the true class).
+    """
+    labels = radius_class(servo["radius"], class_edges(r_min, r_max, n_classes))
+    return {
+        "success": servo["final"] == labels,
+        "success_before": servo["before"] == labels,
+        "success_tactile_only": servo["tactile"] == labels,
+        "prototype_class_right": servo["choice"] == labels,
+    }
+
+
+def estimate_error_mm(estimate: np.ndarray, truth: np.ndarray) -> float:
+    """Mean absolute error of the active curvature estimates (Fig. 15), mm."""
+    return float(np.mean(np.abs(np.asarray(estimate) - np.asarray(truth))) * 1e3)
+
+
+def robustness_accuracies(rows: list[tuple[Any, ...]], labels: np.ndarray) -> list[tuple[float, float]]:
+    """Per degraded sensor: accuracy of the intact classifier and of the adapted one on test presses."""
+    return [(accuracy(row[3], labels), accuracy(row[4], labels)) for row in rows]
+
+
+def calibration_error(modulus: float, pad_modulus: float) -> float:
+    """Relative error of the array's calibrated modulus against the pad's true one."""
+    return float(abs(modulus - pad_modulus) / pad_modulus)

@@ -1,0 +1,63 @@
+"""The fingertip with its tactile array (TouchRig): frames with the wrist force beside them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bodyschema.embodiments.fingertip import Fingertip
+from bodyschema.embodiments.touch_rig import TouchRig
+from bodyschema.errors import InputError
+from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray, TactileArrayConfig
+
+
+@pytest.fixture(scope="module")
+def rig() -> TouchRig:
+    finger = Fingertip()
+    array = TactileArray(finger.grid_u, finger.grid_v, TactileArrayConfig(), np.random.default_rng(0))
+    array.calibrate(finger.pad.modulus)
+    return TouchRig(finger, array)
+
+
+def test_a_press_reads_a_frame_and_both_forces(rig: TouchRig) -> None:
+    """Pressing 13 N on a cone gives a contact frame; the F/T force is 13 N and the calibrated
+    array's pressure integral agrees with it within 2 %."""
+    r = rig.start(0.02, 0.0, 0.0, 13.0)
+    assert r.pattern.shape == (16, 16) and r.pattern.max() > 0.3
+    assert r.force_ft == pytest.approx(13.0, abs=0.15)
+    assert r.force_ef == pytest.approx(r.force_ft, rel=0.02)
+    assert r.encoders.shape == (6,)
+
+
+def test_sensing_holds_the_pose_for_the_frame_periods(rig: TouchRig) -> None:
+    """sense(n) takes n frame periods of robot time and reads n frames; robot time keeps counting
+    across the reset of the next start."""
+    rig.start(0.015, 0.0, 0.0, 10.0)
+    t0, frames0 = rig.robot_time, rig.array.frames_read
+    rig.sense(4)
+    assert rig.robot_time - t0 == pytest.approx(4 / FRAME_RATE_HZ)
+    assert rig.array.frames_read - frames0 == 4
+    before = rig.robot_time
+    rig.start(0.025, 0.0, 0.0, 10.0)
+    assert rig.robot_time > before
+
+
+def test_a_micro_movement_moves_only_alpha_theta_and_z(rig: TouchRig) -> None:
+    """micro_move((d_alpha, d_theta, d_z)) changes the set-points of joints alpha, theta and z by
+    exactly that, and no other joint's."""
+    rig.start(0.02, 0.0, 0.0, 10.0)
+    before = rig.finger.command()
+    rig.micro_move(np.array([0.01, -0.02, 1e-4]))
+    delta = rig.finger.command() - before
+    assert np.allclose(delta, [0.0, 0.0, 1e-4, 0.0, -0.02, 0.01], atol=1e-15)
+
+
+def test_force_beyond_the_sensor_and_a_foreign_grid_are_refused(rig: TouchRig) -> None:
+    """A press above the F/T sensor's 20 N is an InputError; so is an array on another pad grid."""
+    with pytest.raises(InputError, match="sensor's range"):
+        rig.start(0.02, 0.0, 0.0, 25.0)
+    other = TactileArray(
+        rig.finger.grid_u[:-2], rig.finger.grid_v, TactileArrayConfig(), np.random.default_rng(0)
+    )
+    with pytest.raises(InputError, match="pad's"):
+        TouchRig(rig.finger, other)
