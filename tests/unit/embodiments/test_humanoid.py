@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from bodyschema.behaviour.synergies import SynergyController, action_code
-from bodyschema.embodiments.humanoid import ARMS, HOME_POINTS, OBJECTS, HeadCameraConfig, Humanoid
+from bodyschema.embodiments.humanoid import ARMS, HOME_POINTS, OBJECTS, WORKSPACE, HeadCameraConfig, Humanoid
+from bodyschema.envs.humanoid import HumanoidEnv
 from bodyschema.errors import ConfigError, UnknownNameError
 
 
@@ -85,3 +86,23 @@ def test_bad_construction_is_a_clear_error():
         Humanoid(human_rgba=(2.0, 0.0, 0.0))
     with pytest.raises(UnknownNameError):
         Humanoid.parking("teapot")
+
+
+def test_camera_is_an_attached_sensor():
+    """The head camera is a Camera attached to the body: its frames, closed with the body."""
+    with Humanoid() as b:
+        assert b.camera_frame().shape == (120, 160, 3)
+        assert b.camera.frames_rendered == 1
+    assert b.camera._renderer is None
+
+
+def test_workspace_is_in_view(body):
+    """The workspace centre (where objects are put) projects well inside the head camera's image."""
+    u, v = body.project(np.array([*WORKSPACE, 0.0]))[0]
+    assert 0.25 * 160 < u < 0.75 * 160 and 0.25 * 120 < v < 0.75 * 120
+
+
+def test_env_rejects_a_bad_camera_size():
+    """Humanoid-v0 with an image size outside the head camera's range is a ConfigError naming the key."""
+    with pytest.raises(ConfigError, match="width"):
+        HumanoidEnv(width=10)

@@ -13,9 +13,11 @@ from bodyschema.perception.action_features import (
     normalise,
     observation_window,
     side_points,
+    to_pixels,
     touch_profile,
     vision_code,
 )
+from bodyschema.perception.action_observer import ActionObserver, Observation
 from bodyschema.perception.body_filter import BodyAppearance, CorrelationMap, hand_point, mask_iou
 from bodyschema.perception.motion import MotionConfig, MotionImage, flicker_image, merge_disks, segment_motion
 from bodyschema.perception.objects import ObjectMemory, cue_channels
@@ -176,8 +178,6 @@ def test_touch_profile_sums_taxels():
 
 def test_still_demonstration_is_not_recognised():
     """A demonstration in which nothing moves gives no vision code (a defined 'not recognised'), no crash."""
-    from bodyschema.perception.action_observer import ActionObserver
-
     img = _scene([(110, 30, (200, 25, 25)), (40, 100, (235, 235, 240))])
     ch = cue_channels(img)
     mem = ObjectMemory()
@@ -197,3 +197,22 @@ def test_still_demonstration_is_not_recognised():
     assert o.code is None and o.reason
     with pytest.raises(InputError):
         obs.begin("ball", "someone")
+
+
+def test_to_pixels_inverts_normalise():
+    """Normalised image coordinates map back to the pixels they came from."""
+    pts = np.array([[0.0, 0.0], [W, H], [37.5, 101.0]])
+    np.testing.assert_allclose(to_pixels(normalise(pts, (H, W)), (H, W)), pts, atol=1e-12)
+
+
+def test_target_moved_only_within_the_action_window():
+    """A seen effect: the target track left its first position by more than min_px inside the window."""
+    t = np.arange(10) * 0.1
+    xt = np.tile([50.0, 50.0], (10, 1))
+    xt[7:, 0] += 10.0  # it moved 10 px, at sample 7
+    xt[3] = np.nan  # not found in one frame
+    code = np.zeros((2, 3), np.uint8)
+    moved = Observation(code, None, "", "top", t, xt, xt.copy(), (0, 10))
+    assert moved.target_moved(6.0) and not moved.target_moved(12.0)
+    assert not Observation(code, None, "", "top", t, xt, xt.copy(), (0, 7)).target_moved(6.0)
+    assert not Observation(None, None, "x", "top", t, xt, xt.copy(), None).target_moved(6.0)

@@ -48,8 +48,10 @@ Equations -> where they are implemented
 - (7)-(11) distances and speeds of the visual features: ``perception.action_features.features``;
   Table III's vision code: ``perception.action_features.vision_code``.
 - (12) ``T_i``: ``perception.action_features.touch_profile`` (the grasp reflex of
-  ``behaviour.synergies.SynergyController`` thresholds it); (13)-(14) joint speeds:
-  ``Session.proprio_speed``.
+  ``behaviour.synergies.SynergyController`` thresholds the same sum); (13)-(14) the hand's and
+  arm's joint speeds are the body's readings (``Humanoid.finger_velocities``,
+  ``joint_velocities``); their norm ``|dq/dt|`` feeds eq. (6) and the observer's activity
+  (``session.Session.proprio_speed``).
 - Table I-II synergy units and codes: ``behaviour.synergies``; target states decoded by the
   visuo-motor context: ``behaviour.target_states``, ``models.visuomotor_context``; Fig. 7's mirror
   (nearest vision code): ``models.mirror_memory``.
