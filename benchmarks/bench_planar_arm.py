@@ -13,11 +13,13 @@ import time
 
 import numpy as np
 
-from bodyschema.behaviour import babbling, reaching
+from bodyschema.behaviour import babbling, effectors, paths, reaching
+from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
 from bodyschema.behaviour.recording import run_commands
-from bodyschema.embodiments.planar_arm import PlanarArm, calibrate_camera
-from bodyschema.perception.markers import MarkerTracker
+from bodyschema.embodiments.planar_arm import PlanarArm
 from bodyschema.rng import RngStreams
+
+DT = 0.05  # s, control period
 
 
 def _median(fn, repeats: int) -> float:
@@ -34,15 +36,15 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     arm = PlanarArm()
-    tracker = MarkerTracker(calibrate_camera(arm))
+    tracker = marker_tracker(arm, calibrate_camera(arm))
     q = arm.joint_angles()
 
     def physics() -> None:
         for k in range(200):
-            arm.step(q + 0.001 * np.sin(k), 0.05)
+            arm.move(q + 0.001 * np.sin(k), DT)
 
     wall = _median(physics, args.repeats)
-    n_sub = int(round(0.05 / arm.model.opt.timestep))
+    n_sub = arm.steps_for(DT)
     print(f"physics: {200 * n_sub / wall:,.0f} steps/s ({200 * 0.05 / wall:,.0f}x robot time)")
     frame = arm.camera_frame()
     wall = _median(lambda: [arm.camera_frame() for _ in range(200)], args.repeats)
@@ -51,9 +53,9 @@ def main() -> None:
     print(f"marker tracking: {wall / 200 * 1e3:.2f} ms/frame")
 
     c = arm.config
-    hand = reaching.hand_effector(c.l1, c.l2)
+    hand = effectors.hand_effector(c.l1, c.l2)
     target = (0.0, 0.12)
-    found = reaching.find_start(c.l1, c.l2, target, 60.0, arm.joint_limits)
+    found = paths.find_start(c.l1, c.l2, target, 60.0, arm.joint_limits)
     assert found is not None
 
     def reach() -> float:
@@ -65,11 +67,12 @@ def main() -> None:
             seen["hand"],
             seen["target"],
             limits=arm.joint_limits,
-            phis_deg=reaching.PAPER_PHIS_DEG,
+            speed=0.08,
+            phis_deg=paths.PAPER_PHIS_DEG,
         )
         chosen = reaching.choose_plan(plans=plan)
         assert chosen is not None
-        log = reaching.execute(arm, chosen, tracker, hold_s=1.5)
+        log = reaching.execute(arm, chosen, tracker, control_dt=DT, hold_s=1.5)
         return float(log["t"][-1])
 
     robot = reach()
@@ -82,8 +85,9 @@ def main() -> None:
 
         def babble(every: int = every) -> None:
             arm.reset(np.radians([60.0, 90.0]), stick=True)
-            cmds = babbling.joint_babbling(arm.joint_angles(), arm.joint_limits, RngStreams(0)["protocol"])
-            run_commands(arm, cmds, tracker=tracker, vision_every=every)
+            rng = RngStreams(0)["protocol"]
+            cmds = babbling.joint_babbling(arm.joint_angles(), arm.joint_limits, rng, control_dt=DT)
+            run_commands(arm, cmds, tracker=tracker, control_dt=DT, vision_every=every)
 
         wall = _median(babble, args.repeats)
         print(f"25 s babbling episode, vision every {every} step(s): {25.0 / wall:.1f}x robot time")

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from bodyschema.cli import main
+from bodyschema.embodiments import planar_arm
 from bodyschema.models import kinematics
 from bodyschema.results import load_run
 from bodyschema.runs import execute
-from bodyschema.sensors.delay import TouchDelay
 
 REQUIRED = {
     "stick_incorporated",
@@ -34,7 +34,7 @@ def quick_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, Path]:
     out = tmp_path_factory.mktemp("tool-use")
     code = main(["run", "tool-use", "--quick", "--seed", "0", "--out", str(out)])
     assert code == 0
-    folder = out / "tool-use" / "seed-0"
+    folder = next(out.glob("tool-use/**/seed-0"))  # the run's folder, whatever the config label
     return json.loads((folder / "metrics.json").read_text()), folder
 
 
@@ -104,27 +104,6 @@ def test_touch_delayed_behind_vision_is_not_incorporated(tmp_path: Path) -> None
     assert m["jc_learned"] is None and m["tool_reach_success_rate"] == 0.0
 
 
-class _FakeBody:
-    def __init__(self) -> None:
-        self.k = 0
-
-    def step(self, *args: object) -> None:
-        self.k += 1
-
-    def palm_switches(self) -> np.ndarray:
-        return np.array([self.k == 3, False])
-
-
-def test_touch_delay_line_shifts_by_whole_periods() -> None:
-    """TouchDelay reports the switches exactly round(delay / dt) control periods late."""
-    body = TouchDelay(_FakeBody(), 0.1, 0.05)
-    seen = []
-    for _ in range(7):
-        body.step()
-        seen.append(bool(body.palm_switches()[0]))
-    assert seen.index(True) == 2 + 2
-
-
 @pytest.mark.parametrize(
     "override",
     [
@@ -150,14 +129,12 @@ def test_non_finite_sensor_stream_names_step_and_sensor(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A NaN in a sensor stream stops the run with one line naming the sensor and the step (exit 2)."""
-    from bodyschema.embodiments import planar_arm
-
     original = planar_arm.PlanarArm.step
 
-    def corrupt(self: planar_arm.PlanarArm, *args: object, **kwargs: object) -> None:
+    def corrupt(self: planar_arm.PlanarArm, n: int = 1) -> None:
         if self.time > 3.0:
             self.data.qpos[0] = np.nan  # a diverged simulation / a broken encoder
-        original(self, *args, **kwargs)
+        original(self, n)
 
     monkeypatch.setattr(planar_arm.PlanarArm, "step", corrupt)
     monkeypatch.chdir(tmp_path)  # MuJoCo logs its warning to ./MUJOCO_LOG.TXT

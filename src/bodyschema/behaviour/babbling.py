@@ -9,9 +9,12 @@
 * **Stick swinging** ("we make the robot hold and swing a stick. When the robot accidentally hits
   the target with the tip of the stick, it obtains concurrent tactile and visual information"): the
   shoulder swings sinusoidally about a centre posture while the elbow drifts slowly at random, until
-  the palm switches report a number of hits (:func:`swing_until_hits`).
+  the palm switches report a number of hits, the caller's judge asks to stop, or time runs out
+  (:func:`swing_until_hits`).  :func:`swing_centre` is the experimenter's placement of the target
+  in the swing's path.
 
-All randomness comes from the ``np.random.Generator`` given.
+:class:`BabblingConfig` and :class:`SwingConfig` hold the two movements' parameters (the paper gives
+only the 25 s episode).  All randomness comes from the ``np.random.Generator`` given.
 """
 
 from __future__ import annotations
@@ -23,17 +26,61 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from bodyschema.behaviour.paths import start_posture
+from bodyschema.behaviour.profiles import interpolate
 from bodyschema.behaviour.recording import StepCallback, run_commands
+from bodyschema.config import Config, param
 from bodyschema.errors import ConfigError
 from bodyschema.perception.markers import MarkerTracker
 
 __all__ = [
+    "BabblingConfig",
+    "SwingConfig",
     "joint_babbling",
     "babbling_samples",
     "swing_commands",
     "swing_centre",
     "swing_until_hits",
 ]
+
+
+class BabblingConfig(Config):
+    """One joint-babbling episode (paper section 5, third experiment; Figs. 13-14)."""
+
+    duration_s: float = param(
+        25.0,
+        unit="s",
+        paper=25.0,
+        doc="length of one episode ('moved individually its joints for 25 sec')",
+        gt=0,
+    )
+    amplitude_rad: float = param(
+        0.35,
+        unit="rad",
+        doc="largest oscillation amplitude (paper silent; 0.35 rad moves a 0.22 m tip by about 8 cm)",
+        gt=0,
+    )
+    period_s: float = param(2.5, unit="s", doc="period of one single-joint oscillation (paper silent)", gt=0)
+    margin_rad: float = param(
+        0.02, unit="rad", doc="distance kept from the joint limits (amplitudes shrink to fit)", ge=0
+    )
+
+
+class SwingConfig(Config):
+    """Swinging the held stick until it hits the target (paper section 5, second experiment).
+
+    The defaults are the ones the tool-use experiment was tuned with (the swing functions carried
+    0.45 rad and 2 s as their own defaults before, which no experiment used): a slower, smaller
+    swing reaches the target near its end, decelerating as a reach arrives.
+    """
+
+    amplitude_rad: float = param(0.4, unit="rad", doc="largest shoulder swing amplitude (paper silent)", gt=0)
+    period_s: float = param(4.0, unit="s", doc="swing period (paper silent)", gt=0)
+    elbow_jitter_rad: float = param(
+        0.15, unit="rad", doc="largest random elbow offset from the centre posture, drawn per swing", ge=0
+    )
+    move_s: float = param(1.0, unit="s", doc="minimum-jerk move to the centre posture before swinging", gt=0)
+    after_hit_s: float = param(1.5, unit="s", doc="recording time after the last requested hit", ge=0)
 
 
 def _check_limits(limits: np.ndarray) -> np.ndarray:
@@ -47,12 +94,9 @@ def joint_babbling(
     theta0: ArrayLike,
     limits: np.ndarray,
     rng: np.random.Generator,
+    config: BabblingConfig | None = None,
     *,
-    duration_s: float = 25.0,
-    control_dt: float = 0.05,
-    amplitude_rad: float = 0.35,
-    period_s: float = 2.5,
-    margin_rad: float = 0.02,
+    control_dt: float,
 ) -> np.ndarray:
     """Commands of one joint-babbling episode: individual sine oscillations of each joint in turn.
 
@@ -60,23 +104,21 @@ def joint_babbling(
         theta0: Centre posture (the current command), shape (2,), rad.
         limits: Joint limits, shape (2, 2), rad.
         rng: Draws each oscillation's amplitude (``U(0.5, 1) * amplitude_rad``) and sign.
-        duration_s: Episode length, s (paper: 25 s).
+        config: Episode length, amplitude, period and limit margin.
         control_dt: Control period, s.
-        amplitude_rad: Largest oscillation amplitude, rad (paper silent; 0.35 rad moves a 0.22 m
-            tip by about 8 cm).
-        period_s: Period of one oscillation, s (paper silent).
-        margin_rad: Distance kept from the joint limits, rad (amplitudes shrink to fit).
 
     Returns:
         Commands from ``t = control_dt`` on, shape (round(duration_s / control_dt), 2), rad.
+
+    Raises:
+        ConfigError: For joint limits that are not ``lo < hi`` or a control period <= 0.
     """
+    cfg = config if config is not None else BabblingConfig()
     lim = _check_limits(limits)
-    if amplitude_rad <= 0 or period_s <= 0 or duration_s <= 0 or control_dt <= 0:
-        raise ConfigError(
-            f"babbling amplitude={amplitude_rad}, period={period_s}, duration={duration_s}, "
-            f"dt={control_dt}: all must be > 0"
-        )
-    n = int(round(duration_s / control_dt))
+    if control_dt <= 0:
+        raise ConfigError(f"babbling control period dt={control_dt} s: must be > 0")
+    amplitude_rad, period_s, margin_rad = cfg.amplitude_rad, cfg.period_s, cfg.margin_rad
+    n = int(round(cfg.duration_s / control_dt))
     t = np.arange(1, n + 1) * control_dt
     seg = np.floor(t / period_s).astype(int)
     n_seg = int(seg.max()) + 1
@@ -94,7 +136,7 @@ def joint_babbling(
 
 
 def babbling_samples(
-    record: dict[str, Any], *, every_s: float = 0.5, point: str = "stick_tip"
+    record: dict[str, Any], *, every_s: float, point: str = "stick_tip"
 ) -> dict[str, np.ndarray]:
     """Learning samples of a babbling record at a fixed interval (paper: every 500 ms).
 
@@ -103,7 +145,7 @@ def babbling_samples(
 
     Args:
         record: A record of :func:`~bodyschema.behaviour.recording.run_commands`.
-        every_s: Sampling interval, s.
+        every_s: Sampling interval, s (the paper's 500 ms is ``JacobianLearnerConfig.period_s``).
         point: Which seen marker moves (``"stick_tip"`` or ``"hand"``).
 
     Returns:
@@ -140,11 +182,9 @@ def swing_commands(
     theta_center: ArrayLike,
     limits: np.ndarray,
     rng: np.random.Generator,
+    config: SwingConfig | None = None,
     *,
-    control_dt: float = 0.05,
-    amplitude_rad: float = 0.45,
-    period_s: float = 2.0,
-    elbow_jitter_rad: float = 0.15,
+    control_dt: float,
 ) -> Iterator[np.ndarray]:
     """An endless stream of swing commands: the shoulder swings, the elbow drifts at random.
 
@@ -155,14 +195,14 @@ def swing_commands(
         theta_center: Centre posture, shape (2,), rad.
         limits: Joint limits, shape (2, 2), rad.
         rng: Random generator.
+        config: Amplitude, period and elbow jitter of the swing.
         control_dt: Control period, s.
-        amplitude_rad: Largest shoulder amplitude, rad.
-        period_s: Swing period, s.
-        elbow_jitter_rad: Largest elbow offset from the centre, rad.
 
     Yields:
         Commands, shape (2,), rad, within the limits.
     """
+    cfg = config if config is not None else SwingConfig()
+    amplitude_rad, period_s, elbow_jitter_rad = cfg.amplitude_rad, cfg.period_s, cfg.elbow_jitter_rad
     lim = _check_limits(limits)
     c = np.asarray(theta_center, dtype=float)
     k = 0
@@ -188,7 +228,7 @@ def swing_centre(
     l_eff: float,
     target_xy: ArrayLike,
     limits: np.ndarray,
-    offset_rad: float = 0.25,
+    offset_rad: float,
 ) -> np.ndarray | None:
     """A swing centre from which the shoulder swing sweeps a point at ``l_eff`` across the target.
 
@@ -202,13 +242,11 @@ def swing_centre(
         l_eff: Distance of the swinging point along the forearm (``l2 + stick``), m.
         target_xy: Target, shape (2,), m.
         limits: Joint limits, shape (2, 2), rad.
-        offset_rad: Shoulder offset from the touching posture, rad.
+        offset_rad: Shoulder offset from the touching posture, rad (its sign is tried first).
 
     Returns:
         The centre posture, shape (2,), rad, or ``None`` if the target is out of reach.
     """
-    from bodyschema.behaviour.reaching import start_posture
-
     lim = _check_limits(limits)
     th = start_posture(l1, l_eff, target_xy, lim)
     if th is None:
@@ -224,47 +262,43 @@ def swing_until_hits(
     arm: Any,
     tracker: MarkerTracker | None,
     rng: np.random.Generator,
+    config: SwingConfig | None = None,
     *,
+    control_dt: float,
+    max_time_s: float,
     theta_center: ArrayLike | None = None,
-    n_hits: int = 1,
-    max_time_s: float = 60.0,
-    after_hit_s: float = 1.5,
-    control_dt: float = 0.05,
-    move_s: float = 1.0,
+    n_hits: int | None = 1,
     on_step: StepCallback | None = None,
-    **swing_kwargs: Any,
 ) -> dict[str, Any]:
     """Swing the (stick-holding) arm until the palm switches report ``n_hits`` hits.
 
     A hit is a rising edge of either switch (any contact that presses a pad: the robot does not
-    know which point touched). The run goes on ``after_hit_s`` after the last hit, or stops at
-    ``max_time_s``.
+    know which point touched). The run goes on ``config.after_hit_s`` after the last hit, stops when
+    ``on_step`` asks, or stops at ``max_time_s``.
 
     Args:
         arm: The embodiment.
         tracker: Marker tracker (vision recorded when given).
         rng: Random generator for the swings.
-        theta_center: Centre posture, rad (default: the current command); the arm first moves
-            there smoothly in ``move_s`` (see :func:`swing_centre` for one that sweeps a target).
-        n_hits: Hits to collect.
-        max_time_s: Longest swing, s of robot time.
-        after_hit_s: Recording time after the last hit, s.
+        config: The swing (amplitude, period, elbow jitter, initial move, time after the last hit).
         control_dt: Control period, s.
-        move_s: Duration of the initial move to the centre, s.
-        on_step: Extra per-step callback.
-        **swing_kwargs: Passed to :func:`swing_commands`.
+        max_time_s: Longest swing, s of robot time.
+        theta_center: Centre posture, rad (default: the current command); the arm first moves
+            there smoothly in ``config.move_s`` (see :func:`swing_centre` for one that sweeps a
+            target).
+        n_hits: Hits to collect (``None``: swing until ``on_step`` asks to stop or time runs out).
+        on_step: Extra per-step callback (e.g. a :class:`~bodyschema.behaviour.hit_judge.HitJudge`).
 
     Returns:
         The record of :func:`~bodyschema.behaviour.recording.run_commands` plus ``hit_indices``
         (steps of the rising edges, (H,) int) and ``hit_switch`` (which switch rose, (H,) int).
     """
+    cfg = config if config is not None else SwingConfig()
     start = arm.joint_angles()
     centre = start if theta_center is None else np.asarray(theta_center, float)
-    swing = swing_commands(centre, arm.joint_limits, rng, control_dt=control_dt, **swing_kwargs)
-    n_move = max(1, int(round(move_s / control_dt)))
-    tau = np.arange(1, n_move + 1) / n_move
-    s = tau**3 * (10 - 15 * tau + 6 * tau**2)  # minimum-jerk move to the centre first
-    move = start[None, :] + s[:, None] * (centre - start)[None, :]
+    swing = swing_commands(centre, arm.joint_limits, rng, cfg, control_dt=control_dt)
+    n_move = max(1, int(round(cfg.move_s / control_dt)))
+    move = interpolate(start, centre, np.arange(1, n_move + 1) / n_move)  # minimum-jerk move to the centre
     cmds = itertools.chain(iter(move), swing)
     n_max = int(round(max_time_s / control_dt))
     state: dict[str, Any] = {"prev": np.zeros(2, bool), "hits": [], "which": [], "stop_at": None}
@@ -276,8 +310,8 @@ def swing_until_hits(
         if rise.any() and state["stop_at"] is None:
             state["hits"].append(k)
             state["which"].append(int(np.argmax(rise)))
-            if len(state["hits"]) >= n_hits:
-                state["stop_at"] = k + int(round(after_hit_s / control_dt))
+            if n_hits is not None and len(state["hits"]) >= n_hits:
+                state["stop_at"] = k + int(round(cfg.after_hit_s / control_dt))
         stop = bool(on_step(k, sample, frame)) if on_step is not None else False
         return stop or (state["stop_at"] is not None and k >= state["stop_at"])
 

@@ -14,17 +14,14 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.behaviour import reaching
+from bodyschema.models.rationalization import Decision
 from bodyschema.models.visuotactile_memory import VisuotactileMemory
+from bodyschema.perception.approach import distance_and_direction
 
-__all__ = ["HitJudge", "distance_and_direction"]
+__all__ = ["HitJudge", "Judged"]
 
-
-def distance_and_direction(point: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Seen distance (T,) m and approach direction (T,) rad of a point to the target."""
-    d = np.linalg.norm(target - point, axis=1)
-    phi = np.radians(reaching.approach_direction(point, target))
-    return d, phi
+Judged = tuple[int, Decision, dict[str, Any]]
+"""One judged hit: ``(onset step, the memory's decision, the window shown to it for Fig. 12)``."""
 
 
 class HitJudge:
@@ -62,7 +59,8 @@ class HitJudge:
         self.sw: list[np.ndarray] = []
         self.vis: dict[str, list[np.ndarray]] = {"hand": [], "stick_tip": [], "target": []}
         self.pending: list[int] = []
-        self.decisions: list[tuple[int, Any, dict[str, Any]]] = []
+        self.decisions: list[Judged] = []
+        """Every judged hit, in order: ``(onset step, decision, window)``."""
         self.open_since = 0
 
     def __call__(self, k: int, sample: dict[str, Any], frame: np.ndarray | None) -> bool:
@@ -85,7 +83,7 @@ class HitJudge:
                 stop = True
         return stop
 
-    def _judge(self, onset: int, now: int) -> tuple[Any, dict[str, Any]]:
+    def _judge(self, onset: int, now: int) -> tuple[Decision, dict[str, Any]]:
         lo = max(0, onset - self.n_before)
         sl = slice(lo, now + 1)
         t = np.asarray(self.t[sl])

@@ -11,7 +11,8 @@ drawn from three zones with a margin from every zone boundary, so the true answe
 * ``stick``: beyond the hand, within the stick tip's reach;
 * ``none``: beyond both (and still on the table, in the camera's view).
 
-The robot never sees this module's answers: it decides by internally simulating its reaches
+:func:`reach_zone` gives the same answer with the joint limits too.  The robot never sees this
+module's answers: it decides by internally simulating its reaches
 (:func:`bodyschema.behaviour.reaching.decide`); this module only grades the decision.
 """
 
@@ -21,10 +22,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from bodyschema.behaviour.paths import start_posture
 from bodyschema.errors import ConfigError
 
-__all__ = ["Zones", "zones", "zone_of", "sample_targets", "ZONE_NAMES"]
+__all__ = ["Zones", "zones", "zone_of", "reach_zone", "sample_targets", "ZONE_NAMES"]
 
 ZONE_NAMES = ("hand", "stick", "none")
 _CYCLE = ("hand", "stick", "stick", "none")
@@ -96,6 +99,35 @@ def zone_of(z: Zones, xy: np.ndarray) -> str | None:
     return None
 
 
+def reach_zone(
+    target_xy: ArrayLike,
+    l1: float,
+    l2: float,
+    stick_length: float,
+    limits: np.ndarray,
+) -> str:
+    """Ground-truth zone of a target from the known kinematics and joint limits (for scoring).
+
+    Args:
+        target_xy: Target centre, shape (2,), m.
+        l1: Upper-arm length, m.
+        l2: Forearm length, m.
+        stick_length: Stick length beyond the hand point, m.
+        limits: Joint limits, shape (2, 2), rad.
+
+    Returns:
+        ``"hand"`` if the hand point can be put on the target centre within the joint limits,
+        else ``"stick"`` if the stick tip can, else ``"none"``. Whether a Bezier path from a given
+        posture along one of the approach directions gets there is a further question, which
+        :func:`~bodyschema.behaviour.reaching.decide` answers by internal simulation.
+    """
+    if start_posture(l1, l2, target_xy, limits) is not None:
+        return "hand"
+    if start_posture(l1, l2 + stick_length, target_xy, limits) is not None:
+        return "stick"
+    return "none"
+
+
 def sample_targets(
     z: Zones,
     n: int,
@@ -107,7 +139,7 @@ def sample_targets(
     """``n`` test targets cycling through the zones ``hand, stick, stick, none, hand, ...``.
 
     The stick zone gets half of the targets: reaching what the hand cannot is what the test is
-    about.  With ``truth`` (e.g. :func:`~bodyschema.behaviour.reaching.reach_zone`, which also knows
+    about.  With ``truth`` (e.g. :func:`reach_zone`, which also knows
     the joint limits) a drawn target is kept only if ``truth`` gives its zone at the target and at
     eight points ``margin`` around it, so every test target's answer is unambiguous.
 

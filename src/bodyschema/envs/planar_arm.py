@@ -27,7 +27,7 @@ closes and is truncated after ``max_steps`` steps. The target is drawn at reset 
 ``self.np_random`` inside the effector's reach.
 
 Example:
-    >>> import gymnasium as gym, bodyschema.envs  # doctest: +SKIP
+    >>> import gymnasium as gym, bodyschema  # doctest: +SKIP
     >>> env = gym.make("bodyschema/PlanarArm-v0")  # doctest: +SKIP
 """
 
@@ -39,9 +39,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from bodyschema.embodiments.planar_arm import PlanarArm, PlanarArmConfig, calibrate_camera
+from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
+from bodyschema.embodiments.planar_arm import PlanarArm, PlanarArmConfig
 from bodyschema.errors import ConfigError
-from bodyschema.perception.markers import MarkerTracker
 
 __all__ = ["PlanarArmEnv"]
 
@@ -82,7 +82,7 @@ class PlanarArmEnv(gym.Env):
         self.arm = PlanarArm(config)
         self.use_stick = bool(use_stick)
         self.arm.hold_stick(self.use_stick)
-        self.tracker = MarkerTracker(calibrate_camera(self.arm))
+        self.tracker = marker_tracker(self.arm, calibrate_camera(self.arm))
         self.control_dt = float(control_dt)
         self.max_steps = int(max_steps)
         lim = self.arm.joint_limits
@@ -147,7 +147,7 @@ class PlanarArmEnv(gym.Env):
         act = self.action_space
         assert isinstance(act, spaces.Box)
         a = np.clip(np.asarray(action, dtype=float).reshape(2), act.low, act.high)
-        self.arm.step(self.arm.joint_angles() + a, self.control_dt)
+        self.arm.move(self.arm.joint_angles() + a, self.control_dt)
         self._steps += 1
         obs, seen = self._observe()
         touched = bool(np.any(self.arm.palm_switches()))
@@ -170,5 +170,5 @@ class PlanarArmEnv(gym.Env):
         return self._frame.copy()
 
     def close(self) -> None:
-        """Free the renderer."""
+        """Free the renderer (the body's attached camera)."""
         self.arm.close()

@@ -34,35 +34,15 @@ What we choose where the paper is silent:
       (:meth:`VisuotactileMemory.consolidate`) the NNN learns all stored episodes from zero weights,
       interleaved, ``NNNConfig.epochs`` times, so the last episode does not overwrite the first.
       The GNN learns each episode's contact steps with the direction delayed too.
-    * ``fit_window_s`` (the final 0.6 s of the recall window) is used for the lag fit below, and the
-      tolerances were set on synthetic streams (tests): at zero delay the best lag came out within
-      -0.1..+0.2 s for approach profiles from concave to convex, and at 0.5 s delay within
-      -0.6..-0.3 s, so ``lag_tol_s = 0.25`` separates them; delays of 0.25 s and less are accepted.
     * A recalled ``d`` exists only after the touch onset (``p > 0``); it is shifted back by the
       delay onto the visual time axis, so the recall window is ``[t_on - delay, t_on]``.
-    * Rationalization of candidate ``c`` with observed ``d_c`` (:meth:`rationalize`) requires all of
-        1. time-correlation: Pearson ``r`` of recalled and observed ``d`` over the recall window
-           ``>= r_min`` (this ``r`` is the candidate's score and :func:`recall_correlation`);
-        2. timing: the lag that best matches the recalled approach to the observation is within
-           ``lag_tol_s`` of zero.  For every lag ``tau`` in ``[-max_lag, max_lag]`` the observation
-           over the shifted window, measured from the candidate's closest approach ``m``, is fitted
-           by a non-negative multiple of the recalled approach measured from its contact value
-           (``d_c(t + tau) - m ~ g (d_hat(t) - d_hat(t_on))``: a free speed ratio ``g``, a fixed
-           zero at contact); the lag with the smallest relative residual wins.  Fixing the zero at
-           contact is what makes a touch that comes after the visual contact (an injected delay, a
-           touch not caused by the point) lose: a pure shape or Pearson comparison cannot tell a
-           shifted straight approach from the true one;
-        3. contact: the observed distance at the touch onset is no more than the recalled contact
-           distance plus ``level_tol_m`` (a touch while the point is far from the target is
-           rejected);
-        4. optionally (``phi_tol_deg`` set), the recalled approach direction within ``phi_tol_deg``
-           of the candidate's mean direction over the window.
-      The consistent candidate with the highest score is the source; none consistent -> ``None``.
+    * Rationalization (:meth:`VisuotactileMemory.rationalize`) compares the recalled pattern with
+      each candidate point's observed ``d`` and ``phi`` by :func:`~bodyschema.models.rationalization.compare`
+      (time-correlation, best-matching lag, contact distance, optionally direction); the consistent
+      candidate with the highest score is the source, none consistent -> ``None``.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -73,54 +53,23 @@ from bodyschema.errors import InputError
 from bodyschema.models.coding import GaussianCode
 from bodyschema.models.gating_network import GatingNetwork, GNNConfig
 from bodyschema.models.nonmonotone_network import NNNConfig, NonmonotoneNetwork
+from bodyschema.models.rationalization import (
+    CandidateScore,
+    Decision,
+    RationalizationConfig,
+    RecalledPattern,
+    circular_mean,
+    compare,
+)
 
 __all__ = [
     "MemoryConfig",
-    "RationalizationConfig",
     "VisuotactileMemory",
-    "RecalledPattern",
-    "CandidateScore",
-    "Decision",
-    "recall_correlation",
     "integrate_touch",
     "latch",
 ]
 
 FloatArray = NDArray[np.float64]
-
-
-class RationalizationConfig(Config):
-    """Thresholds of the consistency test between a recalled and an observed visual pattern."""
-
-    r_min: float = param(
-        0.8, unit="", doc="minimum Pearson r of recalled vs observed d over the recall window", ge=-1, le=1
-    )
-    lag_tol_s: float = param(
-        0.25, unit="s", doc="largest accepted best-matching lag (five 50 ms samples)", ge=0
-    )
-    max_lag_s: float = param(1.0, unit="s", doc="lags searched on each side of zero", gt=0)
-    fit_window_s: float = param(
-        0.6,
-        unit="s",
-        doc="final part of the recall window used for the lag fit (a shorter window is less sensitive to "
-        "the difference in speed profile between a hand reach and a stick swing)",
-        gt=0,
-    )
-    level_tol_m: float = param(
-        0.03,
-        unit="m",
-        doc="observed distance at touch onset may exceed the recalled contact distance by this",
-        ge=0,
-    )
-    phi_tol_deg: float | None = param(
-        None,
-        unit="deg",
-        doc="if set, recalled vs observed approach direction must agree within this (None: not used, the "
-        "switch pattern of a stick hit need not match the hand's)",
-    )
-    min_window_samples: int = param(
-        5, unit="", doc="fewest samples in a recall window to decide at all", ge=3
-    )
 
 
 class MemoryConfig(Config):
@@ -155,97 +104,6 @@ class MemoryConfig(Config):
     rationalization: RationalizationConfig = Field(default_factory=RationalizationConfig)
 
 
-@dataclass(frozen=True)
-class RecalledPattern:
-    """A visual pattern recalled from touch alone (Fig. 12), on the input's time axis.
-
-    Attributes:
-        t: Sample times [s], shape (T,).
-        d_hat: Recalled distance [m] at visual time ``t`` (the delay undone), shape (T,); NaN
-            outside the recall window.
-        phi_hat: Recalled approach direction [rad, in [0, 2 pi)], shape (T,); NaN outside.
-        p: Eq. (3) integrated touch [s], shape (T,).
-        d_hat_delayed: The NNN's recalled distance at each touch time (the delayed visual signal),
-            shape (T,); NaN before the onset.
-        onset_s: Time of the first closed switch [s], or NaN without touch.
-        window: Boolean mask of the recall window ``[onset - delay, onset]``, shape (T,).
-    """
-
-    t: FloatArray
-    d_hat: FloatArray
-    phi_hat: FloatArray
-    p: FloatArray
-    d_hat_delayed: FloatArray
-    onset_s: float
-    window: NDArray[np.bool_]
-
-
-@dataclass(frozen=True)
-class CandidateScore:
-    """How one candidate visual point compares with the recalled pattern.
-
-    Attributes:
-        score: Pearson r of recalled vs observed d over the recall window (NaN if undefined).
-        lag_s: Best-matching lag [s] (observation later than recall is positive).
-        contact_distance_m: Observed distance at the touch onset [m].
-        recalled_contact_m: Recalled distance at the touch onset [m].
-        phi_error_deg: Recalled vs observed mean approach direction [deg] (NaN if unavailable).
-        consistent: All tests passed.
-        reason: Why not, or ``"consistent"``.
-    """
-
-    score: float
-    lag_s: float
-    contact_distance_m: float
-    recalled_contact_m: float
-    phi_error_deg: float
-    consistent: bool
-    reason: str
-
-
-@dataclass(frozen=True)
-class Decision:
-    """The outcome of rationalization.
-
-    Attributes:
-        source: Name of the candidate the touch is attributed to, or ``None``.
-        scores: Candidate name -> score (Pearson r over the recall window).
-        threshold: The ``r_min`` the scores were held to.
-        consistent: Whether any candidate was consistent (``source is not None``).
-        details: Candidate name -> :class:`CandidateScore`.
-        recalled: The recalled pattern the candidates were compared with.
-    """
-
-    source: str | None
-    scores: dict[str, float]
-    threshold: float
-    consistent: bool
-    details: dict[str, CandidateScore] = field(default_factory=dict)
-    recalled: RecalledPattern | None = None
-
-
-def recall_correlation(d_hat: ArrayLike, d_obs: ArrayLike) -> float:
-    """Pearson r between a recalled and an observed distance pattern over their common finite samples.
-
-    Args:
-        d_hat: Recalled distances [m], shape (T,) (NaN where not recalled).
-        d_obs: Observed distances [m], shape (T,).
-
-    Returns:
-        r in [-1, 1], or NaN with fewer than 3 common samples or a constant pattern.
-    """
-    a = np.asarray(d_hat, dtype=float)
-    b = np.asarray(d_obs, dtype=float)
-    if a.shape != b.shape:
-        raise InputError(f"d_hat shape {a.shape} and d_obs shape {b.shape} differ")
-    ok = np.isfinite(a) & np.isfinite(b)
-    if ok.sum() < 3:
-        return float("nan")
-    a, b = a[ok] - a[ok].mean(), b[ok] - b[ok].mean()
-    den = np.sqrt((a * a).sum() * (b * b).sum())
-    return float((a * b).sum() / den) if den > 1e-15 else float("nan")
-
-
 def integrate_touch(t: ArrayLike, y: ArrayLike) -> FloatArray:
     """Eq. (3): ``p[t] = sum_{t' < t} sum_i y_i[t'] dt'`` in seconds of closed switch.
 
@@ -273,13 +131,6 @@ def latch(touch: ArrayLike) -> FloatArray:
     """
     s = np.asarray(touch, dtype=float)
     return np.maximum.accumulate(s > 0.5, axis=0).astype(float)
-
-
-def _circ_mean(a: FloatArray) -> float:
-    a = a[np.isfinite(a)]
-    if a.size == 0:
-        return float("nan")
-    return float(np.arctan2(np.sin(a).mean(), np.cos(a).mean()) % (2 * np.pi))
 
 
 class VisuotactileMemory:
@@ -447,7 +298,7 @@ class VisuotactileMemory:
         d_rec[after & (p <= 0)] = np.nan
         phi_rec, _ = self.gnn.recall_direction(s)
         phi_rec = np.where(touched, phi_rec, np.nan)
-        phi_const = _circ_mean(phi_rec)
+        phi_const = circular_mean(phi_rec)
         # undo the delay: visual time tv shows what the NNN recalled at touch time tv + delay
         delay = self.config.delay_s
         tq = tt + delay
@@ -488,67 +339,11 @@ class VisuotactileMemory:
                 raise InputError(f"candidate {name!r}: expected a (d, phi) pair of arrays")
             dc = self._series(f"candidate {name!r} d", pair[0], n)
             pc = self._series(f"candidate {name!r} phi", pair[1], n)
-            details[name] = self._compare(rec, dc, pc, rc)
+            details[name] = compare(rec, dc, pc, rc)
         scores = {k: v.score for k, v in details.items()}
         ok = [k for k, v in details.items() if v.consistent]
         source = max(ok, key=lambda k: scores[k]) if ok else None
         return Decision(source, scores, rc.r_min, source is not None, details, rec)
-
-    def _compare(
-        self, rec: RecalledPattern, d: FloatArray, phi: FloatArray, rc: RationalizationConfig
-    ) -> CandidateScore:
-        nan = float("nan")
-        w = np.flatnonzero(rec.window & np.isfinite(rec.d_hat))
-        if not np.isfinite(rec.onset_s):
-            return CandidateScore(nan, nan, nan, nan, nan, False, "no touch")
-        if len(w) < rc.min_window_samples:
-            return CandidateScore(nan, nan, nan, nan, nan, False, "recall window too short")
-        tt = rec.t
-        a = rec.d_hat[w]
-        r0 = recall_correlation(a, d[w])
-        contact_obs = float(np.interp(rec.onset_s, tt, d))
-        contact_rec = float(a[-1])
-        # timing: anchored, scale-free fit over lags, on the final part of the window
-        step = float(np.median(np.diff(tt)))
-        keep = tt[w] >= tt[w[-1]] - rc.fit_window_s - 1e-9
-        w, a = w[keep], a[keep]
-        kmax = int(round(rc.max_lag_s / step))
-        lo, hi = max(0, w[0] - kmax), min(len(tt), w[-1] + kmax + 1)
-        m = np.nanmin(d[lo:hi]) if np.isfinite(d[lo:hi]).any() else nan
-        x = a - contact_rec
-        xx = float(x @ x)
-        best_k, best_res = 0, np.inf
-        for k in range(-kmax, kmax + 1):
-            idx = w + k
-            if idx[0] < 0 or idx[-1] >= len(tt):
-                continue
-            yk = d[idx] - m
-            if not np.all(np.isfinite(yk)):
-                continue
-            g = max(0.0, float(x @ yk) / xx) if xx > 0 else 0.0
-            den = float(yk @ yk)
-            res = float(((yk - g * x) ** 2).sum() / den) if den > 0 else np.inf
-            if res < best_res - 1e-12 or (abs(res - best_res) <= 1e-12 and abs(k) < abs(best_k)):
-                best_k, best_res = k, res
-        lag = best_k * step if np.isfinite(best_res) else nan
-        phi_obs = _circ_mean(phi[w])
-        phi_rec = _circ_mean(rec.phi_hat[w])
-        dphi = abs((phi_obs - phi_rec + np.pi) % (2 * np.pi) - np.pi)
-        phi_err = float(np.rad2deg(dphi)) if np.isfinite(dphi) else nan
-        if not np.isfinite(r0) or r0 < rc.r_min:
-            reason = f"time-correlation r={r0:.2f} < {rc.r_min}"
-        elif not np.isfinite(lag) or abs(lag) > rc.lag_tol_s + 1e-9:
-            reason = f"best-matching lag {lag:+.2f} s beyond ±{rc.lag_tol_s} s"
-        elif not contact_obs <= contact_rec + rc.level_tol_m:
-            reason = (
-                f"distance at touch {contact_obs:.3f} m > recalled contact {contact_rec:.3f} m"
-                f" + {rc.level_tol_m}"
-            )
-        elif rc.phi_tol_deg is not None and not phi_err <= rc.phi_tol_deg:
-            reason = f"approach direction off by {phi_err:.0f} deg > {rc.phi_tol_deg}"
-        else:
-            reason = "consistent"
-        return CandidateScore(r0, lag, contact_obs, contact_rec, phi_err, reason == "consistent", reason)
 
     def reset(self) -> None:
         """Forget all episodes."""

@@ -6,6 +6,10 @@ markers"). Each marker is found by an HSV threshold; its position in the image i
 (image moments) of the largest connected blob of its colour, and a marker with no blob of at least
 ``min_area_px`` pixels is reported as not visible (NaN).
 
+The colours are the body's (the paint is on the robot and the scene): a body states them as RGB
+triples and :func:`marker_specs` turns them into HSV bands, so this module knows no particular
+robot.
+
 Image positions become body-frame positions (metres on the table plane, x parallel to the torso, y
 forward) through a planar homography computed ONCE from calibration images (paper section 4.1: "we
 pre-calculate the transformation from camera-centered coordinates to body-centered coordinates ...
@@ -19,7 +23,7 @@ Example:
     >>> import numpy as np
     >>> frame = np.zeros((240, 320, 3), np.uint8)
     >>> frame[100:110, 50:60] = (255, 0, 0)          # a red 10x10 blob
-    >>> find_marker(frame, MARKERS["hand"]).round(1).tolist()
+    >>> find_marker(frame, marker_spec("hand", (1.0, 0.0, 0.0))).round(1).tolist()
     [54.5, 104.5]
 """
 
@@ -36,21 +40,16 @@ from bodyschema.errors import InputError, SensorError
 
 __all__ = [
     "MarkerSpec",
-    "MARKERS",
-    "MARKER_RGB",
+    "marker_spec",
+    "marker_specs",
     "find_marker",
     "Calibration",
     "calibrate",
     "MarkerTracker",
 ]
 
-# Rendered colours of the markers, RGB in [0, 1]; the MJCF uses exactly these (emissive material).
-MARKER_RGB: dict[str, tuple[float, float, float]] = {
-    "hand": (1.0, 0.0, 0.0),  # red
-    "stick_tip": (0.0, 0.25, 1.0),  # blue
-    "target": (0.0, 0.85, 0.0),  # green
-    "calibration": (1.0, 0.0, 1.0),  # magenta
-}
+RGB = tuple[float, float, float]
+"""A rendered colour, RGB in [0, 1]."""
 
 
 @dataclass(frozen=True)
@@ -69,7 +68,18 @@ class MarkerSpec:
     min_area_px: int = 4
 
 
-def _spec_for(name: str, rgb: tuple[float, float, float], half_width: int = 12) -> MarkerSpec:
+def marker_spec(name: str, rgb: RGB, half_width: int = 12) -> MarkerSpec:
+    """The HSV bands that find a saturated marker of colour ``rgb`` on a grey scene.
+
+    Args:
+        name: Marker name.
+        rgb: The marker's rendered colour, RGB in [0, 1] (an emissive material renders exactly it).
+        half_width: Hue tolerance on each side, OpenCV hue units (2 deg each).
+
+    Returns:
+        The spec: hue within ``half_width`` of the colour's, saturation >= 120 and value >= 90 (the
+        grey table, arm and stick have saturation well below 120).
+    """
     px = np.array([[[round(255 * c) for c in rgb]]], dtype=np.uint8)
     h = int(cv2.cvtColor(px, cv2.COLOR_RGB2HSV)[0, 0, 0])
     lo, hi = h - half_width, h + half_width
@@ -85,7 +95,9 @@ def _spec_for(name: str, rgb: tuple[float, float, float], half_width: int = 12) 
     return MarkerSpec(name=name, bands=tuple(bands))
 
 
-MARKERS: dict[str, MarkerSpec] = {n: _spec_for(n, c) for n, c in MARKER_RGB.items()}
+def marker_specs(colours: Mapping[str, RGB]) -> dict[str, MarkerSpec]:
+    """One :func:`marker_spec` per named colour, ``{name: spec}`` in the order given."""
+    return {n: marker_spec(n, c) for n, c in colours.items()}
 
 
 def _check_frame(frame: np.ndarray) -> np.ndarray:
@@ -201,7 +213,7 @@ class Calibration:
 def calibrate(
     frames: Iterable[np.ndarray],
     body_xy: Sequence[Sequence[float]] | np.ndarray,
-    spec: MarkerSpec | None = None,
+    spec: MarkerSpec,
 ) -> Calibration:
     """Fit the camera-to-body homography from calibration images.
 
@@ -209,7 +221,7 @@ def calibrate(
         frames: One RGB frame (H, W, 3) uint8 per calibration position, each showing the calibration
             marker.
         body_xy: Known body-frame positions of the calibration marker, shape (N, 2), m.
-        spec: Colour of the calibration marker (default ``MARKERS["calibration"]``).
+        spec: Colour of the calibration marker.
 
     Returns:
         The calibration with its residuals on the calibration points.
@@ -218,7 +230,6 @@ def calibrate(
         SensorError: If fewer than 4 calibration markers were seen or the fit is degenerate.
         InputError: If the number of frames and positions differ.
     """
-    spec = spec or MARKERS["calibration"]
     xy = np.asarray(body_xy, dtype=float).reshape(-1, 2)
     pix = np.array([find_marker(f, spec) for f in frames], dtype=float).reshape(-1, 2)
     if len(pix) != len(xy):
@@ -244,17 +255,17 @@ class MarkerTracker:
 
     Args:
         calibration: The camera-to-body calibration.
+        specs: Colour bands by name (:func:`marker_specs` of the body's colours).
         names: Markers to track (default hand, stick tip and target).
-        specs: Colour bands by name (default :data:`MARKERS`).
     """
 
     def __init__(
         self,
         calibration: Calibration,
+        specs: Mapping[str, MarkerSpec],
         names: Sequence[str] = ("hand", "stick_tip", "target"),
-        specs: Mapping[str, MarkerSpec] | None = None,
     ) -> None:
-        specs = dict(specs or MARKERS)
+        specs = dict(specs)
         unknown = [n for n in names if n not in specs]
         if unknown:
             raise InputError(f"no colour spec for marker(s) {unknown}; known: {sorted(specs)}")

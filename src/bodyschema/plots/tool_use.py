@@ -22,7 +22,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from bodyschema.plots import new_figure, save_figure
+from bodyschema.plots import new_figure, plt, save_figure
 from bodyschema.results import RunResult
 
 __all__ = [
@@ -179,9 +179,7 @@ def timing_control(result: RunResult, ax: Axes) -> Axes:
 
 
 def draw_all(result: RunResult, folder: Path) -> list[Path]:
-    """Every figure of the experiment as PNGs in ``folder``."""
-    from bodyschema.plots import plt
-
+    """Every figure of the experiment as PNGs in ``folder``; returns their paths."""
     out = []
     fig = plt.figure(figsize=(10, 6), constrained_layout=True)
     out.append(

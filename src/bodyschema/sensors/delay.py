@@ -4,8 +4,9 @@ The tool-use paper's claim is that timing is crucial: a touch is attributed to a
 if its timing agrees with the visuo-tactile relation learned with the bare hand.  The control
 experiment injects a visuo-tactile delay: the robot receives its switch states ``delay_s`` late
 while vision is on time.  :class:`TouchDelay` wraps an embodiment and delays ``palm_switches()``
-by a whole number of control periods; every other reading passes through unchanged, so behaviours
-(which react to the switches they are given) see exactly what a robot with slow touch would.
+by a whole number of control periods (one per ``move``); every other reading passes through
+unchanged, so behaviours (which react to the switches they are given) see exactly what a robot with
+slow touch would.
 """
 
 from __future__ import annotations
@@ -23,11 +24,12 @@ __all__ = ["TouchDelay"]
 class TouchDelay:
     """Proxy of an embodiment whose ``palm_switches()`` lag by ``delay_s``.
 
-    The delay line advances once per ``step()`` call (one control period), so ``delay_s`` is rounded
-    to ``round(delay_s / control_dt)`` periods.
+    The delay line advances once per ``move()`` call (one control period), so ``delay_s`` is rounded
+    to ``round(delay_s / control_dt)`` periods.  (A bare ``step(n)`` passes through to the body
+    without advancing the line: behaviours command the body by ``move``.)
 
     Args:
-        body: The embodiment (anything with ``step`` and ``palm_switches``).
+        body: The embodiment (anything with ``move`` and ``palm_switches``).
         delay_s: Delay of touch behind vision, s (>= 0).
         control_dt: The control period the behaviours step with, s.
     """
@@ -44,9 +46,9 @@ class TouchDelay:
         )
         self._out = np.zeros(2, bool)
 
-    def step(self, *args: Any, **kwargs: Any) -> None:
-        """Advance the body, then the delay line by one control period."""
-        self._body.step(*args, **kwargs)
+    def move(self, *args: Any, **kwargs: Any) -> None:
+        """Move the body for one control period, then advance the delay line by one period."""
+        self._body.move(*args, **kwargs)
         self._line.append(np.asarray(self._body.palm_switches(), bool).copy())
         self._out = self._line[0] if len(self._line) > self.delay_steps else np.zeros(2, bool)
 

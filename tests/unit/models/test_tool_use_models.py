@@ -24,12 +24,12 @@ from bodyschema.models.jacobian_learner import (
     relative_error,
 )
 from bodyschema.models.nonmonotone_network import NNNConfig, NonmonotoneNetwork, nonmonotone
+from bodyschema.models.rationalization import recall_correlation
 from bodyschema.models.visuotactile_memory import (
     MemoryConfig,
     VisuotactileMemory,
     integrate_touch,
     latch,
-    recall_correlation,
 )
 
 DT = 0.05  # s, camera / control period of the synthetic streams

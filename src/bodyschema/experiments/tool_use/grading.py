@@ -1,0 +1,252 @@
+"""Every use of the simulator's ground truth in the tool-use experiment, in one place.
+
+The robot knows only what its camera, palm switches and joint commands tell it.  What the simulator
+knows besides (where the markers truly are, which geom pressed the target, which zone a target lies
+in, what J_c a collinear stick truly has) is used here, and only here, for two things:
+
+* **grading**: the vision error of every recorded frame (:class:`Witness`), whether a reach
+  touched the target with the effector it chose (:func:`touched_with`, :func:`reach_succeeded`),
+  whether a stick hit was at the tip or on the shaft (:func:`tip_hit`), the true J_c
+  (:func:`jc_theory`), the vision survey of the calibrated workspace (:func:`vision_error_survey`);
+* **the experimenter's set-up**: which zone each test target lies in, so the test has known
+  answers (:func:`test_targets`), and where the stick is when the experimenter pushes the target
+  into its shaft (:func:`stick_pose`).
+
+Nothing returned here reaches the robot's perception, memory or controller: the protocol passes the
+robot only camera frames, switch states and its own commands.
+
+:class:`Witness` is how the notes are taken without the behaviours knowing: the protocol hands the
+behaviours the witness in place of the body; it forwards everything to the body and, after every
+``move``, notes the true marker positions and the geom pressing the target.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from bodyschema.behaviour.calibration import calibration_grid
+from bodyschema.behaviour.workspace import Zones, reach_zone, sample_targets
+from bodyschema.experiments.tool_use.config import ProtocolConfig
+from bodyschema.models import kinematics
+
+__all__ = [
+    "Truth",
+    "Witness",
+    "touched_with",
+    "tip_hit",
+    "reach_succeeded",
+    "test_targets",
+    "stick_pose",
+    "jc_theory",
+    "vision_error_survey",
+]
+
+MARKERS = ("hand", "stick_tip", "target")
+"""The tracked markers whose true positions are noted."""
+
+TIP_TO_CENTRE_M = 0.03
+"""Largest distance of the stick tip's marker from the target's centre at a tip contact, m (target
+radius 1.8 cm + stick radius 0.4 cm, and the tip marker's 5 mm radius)."""
+
+
+@dataclass(frozen=True)
+class Truth:
+    """The simulator's notes on one record, step by step (aligned with the record's ``t``).
+
+    Attributes:
+        t: Robot time at the end of each step, shape (T,), s.
+        positions: ``{"hand", "stick_tip", "target"}`` -> true positions, shape (T, 2), m.
+        contact_geom: The arm geom pressing the target hardest in each step, shape (T,) ('' if none).
+    """
+
+    t: np.ndarray
+    positions: dict[str, np.ndarray]
+    contact_geom: np.ndarray
+
+
+class Witness:
+    """A transparent stand-in for the body that notes the simulator's truth after every move.
+
+    Args:
+        body: The :class:`~bodyschema.embodiments.planar_arm.PlanarArm`.
+
+    Every attribute and method is the body's, except :meth:`move` (the body's, then a note) and
+    :meth:`grade`, which aligns a behaviour's record with the notes and keeps its vision errors.
+    """
+
+    def __init__(self, body: Any) -> None:
+        self._body = body
+        self._t: list[float] = []
+        self._pos: dict[str, list[np.ndarray]] = {n: [] for n in MARKERS}
+        self._geom: list[str] = []
+        self._errors: list[np.ndarray] = []
+
+    def move(self, command_angles: Any, duration_s: float) -> None:
+        """The body's ``move``, then a note of the true positions and the geom pressing the target."""
+        self._body.move(command_angles, duration_s)
+        self._t.append(self._body.time)
+        truth = self._body.true_positions()
+        for n in MARKERS:
+            self._pos[n].append(truth[n])
+        events = self._body.contact_events
+        self._geom.append(max(events, key=lambda e: e.peak_normal_n).geom if events else "")
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._body, name)
+
+    def grade(self, record: dict[str, Any]) -> Truth:
+        """The truth of a record just made (its steps are the last moves), and its vision errors kept.
+
+        Args:
+            record: A record of :func:`~bodyschema.behaviour.recording.run_commands`, made by the
+                latest moves of this witness.
+
+        Returns:
+            The truth of the record's steps.
+
+        Raises:
+            AssertionError: If the record's times are not those of the latest moves (a record graded
+                late: a bug of the protocol, not of a setting).
+        """
+        n = len(record["t"])
+        lo = len(self._t) - n
+        if lo < 0 or self._t[lo:] != [float(t) for t in record["t"]]:
+            raise AssertionError("a record was graded after further moves; grade each record as it is made")
+        truth = Truth(
+            t=np.asarray(self._t[lo:], dtype=float),
+            positions={k: np.asarray(v[lo:], dtype=float).reshape(-1, 2) for k, v in self._pos.items()},
+            contact_geom=np.asarray(self._geom[lo:], dtype=str),
+        )
+        for name, seen in record["vision"].items():
+            e = np.linalg.norm(seen - truth.positions[name], axis=1)
+            self._errors.append(e[np.isfinite(e)])
+        return truth
+
+    def vision_errors(self) -> np.ndarray:
+        """Distance of every seen marker from its true position, in the order recorded, shape (N,), m."""
+        return np.concatenate(self._errors) if self._errors else np.zeros(0)
+
+
+def touched_with(record: dict[str, Any], truth: Truth, geom: str) -> bool:
+    """Whether a reach's switches closed and ``geom`` (``"fingertip"``, ``"stick"``) touched the target."""
+    return bool(record["touch_index"] >= 0 and geom in set(truth.contact_geom.tolist()))
+
+
+def tip_hit(truth: Truth, onset: int, tol_m: float, window: int = 3) -> bool:
+    """Whether the physical contact behind a felt hit was at the stick's tip (not its shaft).
+
+    Args:
+        truth: The swing's truth.
+        onset: Step of the physical contact (the felt onset less any injected delay).
+        tol_m: A stick contact within this of the tip counts as a tip hit, m.
+        window: Steps before the onset searched for the contact.
+    """
+    lo, hi = max(0, onset - window), min(len(truth.t), onset + 1)
+    geoms = set(truth.contact_geom[lo:hi].tolist())
+    if "stick" not in geoms and "tip_marker" not in geoms:
+        return False
+    tip = truth.positions["stick_tip"][lo:hi]
+    tgt = truth.positions["target"][lo:hi]
+    return bool(np.min(np.linalg.norm(tip - tgt, axis=1)) <= tol_m + TIP_TO_CENTRE_M)
+
+
+def reach_succeeded(choice: str, zone: str, record: dict[str, Any] | None, truth: Truth | None) -> bool:
+    """A test reach's grade: the chosen effector touched the target, or "none" was right.
+
+    Args:
+        choice: The robot's choice, ``"hand"``, ``"stick"`` or ``"none"``.
+        zone: The target's true zone.
+        record: The executed reach's record (``None`` if nothing was executed).
+        truth: Its truth (``None`` likewise).
+    """
+    if record is None or truth is None:
+        return choice == "none" and zone == "none"
+    return touched_with(record, truth, "fingertip" if choice == "hand" else "stick")
+
+
+def test_targets(
+    z: Zones,
+    protocol: ProtocolConfig,
+    l1: float,
+    l2: float,
+    stick: float,
+    limits: np.ndarray,
+    rng: np.random.Generator,
+) -> tuple[np.ndarray, list[str]]:
+    """The experimenter's test targets and their true zones (hand, stick, none), inside the camera's view.
+
+    Returns:
+        Target centres, shape (N, 2), m, and each one's zone
+        (:func:`~bodyschema.behaviour.workspace.sample_targets` with :func:`reach_zone` as truth).
+    """
+    lo_xy, hi_xy = np.array(protocol.test_view_lo), np.array(protocol.test_view_hi)
+
+    def _truth(xy: np.ndarray) -> str:
+        if np.any(xy < lo_xy) or np.any(xy > hi_xy):
+            return "out of view"
+        return reach_zone(xy, l1, l2, stick, limits)
+
+    return sample_targets(z, protocol.n_test_targets, rng, truth=_truth)
+
+
+def stick_pose(arm: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Where the experimenter sees the stick: its tip and the hand point (its other end), each (2,), m."""
+    truth = arm.true_positions()
+    return truth["stick_tip"], truth["hand"]
+
+
+def jc_theory(l2: float, stick: float) -> np.ndarray:
+    """The true J_c of a collinear stick, [[1, 0], [k - 1, k]] with k = (l2 + stick) / l2 (shape (2, 2))."""
+    return kinematics.theoretical_jc(l2, stick)
+
+
+def vision_error_survey(
+    arm: Any, tracker: Any, rng: np.random.Generator, n: int = 40
+) -> dict[str, np.ndarray]:
+    """Vision error of each marker over random postures and target positions in the workspace.
+
+    The arm is reset to postures drawn uniformly within the joint limits (stick held) and the target
+    to positions drawn within the stick's reach; a sample is kept when all three markers lie in the
+    calibrated workspace (the :func:`~bodyschema.behaviour.calibration.calibration_grid` rectangle)
+    and the target does not overlap the hand or the tip (a pose only penetration could produce).
+    Each kept frame's marker positions are compared with MuJoCo's ground truth. The arm is left
+    reset to its rest posture afterwards.
+
+    Args:
+        arm: The :class:`~bodyschema.embodiments.planar_arm.PlanarArm`.
+        tracker: A :class:`~bodyschema.perception.markers.MarkerTracker`.
+        rng: Draws the postures and targets.
+        n: Number of frames.
+
+    Returns:
+        ``{"hand", "stick_tip", "target"}`` -> errors, shape (n,), m (NaN where a marker was not
+        seen, e.g. covered by the target).
+    """
+    lim = arm.joint_limits
+    had = arm.has_stick
+    cfg = arm.config
+    reach = cfg.l1 + cfg.l2 + cfg.stick_length
+    grid = calibration_grid(2)
+    lo, hi = grid.min(axis=0), grid.max(axis=0)
+    clear = cfg.target_radius + cfg.hand_radius + 0.005
+    out: dict[str, list[float]] = {"hand": [], "stick_tip": [], "target": []}
+    while len(out["hand"]) < int(n):
+        theta = rng.uniform(lim[:, 0], lim[:, 1])
+        r = rng.uniform(0.2, 1.0) * reach
+        a = rng.uniform(0.0, np.pi)
+        target = np.array([r * np.cos(a), r * np.sin(a)])
+        arm.reset(theta, stick=True, target_xy=target)
+        truth = arm.true_positions()
+        pts = np.stack([truth["hand"], truth["stick_tip"], target])
+        if np.any(pts < lo) or np.any(pts > hi):
+            continue  # outside the calibrated workspace
+        if min(np.linalg.norm(pts[:2] - target, axis=1)) < clear:
+            continue  # a marker pressed into the target (only reachable by penetration)
+        seen = tracker.positions(arm.camera_frame())
+        for k in out:
+            out[k].append(float(np.linalg.norm(seen[k] - truth[k])))
+    arm.reset(stick=had)
+    return {k: np.asarray(v) for k, v in out.items()}

@@ -1,0 +1,86 @@
+"""The typed records the tool-use protocol's steps return (made by :mod:`.protocol`, read by :mod:`.metrics`).
+
+Fields marked *graded* were filled by :mod:`.grading` from the simulator's truth; nothing in the
+protocol reads them back.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from bodyschema.behaviour.hit_judge import Judged
+from bodyschema.behaviour.reaching import Decision
+
+__all__ = ["HandReach", "HandLearning", "Swinging", "DelayTrial", "ControllerLearning", "TestReach"]
+
+
+@dataclass
+class HandReach:
+    """One bare-hand reach: the memory's streams, whether it stored them, and its grade."""
+
+    phi_deg: float
+    t: np.ndarray
+    d: np.ndarray
+    phi: np.ndarray
+    touch: np.ndarray
+    stored: bool
+    touched: bool  # graded: the fingertip touched the target
+
+
+@dataclass
+class HandLearning:
+    """Step 1's record: the reaches planned and those executed."""
+
+    planned: int
+    reaches: list[HandReach] = field(default_factory=list)
+
+
+@dataclass
+class Swinging:
+    """Step 2's record: where the swing was set up, when it started, and every judged hit."""
+
+    target: np.ndarray
+    centre: np.ndarray
+    start_s: float
+    times: list[float]
+    judged: list[Judged]
+
+    @property
+    def incorporated(self) -> bool:
+        """Whether a hit was attributed to the stick's tip: the stick joins the body schema."""
+        return any(dec.source == "stick_tip" for _, dec, _ in self.judged)
+
+
+@dataclass
+class DelayTrial:
+    """One injected delay: each judged hit's decision (stick tip or not) and grade (tip or shaft)."""
+
+    delay_s: float
+    to_tip: list[bool]
+    at_tip: list[bool]  # graded: the physical contact was at the stick's tip
+
+
+@dataclass
+class ControllerLearning:
+    """Step 3's record: the learned J_c, the learning errors per episode, the first episode's paths."""
+
+    jc: np.ndarray
+    errors: list[np.ndarray]
+    hand: np.ndarray
+    tip: np.ndarray
+
+
+@dataclass
+class TestReach:
+    """One test target: the robot's decision, the executed reach and its grade."""
+
+    target: np.ndarray
+    zone: str  # the true zone (the experimenter's)
+    seen: bool  # the camera saw the target
+    decision: Decision
+    choice: str  # "hand", "stick" or "none"
+    record: dict[str, Any] | None
+    success: bool  # graded
