@@ -13,7 +13,7 @@ Paper step -> function (protocol.py) -> paper section, and the library parts eac
 
     step                                       function                     section
     0  calibrate the array against the F/T     calibrate_array              ours, on the rig of
-       sensor (body: build_rig;                                             s.5 (Figs. 7-9)
+       sensor (body: build_setup;                                             s.5 (Figs. 7-9)
        fit: sensors.tactile_array.fit_modulus)
     1  circular reaction: random micro-        learn_by_circular_reaction   s.3 (Fig. 4), s.4
        movements teach the motor maps;                                      (Figs. 5-6), s.5

@@ -8,7 +8,10 @@ nothing they return feeds a decision of the robot (they run after the protocol).
 What is *not* ground truth, and so is not here: the encoders' signs that grade Table I are the
 robot's own proprioception (its teacher in eq. 6); the classes of the *training* presses and the
 radii of the calibration cones are the experimenter's knowledge of where the finger was put, which
-the paper's supervised classifier and its curvature calibration use as well.
+the paper's supervised classifier and its curvature calibration use as well; the pad's penetration
+fields, which the protocol records and integrates, are the array's raw input (the deformation its
+read-out turns into pressure), recorded to calibrate the read-out and to sense the same presses
+again through degraded arrays.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 Each step assembles library parts and returns plain records; nothing here is an algorithm, and
 nothing here reads simulator ground truth to decide what the robot does.  The experimenter's own
 knowledge enters where the paper's does: the finger is placed on cones of known height (the radius
-of a press is the protocol's choice, as on the real rig), the classifier is trained with the classes
+of a press is the protocol's choice, as on the real setup), the classifier is trained with the classes
 of those heights, and the 1/R fit is calibrated on known cones.  The true classes of *test* presses
 and the pad's true modulus are used only by ``grading.py``.
 
@@ -44,9 +44,9 @@ from bodyschema.rng import RngStreams
 from bodyschema.sensors.tactile_array import TactileArray, fit_modulus
 
 __all__ = [
-    "Rig",
+    "Setup",
     "Records",
-    "build_rig",
+    "build_setup",
     "calibrate_array",
     "learn_by_circular_reaction",
     "standard_patterns",
@@ -68,8 +68,8 @@ _CALIBRATION_MARGIN = 1e-3
 
 
 @dataclass
-class Rig:
-    """What the protocol works with: the body, its array, the touch primitives, the streams."""
+class Setup:
+    """The experimental setup: the body, its array, the touch primitives and the run's streams."""
 
     cfg: CutaneoMotorConfig
     streams: RngStreams
@@ -101,57 +101,57 @@ class Records:
     robot_time: float = 0.0
 
 
-def build_rig(cfg: CutaneoMotorConfig, seed: int) -> Rig:
+def build_setup(cfg: CutaneoMotorConfig, seed: int) -> Setup:
     """The fingertip with its ARTS array and the touch primitives (paper section 5, Figs. 7-10)."""
     streams = RngStreams(seed)
     finger = Fingertip(cfg.finger)
     array = TactileArray(finger.grid_u, finger.grid_v, cfg.sensor, streams["sensor"])
-    return Rig(cfg, streams, finger, array, Toucher(TouchRig(finger, array)))
+    return Setup(cfg, streams, finger, array, Toucher(TouchRig(finger, array)))
 
 
-def calibrate_array(rig: Rig, ctx: RunContext) -> dict[str, np.ndarray]:
+def calibrate_array(setup: Setup, ctx: RunContext) -> dict[str, np.ndarray]:
     """Step 0: press reference cones at several forces; fit the array's modulus to the F/T sensor."""
-    r_lo, r_hi = rig.cfg.radius_range
+    r_lo, r_hi = setup.cfg.radius_range
     radii = np.linspace(r_lo + _CALIBRATION_MARGIN, r_hi - _CALIBRATION_MARGIN, CALIBRATION_RADII)
     with ctx.phase("calibration", 1) as ph:
         volume, force = [], []
         for r in radii:
             for f in CALIBRATION_FORCES_N:
-                t = rig.toucher.start(float(r), 0.0, 0.0, float(f))
-                volume.append(rig.array.overlap_volume(rig.finger.penetration_field()))
+                t = setup.toucher.start(float(r), 0.0, 0.0, float(f))
+                volume.append(setup.array.overlap_volume(setup.finger.penetration_field()))
                 force.append(t.force_ft)
         cal = {"integral": np.array(volume), "force_ft": np.array(force)}
         cal["modulus"] = np.array(fit_modulus(cal["integral"], cal["force_ft"]))
-        if rig.cfg.sensor.calibrate:
-            rig.array.calibrate(float(cal["modulus"]))
-        rig.toucher.rig.force_log.clear()  # the consistency check covers the calibrated frames
+        if setup.cfg.sensor.calibrate:
+            setup.array.calibrate(float(cal["modulus"]))
+        setup.toucher.rig.force_log.clear()  # the consistency check covers the calibrated frames
         ph.advance()
     return cal
 
 
-def learn_by_circular_reaction(rig: Rig, ctx: RunContext, records: Records) -> CutaneoMotorCoordination:
+def learn_by_circular_reaction(setup: Setup, ctx: RunContext, records: Records) -> CutaneoMotorCoordination:
     """Step 1 (section 4, Figs. 6, 11, Table I): random micro-movements teach the motor maps, eq. (6)."""
-    cfg, s, tr = rig.cfg, rig.streams, rig.cfg.training
+    cfg, s, tr = setup.cfg, setup.streams, setup.cfg.training
     coord = CutaneoMotorCoordination.from_config(cfg.maps, s["model"])
     records.series["weights_before"] = coord.weights()
     with ctx.phase("test set", tr.n_test) as ph:
-        test = _movements(rig, s["test"], tr.n_test, ph.advance)
+        test = _movements(setup, s["test"], tr.n_test, ph.advance)
     with ctx.phase("circular reaction", tr.iterations) as ph:
         curve = train_coordination(
             coord,
-            rig.toucher,
+            setup.toucher,
             s["protocol"],
             tr.iterations,
             test,
             cfg.movement,
-            rig.start_radii,
+            setup.start_radii,
             tr.eval_every,
-            _with_video(rig, ctx, ph.advance, 40),
+            _with_video(setup, ctx, ph.advance, 40),
         )
     records.series["learning_curve"] = curve
     records.series["weights_after"] = coord.weights()
     with ctx.phase("table I", tr.n_eval) as ph:
-        ev = _movements(rig, s["eval"], tr.n_eval, ph.advance)
+        ev = _movements(setup, s["eval"], tr.n_eval, ph.advance)
     records.table1 = {
         "change": ev["change"],
         "teacher": ev["teacher"],
@@ -162,26 +162,26 @@ def learn_by_circular_reaction(rig: Rig, ctx: RunContext, records: Records) -> C
     return coord
 
 
-def standard_patterns(rig: Rig, stream: str, per_class: int) -> dict[str, np.ndarray]:
+def standard_patterns(setup: Setup, stream: str, per_class: int) -> dict[str, np.ndarray]:
     """Step 2a: still presses at the standard conditions at random heights within each class.
 
     The standard conditions (section 5): major axis perpendicular to the cone's, the pad inclined by
     the 3 degree generatrix, 13 N; each pattern the mean of ``curvature.frames_per_pattern`` frames.
     ``labels`` are the classes of the heights the experimenter chose.
     """
-    cfg = rig.cfg
-    rng = rig.streams[stream]
+    cfg = setup.cfg
+    rng = setup.streams[stream]
     edges = class_edges(*cfg.radius_range, cfg.curvature.n_classes)
     pats, labels, radii, fields = [], [], [], []
     for k in range(len(edges) - 1):
         lo, hi = edges[k], edges[k + 1]
         for _ in range(per_class):
             r = float(rng.uniform(lo + 1e-6, hi - 1e-6))
-            t = rig.toucher.start(r, 0.0, 0.0, cfg.contact.force_n, cfg.curvature.frames_per_pattern)
+            t = setup.toucher.start(r, 0.0, 0.0, cfg.contact.force_n, cfg.curvature.frames_per_pattern)
             pats.append(t.pattern)
             labels.append(k)
             radii.append(r)
-            fields.append(rig.finger.penetration_field())
+            fields.append(setup.finger.penetration_field())
     return {
         "patterns": np.array(pats),
         "labels": np.array(labels),
@@ -190,14 +190,14 @@ def standard_patterns(rig: Rig, stream: str, per_class: int) -> dict[str, np.nda
     }
 
 
-def classify_curvature(rig: Rig, ctx: RunContext, records: Records) -> CurvatureClassifier:
+def classify_curvature(setup: Setup, ctx: RunContext, records: Records) -> CurvatureClassifier:
     """Step 2 (section 5): train the 256-8-5-10 network on standard patterns; predict held-out ones."""
-    cv = rig.cfg.curvature
+    cv = setup.cfg.curvature
     with ctx.phase("curvature patterns", 1) as ph:
-        train = standard_patterns(rig, "curv_train", cv.train_per_class)
-        test = standard_patterns(rig, "curv_test", cv.test_per_class)
+        train = standard_patterns(setup, "curv_train", cv.train_per_class)
+        test = standard_patterns(setup, "curv_test", cv.test_per_class)
         ph.advance()
-    clf = CurvatureClassifier(rig.cfg.classifier, seed=int(rig.streams["classifier"].integers(2**31 - 1)))
+    clf = CurvatureClassifier(setup.cfg.classifier, seed=int(setup.streams["classifier"].integers(2**31 - 1)))
     clf.fit(train["patterns"], train["labels"])
     records.curvature = {"train": train, "test": test, "predicted": clf.predict(test["patterns"])}
     records.curvature["attempts"] = int(clf.attempts)
@@ -205,7 +205,7 @@ def classify_curvature(rig: Rig, ctx: RunContext, records: Records) -> Curvature
 
 
 def servo_to_prototypes(
-    rig: Rig, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination, clf: CurvatureClassifier
+    setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination, clf: CurvatureClassifier
 ) -> None:
     """Step 3a (Fig. 14): from random poses and forces, servo towards the most similar class prototype.
 
@@ -213,18 +213,18 @@ def servo_to_prototypes(
     per trial: the radius the experimenter chose, the classifier's answers before servoing, after
     the tactile servo and after the force was restored, and the first prototype chosen.
     """
-    sv, cv = rig.cfg.servo, rig.cfg.curvature
+    sv, cv = setup.cfg.servo, setup.cfg.curvature
     train = records.curvature["train"]
     protos = class_prototypes(train["patterns"], train["labels"], cv.n_classes)
-    feats = [rig.toucher.features(p) for p in protos]
+    feats = [setup.toucher.features(p) for p in protos]
     rec: dict[str, list[Any]] = {k: [] for k in ("radius", "before", "choice", "tactile", "final")}
     rec.update(converged=[], moves=[], distances=[])
     with ctx.phase("tactile servoing", sv.trials) as ph:
         for _ in range(sv.trials):
-            r = _trial_radius(rig)
-            t0 = _random_touch(rig, r)
+            r = _trial_radius(setup)
+            t0 = _random_touch(setup, r)
             run = servo_to_prototype(
-                rig.toucher, coord, protos, feats, t0, sv, rig.cfg.contact.force_n, cv.frames_per_pattern
+                setup.toucher, coord, protos, feats, t0, sv, setup.cfg.contact.force_n, cv.frames_per_pattern
             )
             rec["radius"].append(r)
             rec["before"].append(int(clf.predict(t0.pattern[None])[0]))
@@ -232,7 +232,7 @@ def servo_to_prototypes(
             rec["tactile"].append(int(clf.predict(run.tactile_pattern[None])[0]))
             rec["final"].append(int(clf.predict(run.final.pattern[None])[0]))
             if ctx.video:
-                ctx.add_frame(rig.finger.camera_frame())
+                ctx.add_frame(setup.finger.camera_frame())
             rec["converged"].append(run.servo.converged)
             rec["moves"].append(run.moves)
             rec["distances"].append(_trace(run.servo.distances, sv.max_moves))
@@ -241,16 +241,16 @@ def servo_to_prototypes(
     records.servo["prototypes"] = protos
 
 
-def link_poses(rig: Rig, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination) -> None:
+def link_poses(setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination) -> None:
     """Step 3b (section 5): servo a touch onto another touch of the same surface at another pose."""
-    sv = rig.cfg.servo
+    sv = setup.cfg.servo
     ok, traces = [], []
     with ctx.phase("linking", sv.link_trials) as ph:
         for _ in range(sv.link_trials):
-            r = _trial_radius(rig)
-            target = _random_touch(rig, r)
-            start = _random_touch(rig, r)
-            res = servo_to_target(rig.toucher, coord, target, start, sv)
+            r = _trial_radius(setup)
+            target = _random_touch(setup, r)
+            start = _random_touch(setup, r)
+            res = servo_to_target(setup.toucher, coord, target, start, sv)
             ok.append(res.converged)
             traces.append(_trace(res.distances, sv.max_moves))
             ph.advance()
@@ -258,22 +258,24 @@ def link_poses(rig: Rig, ctx: RunContext, records: Records, coord: CutaneoMotorC
     records.servo["link_distances"] = np.array(traces)
 
 
-def estimate_curvature(rig: Rig, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination) -> None:
+def estimate_curvature(
+    setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination
+) -> None:
     """Step 4 (Fig. 15): rotate along theta until a centroid shift; 1/R from rotation per shift.
 
     The fit is calibrated on cones of known radius, then estimates the radii of other cones; a
     second series starts at a high force so that the rotation stops at the F/T threshold.
     """
-    es = rig.cfg.estimation
-    r_lo, r_hi = rig.cfg.radius_range
+    es = setup.cfg.estimation
+    r_lo, r_hi = setup.cfg.radius_range
     lo, hi = r_lo + _ESTIMATION_MARGIN, r_hi - _ESTIMATION_MARGIN
     cal_r = np.linspace(lo, hi, es.n_calibration)
-    test_r = rig.streams["estimation"].uniform(lo, hi, es.n_test)
+    test_r = setup.streams["estimation"].uniform(lo, hi, es.n_test)
     with ctx.phase("curvature estimation", es.n_calibration + es.n_test) as ph:
-        cal = [_rotate(rig, coord, float(r), rig.cfg.contact.force_n, ph.advance) for r in cal_r]
-        test = [_rotate(rig, coord, float(r), rig.cfg.contact.force_n, ph.advance) for r in test_r]
+        cal = [_rotate(setup, coord, float(r), setup.cfg.contact.force_n, ph.advance) for r in cal_r]
+        test = [_rotate(setup, coord, float(r), setup.cfg.contact.force_n, ph.advance) for r in test_r]
     with ctx.phase("curvature estimation at high force", es.n_calibration) as ph:
-        high = [_rotate(rig, coord, float(r), es.high_force_n, ph.advance) for r in cal_r]
+        high = [_rotate(setup, coord, float(r), es.high_force_n, ph.advance) for r in cal_r]
     fit = InverseRadiusFit().fit(cal_r, *_rotation_and_shift(cal))
     records.estimation = {
         "calibration": cal,
@@ -287,23 +289,23 @@ def estimate_curvature(rig: Rig, ctx: RunContext, records: Records, coord: Cutan
 
 
 def resense_degraded(
-    rig: Rig, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination, clf: CurvatureClassifier
+    setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination, clf: CurvatureClassifier
 ) -> None:
     """Step 6: recorded movements and patterns sensed again through noisier or partly dead arrays.
 
     No relearning for Table I; the classifier is also adapted (training continues from its weights).
     Runs before the damage of step 5, on the intact coordination and classifier.
     """
-    rb, n_avg = rig.cfg.robustness, rig.cfg.curvature.frames_per_pattern
+    rb, n_avg = setup.cfg.robustness, setup.cfg.curvature.frames_per_pattern
     train, test = records.curvature["train"], records.curvature["test"]
     with ctx.phase("robustness", 1) as ph:
-        rec = _movements(rig, rig.streams["robust"], rb.n_movements, keep_fields=True)
+        rec = _movements(setup, setup.streams["robust"], rb.n_movements, keep_fields=True)
         rows = []
         for kind, levels in (("noise", rb.noise_levels), ("dead", rb.dead_levels)):
             for lev in levels:
                 key = "noise_std" if kind == "noise" else "dead_taxel_fraction"
-                deg = rig.array.another(rig.streams.fresh("sensor"), **{key: lev})
-                scores = _resensed_scores(rig, deg, coord, rec)
+                deg = setup.array.another(setup.streams.fresh("sensor"), **{key: lev})
+                scores = _resensed_scores(setup, deg, coord, rec)
                 predicted = clf.predict(_resense(deg, test["fields"], n_avg))
                 adapted = clf.adapted(_resense(deg, train["fields"], n_avg), train["labels"])
                 predicted_adapted = adapted.predict(_resense(deg, test["fields"], n_avg))
@@ -312,25 +314,27 @@ def resense_degraded(
         ph.advance()
 
 
-def damage_and_readapt(rig: Rig, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination) -> None:
+def damage_and_readapt(
+    setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination
+) -> None:
     """Step 5: dead sites, a mounting rotated by 180 degrees, a gain drift; circular reaction adapts."""
-    ad, tr = rig.cfg.adaptation, rig.cfg.training
-    rig.array.damage(
-        dead_fraction=max(ad.dead_fraction, rig.cfg.sensor.dead_taxel_fraction),
+    ad, tr = setup.cfg.adaptation, setup.cfg.training
+    setup.array.damage(
+        dead_fraction=max(ad.dead_fraction, setup.cfg.sensor.dead_taxel_fraction),
         mount_rotation_deg=ad.mount_rotation_deg,
         gain_drift=ad.gain_drift,
     )
     with ctx.phase("damaged test set", tr.n_test) as ph:
-        test = _movements(rig, rig.streams["test_damaged"], tr.n_test, ph.advance)
+        test = _movements(setup, setup.streams["test_damaged"], tr.n_test, ph.advance)
     with ctx.phase("re-adaptation", ad.iterations) as ph:
         curve = train_coordination(
             coord,
-            rig.toucher,
-            rig.streams["adaptation"],
+            setup.toucher,
+            setup.streams["adaptation"],
             ad.iterations,
             test,
-            rig.cfg.movement,
-            rig.start_radii,
+            setup.cfg.movement,
+            setup.start_radii,
             tr.eval_every,
             ph.advance,
         )
@@ -338,61 +342,63 @@ def damage_and_readapt(rig: Rig, ctx: RunContext, records: Records, coord: Cutan
 
 
 def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
-    """Run every step in order on one rig (closed at the end, also on error)."""
-    rig = build_rig(cfg, seed)
+    """Run every step in order on one setup (closed at the end, also on error)."""
+    setup = build_setup(cfg, seed)
     records = Records()
     try:
-        records.series["calibration"] = calibrate_array(rig, ctx)
-        coord = learn_by_circular_reaction(rig, ctx, records)
-        clf = classify_curvature(rig, ctx, records)
-        servo_to_prototypes(rig, ctx, records, coord, clf)
-        link_poses(rig, ctx, records, coord)
-        estimate_curvature(rig, ctx, records, coord)
-        resense_degraded(rig, ctx, records, coord, clf)
-        damage_and_readapt(rig, ctx, records, coord)
-        records.force_log = np.array(rig.toucher.rig.force_log)
+        records.series["calibration"] = calibrate_array(setup, ctx)
+        coord = learn_by_circular_reaction(setup, ctx, records)
+        clf = classify_curvature(setup, ctx, records)
+        servo_to_prototypes(setup, ctx, records, coord, clf)
+        link_poses(setup, ctx, records, coord)
+        estimate_curvature(setup, ctx, records, coord)
+        resense_degraded(setup, ctx, records, coord, clf)
+        damage_and_readapt(setup, ctx, records, coord)
+        records.force_log = np.array(setup.toucher.rig.force_log)
     finally:
-        rig.finger.close()
-    records.modulus = float(rig.array.modulus)
-    records.frames = int(rig.array.frames_read)
-    records.robot_time = rig.toucher.rig.robot_time
+        setup.finger.close()
+    records.modulus = float(setup.array.modulus)
+    records.frames = int(setup.array.frames_read)
+    records.robot_time = setup.toucher.rig.robot_time
     return records
 
 
 # ---------------------------------------------------------------------------------------------- parts
 def _movements(
-    rig: Rig,
+    setup: Setup,
     rng: np.random.Generator,
     n: int,
     on_step: Callable[[], None] | None = None,
     keep_fields: bool = False,
 ) -> dict[str, np.ndarray]:
-    return collect_movements(rig.toucher, rng, n, rig.cfg.movement, rig.start_radii, on_step, keep_fields)
+    return collect_movements(
+        setup.toucher, rng, n, setup.cfg.movement, setup.start_radii, on_step, keep_fields
+    )
 
 
-def _with_video(rig: Rig, ctx: RunContext, advance: Callable[[], None], every: int) -> Callable[[], None]:
+def _with_video(setup: Setup, ctx: RunContext, advance: Callable[[], None], every: int) -> Callable[[], None]:
     count = [0]
 
     def step() -> None:
         advance()
         count[0] += 1
         if ctx.video and count[0] % every == 0:
-            ctx.add_frame(rig.finger.camera_frame())
+            ctx.add_frame(setup.finger.camera_frame())
 
     return step
 
 
-def _trial_radius(rig: Rig) -> float:
-    lo, hi = rig.start_radii
-    return float(rig.streams["servo"].uniform(lo, hi))
+def _trial_radius(setup: Setup) -> float:
+    lo, hi = setup.start_radii
+    return float(setup.streams["servo"].uniform(lo, hi))
 
 
-def _random_touch(rig: Rig, radius: float) -> Touch:
+def _random_touch(setup: Setup, radius: float) -> Touch:
     """A still press at a random theta/alpha offset and force (the servo trials' starts)."""
-    sv, srng = rig.cfg.servo, rig.streams["servo"]
+    sv, srng = setup.cfg.servo, setup.streams["servo"]
     th, al = srng.uniform(-1, 1, size=2) * math.radians(sv.start_angle_deg)
     force = float(srng.uniform(sv.start_force_min_n, sv.start_force_max_n))
-    return rig.toucher.start(radius, float(th), float(al), force, rig.cfg.curvature.frames_per_pattern)
+    return setup.toucher.start(radius, float(th), float(al), force, setup.cfg.curvature.frames_per_pattern)
 
 
 def _trace(distances: list[float], max_moves: int) -> np.ndarray:
@@ -402,10 +408,10 @@ def _trace(distances: list[float], max_moves: int) -> np.ndarray:
 
 
 def _rotate(
-    rig: Rig, coord: CutaneoMotorCoordination, radius: float, force: float, advance: Callable[[], None]
+    setup: Setup, coord: CutaneoMotorCoordination, radius: float, force: float, advance: Callable[[], None]
 ) -> RotationResult:
-    start = rig.toucher.start(radius, 0.0, 0.0, force)
-    out = rotate_until_shift(rig.toucher, coord, start, rig.cfg.estimation)
+    start = setup.toucher.start(radius, 0.0, 0.0, force)
+    out = rotate_until_shift(setup.toucher, coord, start, setup.cfg.estimation)
     advance()
     return out
 
@@ -420,12 +426,12 @@ def _resense(array: TactileArray, fields: np.ndarray, frames: int) -> np.ndarray
 
 
 def _resensed_scores(
-    rig: Rig, array: TactileArray, coord: CutaneoMotorCoordination, rec: dict[str, np.ndarray]
+    setup: Setup, array: TactileArray, coord: CutaneoMotorCoordination, rec: dict[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
     """Table I for recorded movements sensed again through ``array``; no contact = undetermined."""
     est = np.zeros_like(rec["teacher"])
     for n, (fb, fa) in enumerate(zip(rec["field_before"], rec["field_after"], strict=True)):
-        c = feature_change(rig.toucher.features(array.frame(fb)), rig.toucher.features(array.frame(fa)))
+        c = feature_change(setup.toucher.features(array.frame(fb)), setup.toucher.features(array.frame(fa)))
         if c is not None:
             est[n] = coord.directions(c.as_array())
     return direction_scores(est, rec["teacher"])
