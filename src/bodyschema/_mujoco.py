@@ -1,16 +1,33 @@
-"""The one module that imports MuJoCo.
+"""The one module that imports MuJoCo, and the keeper of every OpenGL renderer the package makes.
 
 MuJoCo picks its OpenGL backend when it is first imported, from the ``MUJOCO_GL`` environment
 variable.  On a machine without a display we default to ``egl`` (which runs on the CPU through
 Mesa); a value the user has set is always respected.  Every other module gets ``mujoco`` from here::
 
     from bodyschema._mujoco import mujoco
+
+**Renderers and processes.** A GL context belongs to the process that made it. A child forked from a
+process with an initialised EGL display inherits Mesa's state without its worker threads, and its
+first frame blocks for ever (this is why ``gym.make_vec(..., vectorization_mode="async")`` with
+Linux's default ``fork`` hung). So every renderer owner registers here (:func:`track`), and:
+
+- before a fork, every tracked renderer is released (its owner makes a new one when next asked for a
+  frame) and MuJoCo's EGL display is terminated, so parent and child each start a fresh display;
+- a child that was forked while an EGL display could not be terminated refuses to render, with one
+  line that says to use the ``spawn`` start method, instead of hanging (:func:`check_can_render`);
+- at exit, every tracked renderer is released before MuJoCo terminates the EGL display, so nothing
+  is printed at interpreter exit whether or not the user closed the bodies and environments.
+
+A renderer the user makes with ``mujoco.Renderer`` directly is not tracked: close it before forking.
 """
 
 from __future__ import annotations
 
+import atexit
 import os
 import sys
+import weakref
+from typing import Any, Protocol
 
 if (
     "MUJOCO_GL" not in os.environ
@@ -23,7 +40,7 @@ if (
 
 import mujoco  # noqa: E402
 
-__all__ = ["mujoco", "load_model", "Renderer"]
+__all__ = ["mujoco", "load_model", "Renderer", "track", "check_can_render", "GLForkError"]
 
 
 def load_model(xml: str, assets: dict[str, bytes] | None = None) -> mujoco.MjModel:
@@ -46,3 +63,76 @@ def load_model(xml: str, assets: dict[str, bytes] | None = None) -> mujoco.MjMod
 
 
 Renderer = mujoco.Renderer
+
+
+class _Releasable(Protocol):
+    def release(self) -> None: ...
+
+
+_OWNERS: weakref.WeakSet[Any] = weakref.WeakSet()
+_exit_hook_registered = False
+_forked_with_display = False
+
+
+class GLForkError(RuntimeError):
+    """Raised (as a :class:`~bodyschema.errors.SensorError` by the camera) in a child forked while an
+    EGL display was live."""
+
+
+def _egl_display_live() -> bool:
+    egl = sys.modules.get("mujoco.egl")
+    return egl is not None and getattr(egl, "EGL_DISPLAY", None) is not None
+
+
+def release_all() -> None:
+    """Release every tracked renderer (their owners make new ones lazily)."""
+    for owner in list(_OWNERS):
+        owner.release()
+
+
+def _terminate_egl() -> None:
+    egl = sys.modules.get("mujoco.egl")
+    terminate = getattr(egl, "_terminate_display", None)
+    if terminate is not None and _egl_display_live():
+        terminate()
+
+
+def _before_fork() -> None:
+    release_all()
+    _terminate_egl()
+
+
+def _after_fork_in_child() -> None:
+    global _forked_with_display
+    _forked_with_display = _egl_display_live()
+
+
+def _at_exit() -> None:
+    release_all()
+
+
+def track(owner: _Releasable) -> None:
+    """Register an object owning a renderer; its ``release()`` frees the GL context.
+
+    Call it right after the owner made its renderer: the exit hook is registered after MuJoCo's own
+    (made with the first GL context), so it runs first and the contexts are freed while EGL is alive.
+    """
+    global _exit_hook_registered
+    _OWNERS.add(owner)
+    if not _exit_hook_registered:
+        atexit.register(_at_exit)
+        _exit_hook_registered = True
+
+
+def check_can_render() -> None:
+    """Raise :class:`GLForkError` in a child forked while an EGL display could not be terminated."""
+    if _forked_with_display:
+        raise GLForkError(
+            "this process was forked from one with a live EGL display, and a forked child cannot "
+            "render with it; start worker processes with the spawn method (e.g. gym.make_vec(..., "
+            "vector_kwargs={'context': 'spawn'}), multiprocessing.get_context('spawn'))"
+        )
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(before=_before_fork, after_in_child=_after_fork_in_child)

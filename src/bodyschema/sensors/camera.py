@@ -5,23 +5,32 @@ camera, the humanoid's head camera and the fingertip rig's side camera are all t
 (``body.attach(Camera(...))``), with a scene option for bodies that hide geom groups and a
 segmentation image for grading perception.
 
-One :class:`mujoco.Renderer` is created per camera and reused for every frame (creating one per frame
-costs an OpenGL context each time); call :meth:`Camera.close` (or use the camera as a context
-manager) to free it. Create cameras inside the process that renders (spawned sweep workers make
-their own). Models that are rendered must switch shadows and multisampling off
+One :class:`mujoco.Renderer` is created per camera on the first frame and reused for every frame
+(creating one per frame costs an OpenGL context each time); call :meth:`Camera.close` (or use the
+camera as a context manager) to free it. The renderer belongs to the process that made it: the camera
+is registered with :mod:`bodyschema._mujoco`, which releases it before a fork and at exit, and the
+camera makes a new one in whichever process asks for the next frame, so a body made in a parent
+renders in a forked or unpickled child too (the renderer is never pickled).
+
+Models that are rendered must switch shadows and multisampling off
 (``<quality shadowsize="0" offsamples="0"/>``): CPU rendering is otherwise 30-50x slower.
 """
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import numpy as np
 
-from bodyschema._mujoco import mujoco
+from bodyschema._mujoco import GLForkError, check_can_render, mujoco, track
 from bodyschema.errors import ConfigError, SensorError
 
 __all__ = ["Camera"]
+
+# Renderers made by another process (inherited through a fork): kept referenced so their finalisers
+# never run GL calls on a context this process does not own.
+_FOREIGN: list[Any] = []
 
 
 class Camera:
@@ -58,10 +67,19 @@ class Camera:
         self.height = int(height)
         self.scene_option = scene_option
         self._renderer: Any = None
+        self._pid = os.getpid()
         self.frames_rendered = 0
 
     def _ensure(self) -> Any:
+        if self._renderer is not None and self._pid != os.getpid():
+            # made in another process (a fork the hooks did not see): never touch its GL state
+            _FOREIGN.append(self._renderer)
+            self._renderer = None
         if self._renderer is None:
+            try:
+                check_can_render()
+            except GLForkError as exc:
+                raise SensorError(f"camera {self.camera!r}: {exc}") from None
             try:
                 self._renderer = mujoco.Renderer(self.model, self.height, self.width)
             except Exception as exc:  # no OpenGL backend available
@@ -69,6 +87,8 @@ class Camera:
                     f"cannot create the renderer for camera {self.camera!r}: {exc}; set MUJOCO_GL "
                     "to egl or osmesa on a machine without a display"
                 ) from exc
+            self._pid = os.getpid()
+            track(self)
         return self._renderer
 
     def frame(self, data: Any) -> np.ndarray:
@@ -110,11 +130,28 @@ class Camera:
         else:
             renderer.update_scene(data, camera=self.camera, scene_option=self.scene_option)
 
+    def release(self) -> None:
+        """Free the renderer's OpenGL context; the next frame makes a new one (idempotent)."""
+        renderer, self._renderer = self._renderer, None
+        if renderer is None:
+            return
+        if self._pid != os.getpid():
+            _FOREIGN.append(renderer)  # another process's context: keep it from its finaliser
+        else:
+            renderer.close()
+
     def close(self) -> None:
-        """Free the renderer's OpenGL context (idempotent)."""
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+        """Free the renderer's OpenGL context (idempotent); the camera may still render later."""
+        self.release()
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["_renderer"] = None  # a GL context does not travel between processes
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._pid = os.getpid()
 
     def __enter__(self) -> Camera:
         return self
