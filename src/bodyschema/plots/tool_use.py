@@ -36,7 +36,11 @@ __all__ = [
 
 
 def fig11_visuotactile_patterns(result: RunResult, fig: Figure) -> Figure:
-    """Fig. 11: one column per approach direction; rows d, phi, switch A, switch B."""
+    """Fig. 11: one column per approach direction; rows d, phi, switch A, switch B.
+
+    Reads ``series["fig11"]``: per direction ``phi<deg>``, the first bare-hand reach that touched,
+    its time axis shifted so that the contact is at 0 ms (the paper's alignment).
+    """
     pats: dict[str, Any] = result.series.get("fig11", {})
     keys = sorted(pats, key=lambda k: int(k[3:]))
     if not keys:
@@ -59,7 +63,12 @@ def fig11_visuotactile_patterns(result: RunResult, fig: Figure) -> Figure:
 
 
 def fig12_recall(result: RunResult, fig: Figure) -> Figure:
-    """Fig. 12: recalled distance and direction from the stick hit's touch, beside the seen ones."""
+    """Fig. 12: recalled distance and direction from the stick hit's touch, beside the seen ones.
+
+    Reads ``series["fig12"]``: the window shown to the memory for the hit that incorporated the
+    stick (or the first judged hit): seen tip and hand distances, the recalled distance (NNN) and
+    direction (GNN), and the switches, whose integral p[t] (eq. 3) is the bottom row.
+    """
     w: dict[str, Any] = result.series.get("fig12", {})
     if not w:
         fig.text(0.5, 0.5, "no stick hit was recorded", ha="center")
@@ -92,7 +101,11 @@ def fig12_recall(result: RunResult, fig: Figure) -> Figure:
 
 
 def fig13_jacobian(result: RunResult, fig: Figure) -> Figure:
-    """Fig. 13: babbling trajectories (left) and learning error (right)."""
+    """Fig. 13: babbling trajectories (left) and learning error (right).
+
+    Reads ``series["fig13"]``: the seen hand and stick-tip paths of the first babbling episode at
+    2 Hz, and the perceptron's relative error of every pair, in learning order.
+    """
     s: dict[str, Any] = result.series.get("fig13", {})
     ax_l, ax_r = fig.subplots(1, 2, squeeze=False)[0]
     hand, tip = np.asarray(s.get("hand", np.zeros((0, 2)))), np.asarray(s.get("tip", np.zeros((0, 2))))
@@ -119,7 +132,12 @@ def fig13_jacobian(result: RunResult, fig: Figure) -> Figure:
 
 
 def fig15_tool_reaching(result: RunResult, ax: Axes) -> Axes:
-    """Fig. 15: simulated stick paths (rejected ones end early) and the executed reach."""
+    """Fig. 15: simulated stick paths (rejected ones end early) and the executed reach.
+
+    Reads ``series["fig15"]``: the first test target only the stick reaches, every approach the
+    robot simulated for the stick (dashed red where internal simulation rejected it), and the seen
+    tip and hand of the reach it executed.
+    """
     s: dict[str, Any] = result.series.get("fig15", {})
     if not s:
         ax.text(0.5, 0.5, "no stick reach (stick not incorporated)", ha="center", transform=ax.transAxes)
@@ -164,7 +182,12 @@ def fig15_tool_reaching(result: RunResult, ax: Axes) -> Axes:
 
 
 def timing_control(result: RunResult, ax: Axes) -> Axes:
-    """Incorporation rate of stick hits against the injected visuo-tactile delay."""
+    """Incorporation rate of stick hits against the injected visuo-tactile delay.
+
+    Reads ``series["delay_sweep"]``: for each delay of touch behind vision, the share of judged hits
+    the memory attributed to the stick tip (the paper's "timing is crucial": it falls to 0 from
+    0.5 s).
+    """
     s: dict[str, Any] = result.series.get("delay_sweep", {})
     if not s:
         return ax

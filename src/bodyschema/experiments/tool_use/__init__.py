@@ -2,9 +2,10 @@
 
 Paper: "Adaptive body schema for robotic tool-use" (``shared/papers/000_38a265f1fcd792c2.txt``).
 The package is a thin assembler of library parts: :mod:`.config` nests the components' configs,
-:mod:`.protocol` has one function per paper step, :mod:`.grading` holds every use of the
-simulator's ground truth, :mod:`.metrics` turns the steps' records (:mod:`.records`) into metrics
-and series, and the figures are drawn by :mod:`bodyschema.plots.tool_use`.
+:mod:`.protocol` has one function per paper step (driving the robot through :class:`.rig.Rig`),
+:mod:`.grading` holds every use of the simulator's ground truth, :mod:`.metrics` turns the steps'
+records (:mod:`.records`) into metrics and series, and the figures are drawn from a saved run by
+:mod:`bodyschema.plots.tool_use`.
 
 Paper step -> function -> section
 ---------------------------------

@@ -1,20 +1,15 @@
-"""The tool-use protocol, one function per paper step, assembled from library parts.
+"""The tool-use protocol, one function per paper step in the paper's order, assembled from library parts.
 
-The steps, in the paper's order (the package docstring maps each to its section and equations):
-:func:`calibrate`, :func:`learn_bare_hand`, :func:`swing_stick`, its timing controls
-:func:`delay_touch` and :func:`poke_decoys`, :func:`learn_controller`,
-:func:`reach_hand_or_stick`; :func:`run` executes them in that order on one arm that is never
-reset (its clock is the run's robot time).  Each step returns a small record of what happened;
-:mod:`.metrics` turns the records into the run's metrics and series, and :mod:`.grading` is the
-only place that reads the simulator's truth.
+:func:`run` executes the steps on one arm that is never reset (its clock is the run's robot time);
+each returns a record (:mod:`.records`) that :mod:`.metrics` reads, and :mod:`.grading` is the only
+place that reads the simulator's truth.  The package docstring maps each step to its section.
 """
 
 from __future__ import annotations
 
 import contextlib
 import time
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -22,33 +17,23 @@ import numpy as np
 from bodyschema.behaviour import babbling, effectors, paths, poking, reaching
 from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
 from bodyschema.behaviour.hit_judge import HitJudge
-from bodyschema.behaviour.recording import concat_records, move_joints, run_commands
-from bodyschema.behaviour.workspace import Zones, zones
+from bodyschema.behaviour.recording import concat_records, run_commands
+from bodyschema.behaviour.workspace import zones
 from bodyschema.config import apply_overrides
 from bodyschema.embodiments.planar_arm import PlanarArm
 from bodyschema.errors import ConfigError
 from bodyschema.experiments import registry
-from bodyschema.experiments.tool_use import grading, metrics
+from bodyschema.experiments.tool_use import grading, metrics, records
 from bodyschema.experiments.tool_use.config import NAME, ToolUseConfig
-from bodyschema.experiments.tool_use.records import (
-    ControllerLearning,
-    DelayTrial,
-    HandLearning,
-    HandReach,
-    Swinging,
-    TestReach,
-)
+from bodyschema.experiments.tool_use.rig import Rig
 from bodyschema.models import kinematics
 from bodyschema.models.jacobian_learner import JacobianLearner, babbling_pairs
 from bodyschema.models.visuotactile_memory import VisuotactileMemory
-from bodyschema.perception.approach import distance_and_direction
 from bodyschema.perception.markers import MarkerTracker
 from bodyschema.results import RunResult
 from bodyschema.rng import RngStreams
-from bodyschema.sensors.delay import TouchDelay
 
 __all__ = [
-    "Rig",
     "calibrate",
     "learn_bare_hand",
     "swing_stick",
@@ -60,61 +45,37 @@ __all__ = [
 ]
 
 
-@dataclass
-class Rig:
-    """The robot as every step drives it.
-
-    Attributes:
-        arm: The body, seen through the :class:`~.grading.Witness` (behaviours command it as the body).
-        tracker: The calibrated marker tracker.
-        cfg: The experiment's configuration.
-        zones: Radial zones of the hand's and the stick's reach (the experimenter's geometry).
-        sink: Receives rendered frames for the video, or ``None``.
-    """
-
-    arm: grading.Witness
-    tracker: MarkerTracker
-    cfg: ToolUseConfig
-    zones: Zones
-    sink: Callable[[np.ndarray], None] | None = None
-
-    @property
-    def dt(self) -> float:
-        """Control period, s."""
-        return self.cfg.timing.control_period_s
-
-    @property
-    def limits(self) -> np.ndarray:
-        """Joint limits, shape (2, 2), rad."""
-        return np.asarray(self.arm.joint_limits)
-
-    def place(self, theta: np.ndarray) -> None:
-        """Move the joints to ``theta`` without vision (between trials)."""
-        move_joints(self.arm, theta, control_dt=self.dt, duration_s=self.cfg.protocol.move_s)
-
-    def grade(self, rec: dict[str, Any]) -> grading.Truth:
-        """The simulator's truth of a record just made (its vision errors are kept for the metrics)."""
-        return self.arm.grade(rec)
-
-    def see(self) -> dict[str, np.ndarray]:
-        """The marker positions in the current camera frame, ``{name: (2,)}`` m."""
-        return self.tracker.positions(self.arm.camera_frame())
-
-    def streams(self, rec: dict[str, Any], point: str) -> tuple[np.ndarray, ...]:
-        """The memory's streams of a record for one seen point: ``t``, ``d``, ``phi``, ``touch``."""
-        d, phi = distance_and_direction(rec["vision"][point], rec["vision"]["target"])
-        return rec["t"], d, phi, rec["switches"].astype(float)
-
-
 # ------------------------------------------------------------------------- 0: calibration (sec. 4.1)
 def calibrate(arm: Any) -> MarkerTracker:
-    """Calibrate the camera to the body once, before the experiments, and track the body's markers."""
+    """Calibrate the camera to the body once, before the experiments, and track the body's markers.
+
+    "We pre-calculate the transformation from camera-centered coordinates to body-centered
+    coordinates ... using a set of perspective images collected with the camera before performing
+    the actual experiments" (sec. 4.1): the calibration marker is shown on a 7 x 7 grid of known
+    table positions and a homography is fitted to its pixel centroids.
+
+    Args:
+        arm: The body (through the witness).
+
+    Returns:
+        The tracker of the hand, stick-tip and target markers in body coordinates.
+    """
     return marker_tracker(arm, calibrate_camera(arm))
 
 
 # ------------------------------------------------------------------ 1: temporal integration (sec. 5)
-def _hand_reach(rig: Rig, mem: VisuotactileMemory, target: np.ndarray, phi: float) -> HandReach | None:
-    """Reach ``target`` from ``phi`` with the bare hand (simulated first) and learn the episode."""
+def _hand_reach(
+    rig: Rig, mem: VisuotactileMemory, target: np.ndarray, phi: float
+) -> records.HandReach | None:
+    """Reach ``target`` from ``phi`` with the bare hand (simulated first) and learn the episode.
+
+    The arm is placed where a Bezier path arrives along ``phi`` (target hidden meanwhile), the
+    target appears, the robot sees both, plans the path by internal simulation, rests ``still_s``
+    seen, then executes and keeps pressing ``hold_s``; the memory learns the rest and the reach.
+
+    Returns:
+        The reach, or ``None`` if no start posture or no executable path exists for ``phi``.
+    """
     arm, pr, cfg = rig.arm, rig.cfg.protocol, rig.cfg
     arm.hide_target()
     start = paths.approach_start(target, phi, pr.reach_start_m, pr.reach_offset_deg)
@@ -146,13 +107,27 @@ def _hand_reach(rig: Rig, mem: VisuotactileMemory, target: np.ndarray, phi: floa
     touched = grading.touched_with(rec, rig.grade(rec), "fingertip")
     t, d, phi_t, touch = rig.streams(concat_records(still, rec), "hand")
     stored = mem.learn_episode(t, d, phi_t, touch) > 0
-    return HandReach(float(phi), t, d, phi_t, touch, stored, touched)
+    return records.HandReach(float(phi), t, d, phi_t, touch, stored, touched)
 
 
 def learn_bare_hand(
     rig: Rig, mem: VisuotactileMemory, rng: np.random.Generator, ctx: registry.RunContext
-) -> HandLearning:
+) -> records.HandLearning:
     """Reach targets with the bare hand from every approach direction; the memory learns each episode.
+
+    "The hand reaches the target by approaching it from four different directions ... The robot
+    first simulates all movements, then selects a possible trajectory, and eventually executes the
+    movement ... Because the visual patterns are cluttered after contact, they are delayed by 1500
+    [msec], and then fed as learning signals to the associative memory" (sec. 5).
+
+    Args:
+        rig: The robot.
+        mem: The visuo-tactile memory (GNN + NNN), learning in place.
+        rng: Draws the targets within ``protocol.hand_target_rho`` / ``hand_target_deg``.
+        ctx: The run context (progress).
+
+    Returns:
+        The reaches planned and executed, with the memory's streams of each.
 
     Raises:
         ConfigError: If no reach gave the memory an episode (no touch): the bare-hand targets are
@@ -160,7 +135,7 @@ def learn_bare_hand(
     """
     pr = rig.cfg.protocol
     rig.arm.hold_stick(False)
-    out = HandLearning(planned=pr.hand_targets * len(pr.approach_deg))
+    out = records.HandLearning(planned=pr.hand_targets * len(pr.approach_deg))
     with ctx.phase("1 bare-hand reaching", total=out.planned) as ph:
         for _ in range(pr.hand_targets):
             rho = rng.uniform(*pr.hand_target_rho)
@@ -180,42 +155,26 @@ def learn_bare_hand(
 
 
 # ---------------------------------------------------- 2: stick swinging and rationalization (sec. 5)
-def _swing_across(
-    rig: Rig, setup: Swinging, delay_s: float, rng: np.random.Generator, judge: HitJudge, max_s: float
-) -> tuple[dict[str, Any], float, int]:
-    """Put the arm at the swing centre and the target in its path, then swing with touch ``delay_s`` late.
-
-    Returns:
-        The swing's record, the robot time it started, and the delay in control periods.
-    """
-    arm = rig.arm
-    arm.hide_target()
-    rig.place(setup.centre)
-    arm.set_target(setup.target)
-    start_s = arm.time
-    body = TouchDelay(arm, delay_s, rig.dt)
-    rec = babbling.swing_until_hits(
-        body,
-        rig.tracker,
-        rng,
-        rig.cfg.swing,
-        control_dt=rig.dt,
-        max_time_s=max_s,
-        theta_center=setup.centre,
-        n_hits=None,
-        on_step=judge,
-    )
-    return rec, start_s, body.delay_steps
-
-
 def swing_stick(
     rig: Rig, mem: VisuotactileMemory, rng: np.random.Generator, ctx: registry.RunContext
-) -> Swinging:
+) -> records.Swinging:
     """Hold the stick and swing it across a target only the stick reaches, judging each hit as it comes.
 
+    "When the robot accidentally hits the target with the tip of the stick, it obtains concurrent
+    tactile and visual information ... If the visual and tactile feedback is temporally consistent
+    with the stored information, the robot becomes 'aware' of the extension of its hand" (sec. 5).
     The swing stops at the first hit the memory attributes to the stick's tip (the stick is
     incorporated) or after ``protocol.swing_max_s``; touch lags vision by
     ``timing.visuotactile_delay_s`` (0: the robot's own timing).
+
+    Args:
+        rig: The robot.
+        mem: The memory learned in step 1.
+        rng: Draws the swings.
+        ctx: The run context.
+
+    Returns:
+        The swing's set-up (target, centre, start time) and every judged hit.
 
     Raises:
         ConfigError: If the swing target is out of the stick's reach.
@@ -234,13 +193,12 @@ def swing_stick(
         raise ConfigError(
             f"the swing target at {rho:.3f} m is out of the stick's reach; set protocol.swing_target_rho"
         )
-    setup = Swinging(target=target, centre=centre, start_s=0.0, times=[], judged=[])
+    setup = records.Swinging(target=target, centre=centre, start_s=0.0, times=[], judged=[])
     with ctx.phase("2 stick swinging", total=1) as ph:
         rig.arm.hold_stick(True)
         judge = HitJudge(mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, stop_on_tip=True)
-        rec, setup.start_s, _ = _swing_across(
-            rig, setup, cfg.timing.visuotactile_delay_s, rng, judge, pr.swing_max_s
-        )
+        delay_s = cfg.timing.visuotactile_delay_s
+        rec, setup.start_s, _ = rig.swing(target, centre, delay_s, rng, judge, pr.swing_max_s)
         rig.grade(rec)
         ph.advance()
     setup.times, setup.judged = judge.t, judge.decisions
@@ -249,12 +207,23 @@ def swing_stick(
 
 # ----------------------------------------------------- 2b: timing control (ours; "timing is crucial")
 def delay_touch(
-    rig: Rig, mem: VisuotactileMemory, setup: Swinging, streams: RngStreams, ctx: registry.RunContext
-) -> list[DelayTrial]:
+    rig: Rig, mem: VisuotactileMemory, setup: records.Swinging, streams: RngStreams, ctx: registry.RunContext
+) -> list[records.DelayTrial]:
     """Repeat the swing with touch delayed behind vision by each ``protocol.delay_sweep_s``.
 
     Hits delayed by ``protocol.decoy_min_delay_s`` or more, and hits on the stick's shaft, are
-    decoys the memory must reject (:mod:`.metrics` counts them).
+    decoys the memory must reject (:mod:`.metrics` counts them); whether a hit was at the tip is
+    graded from the simulator's contacts at the physical onset (the felt onset less the delay).
+
+    Args:
+        rig: The robot.
+        mem: The memory learned in step 1.
+        setup: Step 2's swing set-up (the same target and centre).
+        streams: The run's streams (a fresh ``delay-<k>`` stream for each delay).
+        ctx: The run context.
+
+    Returns:
+        One trial per delay.
     """
     cfg, pr = rig.cfg, rig.cfg.protocol
     delays = np.asarray(pr.delay_sweep_s, dtype=float)
@@ -264,12 +233,13 @@ def delay_touch(
             judge = HitJudge(
                 mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, max_judged=pr.hits_per_delay
             )
-            rec, _, lag = _swing_across(
-                rig, setup, float(delay), streams.fresh(f"delay-{k}"), judge, pr.delay_swing_max_s
+            rng = streams.fresh(f"delay-{k}")
+            rec, _, lag = rig.swing(
+                setup.target, setup.centre, float(delay), rng, judge, pr.delay_swing_max_s
             )
             truth = rig.grade(rec)
             trials.append(
-                DelayTrial(
+                records.DelayTrial(
                     delay_s=float(delay),
                     to_tip=[dec.source == "stick_tip" for _, dec, _ in judge.decisions],
                     at_tip=[
@@ -282,9 +252,23 @@ def delay_touch(
 
 
 def poke_decoys(
-    rig: Rig, mem: VisuotactileMemory, setup: Swinging, rng: np.random.Generator, ctx: registry.RunContext
+    rig: Rig,
+    mem: VisuotactileMemory,
+    setup: records.Swinging,
+    rng: np.random.Generator,
+    ctx: registry.RunContext,
 ) -> list[list[str | None]]:
     """The experimenter pushes the target into the still stick's shaft: touch no tracked point caused.
+
+    The switches close, but neither the hand nor the tip approached anything, so the memory must
+    not attribute the touch to the stick's tip.
+
+    Args:
+        rig: The robot.
+        mem: The memory learned in step 1.
+        setup: Step 2's swing set-up (the arm holds still at its centre).
+        rng: Draws where and from which side each push comes.
+        ctx: The run context.
 
     Returns:
         For each poke, the sources the memory gave the touches it felt (none must be the tip).
@@ -317,8 +301,25 @@ def poke_decoys(
 
 
 # ------------------------------------------------ 3: controller learning (sec. 4.3, 5; Figs. 13-14)
-def learn_controller(rig: Rig, rng: np.random.Generator, ctx: registry.RunContext) -> ControllerLearning:
-    """Joint babbling with the stick in free space; the perceptron learns J_c^-1 every 500 ms (eqs. 13-16)."""
+def learn_controller(
+    rig: Rig, rng: np.random.Generator, ctx: registry.RunContext
+) -> records.ControllerLearning:
+    """Joint babbling with the stick in free space; the perceptron learns J_c^-1 every 500 ms (eqs. 13-16).
+
+    "During the learning of the controller, the robot moved individually its joints for 25 [sec]
+    ... The resulting visual patterns dr_s[t] as well as the perceived movement dtheta[t] were fed
+    every 500 msec ... The experiment was repeated 50 times with a fixed learning coefficient"
+    (sec. 5).  Each episode starts from a posture that puts the tip within the stick's zone; vision
+    is rendered only at the 500 ms samples.
+
+    Args:
+        rig: The robot.
+        rng: Draws each episode's centre and its oscillations.
+        ctx: The run context.
+
+    Returns:
+        The learned J_c, the learning errors and the first episode's seen paths (Fig. 13).
+    """
     cfg, pr = rig.cfg, rig.cfg.protocol
     l1, l2 = cfg.arm.l1, cfg.arm.l2
     learner = JacobianLearner(cfg.jacobian)
@@ -349,12 +350,18 @@ def learn_controller(rig: Rig, rng: np.random.Generator, ctx: registry.RunContex
             if ep == 0:
                 first = {"hand": rec["vision"]["hand"][at], "tip": rec["vision"]["stick_tip"][at]}
             ph.advance()
-    return ControllerLearning(jc=learner.jc, errors=errors, hand=first["hand"], tip=first["tip"])
+    return records.ControllerLearning(jc=learner.jc, errors=errors, hand=first["hand"], tip=first["tip"])
 
 
 # -------------------------------------------------------- 4: reaching with hand or stick (Fig. 15)
-def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effector | None) -> TestReach:
-    """Simulate hand and stick reaches to ``target``, take the hand if it can, else the stick; execute."""
+def _test_reach(
+    rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effector | None
+) -> records.TestReach:
+    """Simulate hand and stick reaches to ``target``, take the hand if it can, else the stick; execute.
+
+    The arm starts at rest holding the stick; a target the camera cannot see is not reached. The
+    stick is removed for a hand reach, so only the chosen effector can touch.
+    """
     arm, cfg, pr = rig.arm, rig.cfg, rig.cfg.protocol
     arm.hide_target()
     arm.hold_stick(True)
@@ -392,13 +399,17 @@ def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effect
         )
         truth = rig.grade(rec)
     ok = grading.reach_succeeded(choice, zone, rec, truth)
-    return TestReach(target, zone, visible, dec, choice, rec, ok)
+    return records.TestReach(target, zone, visible, dec, choice, rec, ok)
 
 
 def reach_hand_or_stick(
     rig: Rig, jc: np.ndarray | None, rng: np.random.Generator, ctx: registry.RunContext
-) -> list[TestReach]:
+) -> list[records.TestReach]:
     """Reach each test target with the hand, the stick (through the learned ``jc``) or not at all.
+
+    "The robot was able to judge whether the target was reachable by the hand or if the stick had to
+    be employed. Here, it could successfully opt to use the tool and execute one of the possible
+    paths" (sec. 5, Fig. 15). The targets cycle through the zones hand, stick, stick, none.
 
     Args:
         rig: The robot.
@@ -421,13 +432,23 @@ def reach_hand_or_stick(
 # ---------------------------------------------------------------------------------------- the run
 @contextlib.contextmanager
 def _timed(timings: dict[str, float], name: str) -> Iterator[None]:
+    """Record the wall time of the block under ``name`` (s)."""
     t0 = time.perf_counter()
     yield
     timings[name] = time.perf_counter() - t0
 
 
 def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
-    """Execute the tool-use protocol (see the package docstring) and grade it."""
+    """Execute the tool-use protocol (see the package docstring) and grade it.
+
+    Args:
+        cfg: The experiment's configuration.
+        seed: The run seed (named streams: protocol, swing, delay-<k>, pokes, babbling, targets).
+        ctx: Progress callbacks and the video sink.
+
+    Returns:
+        The run's metrics and series; ``sim_time_s`` is the arm's clock (it is never reset).
+    """
     streams = RngStreams(seed)
     arm_cfg = apply_overrides(cfg.arm, {"stick_length": cfg.tool.length})  # the stick is tool.length
     timings: dict[str, float] = {}

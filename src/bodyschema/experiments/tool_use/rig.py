@@ -1,0 +1,109 @@
+"""The robot as the tool-use protocol drives it: the body (through the grading witness), its tracker
+and the experiment's settings, with the few moves several steps share (placing the arm, looking,
+swinging the stick across the target)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from bodyschema.behaviour import babbling
+from bodyschema.behaviour.hit_judge import HitJudge
+from bodyschema.behaviour.recording import move_joints
+from bodyschema.behaviour.workspace import Zones
+from bodyschema.experiments.tool_use import grading
+from bodyschema.experiments.tool_use.config import ToolUseConfig
+from bodyschema.perception.approach import distance_and_direction
+from bodyschema.perception.markers import MarkerTracker
+from bodyschema.sensors.delay import TouchDelay
+
+__all__ = ["Rig"]
+
+
+@dataclass
+class Rig:
+    """The robot as every step drives it.
+
+    Attributes:
+        arm: The body, seen through the :class:`~.grading.Witness` (behaviours command it as the body).
+        tracker: The calibrated marker tracker.
+        cfg: The experiment's configuration.
+        zones: Radial zones of the hand's and the stick's reach (the experimenter's geometry).
+        sink: Receives rendered frames for the video, or ``None``.
+    """
+
+    arm: grading.Witness
+    tracker: MarkerTracker
+    cfg: ToolUseConfig
+    zones: Zones
+    sink: Callable[[np.ndarray], None] | None = None
+
+    @property
+    def dt(self) -> float:
+        """Control period, s."""
+        return self.cfg.timing.control_period_s
+
+    @property
+    def limits(self) -> np.ndarray:
+        """Joint limits, shape (2, 2), rad."""
+        return np.asarray(self.arm.joint_limits)
+
+    def place(self, theta: np.ndarray) -> None:
+        """Move the joints to ``theta`` without vision (between trials)."""
+        move_joints(self.arm, theta, control_dt=self.dt, duration_s=self.cfg.protocol.move_s)
+
+    def grade(self, rec: dict[str, Any]) -> grading.Truth:
+        """The simulator's truth of a record just made (its vision errors are kept for the metrics)."""
+        return self.arm.grade(rec)
+
+    def see(self) -> dict[str, np.ndarray]:
+        """The marker positions in the current camera frame, ``{name: (2,)}`` m."""
+        return self.tracker.positions(self.arm.camera_frame())
+
+    def streams(self, rec: dict[str, Any], point: str) -> tuple[np.ndarray, ...]:
+        """The memory's streams of a record for one seen point: ``t``, ``d``, ``phi``, ``touch``."""
+        d, phi = distance_and_direction(rec["vision"][point], rec["vision"]["target"])
+        return rec["t"], d, phi, rec["switches"].astype(float)
+
+    def swing(
+        self,
+        target: np.ndarray,
+        centre: np.ndarray,
+        delay_s: float,
+        rng: np.random.Generator,
+        judge: HitJudge,
+        max_s: float,
+    ) -> tuple[dict[str, Any], float, int]:
+        """Put the arm at the swing centre and the target in its path, then swing with touch ``delay_s`` late.
+
+        Args:
+            target: Where the experimenter puts the target, shape (2,), m.
+            centre: The swing's centre posture, shape (2,), rad.
+            delay_s: Delay of touch behind vision, s (:class:`~bodyschema.sensors.delay.TouchDelay`).
+            rng: Draws the swings.
+            judge: Judges each hit as it comes, and says when to stop.
+            max_s: Longest swing, s of robot time.
+
+        Returns:
+            The swing's record, the robot time it started, and the delay in control periods.
+        """
+        self.arm.hide_target()
+        self.place(centre)
+        self.arm.set_target(target)
+        start_s = float(self.arm.time)
+        body = TouchDelay(self.arm, delay_s, self.dt)
+        rec = babbling.swing_until_hits(
+            body,
+            self.tracker,
+            rng,
+            self.cfg.swing,
+            control_dt=self.dt,
+            max_time_s=max_s,
+            theta_center=centre,
+            n_hits=None,
+            on_step=judge,
+        )
+        return rec, start_s, body.delay_steps
