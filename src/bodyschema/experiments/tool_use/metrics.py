@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.experiments.tool_use import grading
+import bodyschema.experiments.tool_use.grading as grading
 from bodyschema.experiments.tool_use.config import ToolUseConfig
 from bodyschema.experiments.tool_use.records import (
     ControllerLearning,

@@ -14,6 +14,9 @@ from typing import Any
 
 import numpy as np
 
+import bodyschema.experiments.tool_use.grading as grading
+import bodyschema.experiments.tool_use.metrics as metrics
+import bodyschema.experiments.tool_use.records as records
 from bodyschema.behaviour import babbling, effectors, paths, poking, reaching
 from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
 from bodyschema.behaviour.hit_judge import HitJudge
@@ -23,7 +26,6 @@ from bodyschema.config import apply_overrides
 from bodyschema.embodiments.planar_arm import PlanarArm
 from bodyschema.errors import ConfigError
 from bodyschema.experiments import registry
-from bodyschema.experiments.tool_use import grading, metrics, records
 from bodyschema.experiments.tool_use.config import NAME, ToolUseConfig
 from bodyschema.experiments.tool_use.rig import Rig
 from bodyschema.models import kinematics

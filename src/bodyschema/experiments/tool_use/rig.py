@@ -10,11 +10,11 @@ from typing import Any
 
 import numpy as np
 
+import bodyschema.experiments.tool_use.grading as grading
 from bodyschema.behaviour import babbling
 from bodyschema.behaviour.hit_judge import HitJudge
 from bodyschema.behaviour.recording import move_joints
 from bodyschema.behaviour.workspace import Zones
-from bodyschema.experiments.tool_use import grading
 from bodyschema.experiments.tool_use.config import ToolUseConfig
 from bodyschema.perception.approach import distance_and_direction
 from bodyschema.perception.markers import MarkerTracker
