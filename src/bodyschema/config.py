@@ -12,16 +12,21 @@ any field by its dotted key::
 
 An unknown key or a bad value raises :class:`~bodyschema.errors.ConfigError` with one line naming the
 key, the value, what is allowed and the closest valid key.
+
+Rules every field obeys, whatever its own constraints: a number is finite (NaN and infinity are
+refused unless the field is declared with ``allow_nonfinite=True`` and says what infinity means); a
+list whose default is not empty must not be empty, and its numbers are finite too.
 """
 
 from __future__ import annotations
 
 import difflib
 import json
+import math
 from collections.abc import Iterable, Mapping
 from typing import Any, TypeVar
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
 
 from bodyschema.errors import ConfigError
 
@@ -42,6 +47,26 @@ class Config(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", validate_default=True)
 
+    @field_validator("*", mode="after")
+    @classmethod
+    def _finite_and_not_empty(cls, value: Any, info: ValidationInfo) -> Any:
+        name = info.field_name or ""
+        field = cls.model_fields.get(name)
+        schema = field.json_schema_extra if field is not None else None
+        extra = schema if isinstance(schema, dict) else {}
+        if extra.get("allow_nonfinite"):
+            return value
+        if _is_number(value) and not math.isfinite(float(value)):
+            raise ValueError("must be a finite number")
+        if isinstance(value, list | tuple):
+            default = field.get_default(call_default_factory=True) if field is not None else None
+            if not value and isinstance(default, list | tuple) and default:
+                raise ValueError("must not be empty: give at least one value, e.g. " + _show(list(default)))
+            for item in _leaves(value):
+                if _is_number(item) and not math.isfinite(float(item)):
+                    raise ValueError(f"every value must be a finite number, got {_show(item)}")
+        return value
+
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON-compatible data (nested dicts)."""
         return self.model_dump(mode="json")
@@ -53,6 +78,18 @@ class Config(BaseModel):
         return _validate(type(self), data)
 
 
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _leaves(value: Any) -> Iterable[Any]:
+    for item in value:
+        if isinstance(item, list | tuple):
+            yield from _leaves(item)
+        else:
+            yield item
+
+
 def param(
     default: Any,
     *,
@@ -60,6 +97,7 @@ def param(
     doc: str = "",
     symbol: str | None = None,
     paper: Any = None,
+    allow_nonfinite: bool = False,
     **constraints: Any,
 ) -> Any:
     """Declare a config field with its unit, meaning, paper symbol and paper value.
@@ -70,12 +108,15 @@ def param(
         doc: What the parameter means; where the paper is silent, the choice and its reason.
         symbol: The paper's symbol (e.g. ``"tau'"``).
         paper: The paper's value, when it differs from ``default`` or should be shown.
+        allow_nonfinite: Accept NaN and infinity (the doc must say what they mean).
         **constraints: Pydantic constraints (``gt``, ``ge``, ``lt``, ``le``, ...).
 
     Returns:
         A pydantic ``Field``.
     """
     extra = {"unit": unit, "symbol": symbol, "paper": paper}
+    if allow_nonfinite:
+        extra["allow_nonfinite"] = True
     return Field(default, description=doc, json_schema_extra=extra, **constraints)
 
 

@@ -83,11 +83,17 @@ def imports_of(source: str, module: str, is_package: bool) -> list[tuple[str, in
                 target = node.module or ""
             if target.split(".")[0] not in ("bodyschema", "mujoco"):
                 continue
-            if target == "bodyschema":  # `from bodyschema import x`: x is a module of the root
-                out += [(f"bodyschema.{a.name}", node.lineno) for a in node.names]
-            else:
-                out.append((target, node.lineno))
+            # `from pkg import x`: x may be a module of pkg (then the edge goes to it) or a name
+            # defined in pkg (then to pkg): :func:`resolve` decides against the package's modules.
+            out += [(f"{target}.{a.name}", node.lineno) for a in node.names]
     return out
+
+
+def resolve(target: str, modules: set[str] | dict[str, object]) -> str:
+    """The module an import of ``target`` loads: itself, or its package when it names an object."""
+    while target not in modules and "." in target:
+        target = target.rpartition(".")[0]
+    return target
 
 
 def violations(module: str, imported: list[tuple[str, int]]) -> list[str]:
@@ -122,7 +128,8 @@ def package_graph() -> dict[str, list[tuple[str, int]]]:
 
 def cycles(graph: dict[str, list[tuple[str, int]]]) -> list[list[str]]:
     """Import circles between modules (an edge to a package counts as one to its ``__init__``)."""
-    edges = {m: sorted({t for t, _ in deps if t in graph and t != m}) for m, deps in graph.items()}
+    resolved = {m: {resolve(t, graph) for t, _ in deps} for m, deps in graph.items()}
+    edges = {m: sorted(t for t in ts if t in graph and t != m) for m, ts in resolved.items()}
     found: list[list[str]] = []
     state: dict[str, int] = {}
     stack: list[str] = []
@@ -192,3 +199,15 @@ def test_cycle_finder_finds_a_circle() -> None:
     graph = {"a": [("b", 1)], "b": [("c", 1)], "c": [("a", 1)], "d": [("a", 1)]}
     assert any(set(c) == {"a", "b", "c"} for c in cycles(graph))
     assert cycles({"a": [("b", 1)], "b": []}) == []
+    # `from p import thing` inside p.m, where thing is defined in p's __init__ that imports p.m
+    source = "from bodyschema.x.p import thing\n"
+    graph = {
+        "bodyschema.x.p": [("bodyschema.x.p.m", 1)],
+        "bodyschema.x.p.m": imports_of(source, "bodyschema.x.p.m", is_package=False),
+    }
+    assert cycles(graph)
+    # `from p import m` where m is a module of p is an edge to the module, not a circle
+    graph["bodyschema.x.p.m"] = []
+    graph["bodyschema.x.p.n"] = imports_of("from bodyschema.x.p import m\n", "bodyschema.x.p.n", False)
+    graph["bodyschema.x.p"] = [("bodyschema.x.p.n", 1)]
+    assert cycles(graph) == []
