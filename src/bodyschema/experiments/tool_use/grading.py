@@ -9,7 +9,7 @@ in, what J_c a collinear stick truly has) is used here, and only here, for two t
   whether a stick hit was at the tip or on the shaft (:func:`tip_hit`), the true J_c
   (:func:`jc_theory`), the vision survey of the calibrated workspace (:func:`vision_error_survey`);
 * **the experimenter's set-up**: which zone each test target lies in, so the test has known
-  answers (:func:`test_targets`), and where the stick is when the experimenter pushes the target
+  answers (:func:`draw_test_targets`), and where the stick is when the experimenter pushes the target
   into its shaft (:func:`stick_pose`).
 
 Nothing returned here reaches the robot's perception, memory or controller: the protocol passes the
@@ -38,7 +38,7 @@ __all__ = [
     "touched_with",
     "tip_hit",
     "reach_succeeded",
-    "test_targets",
+    "draw_test_targets",
     "stick_pose",
     "jc_theory",
     "vision_error_survey",
@@ -167,7 +167,7 @@ def reach_succeeded(choice: str, zone: str, record: dict[str, Any] | None, truth
     return touched_with(record, truth, "fingertip" if choice == "hand" else "stick")
 
 
-def test_targets(
+def draw_test_targets(
     z: Zones,
     protocol: ProtocolConfig,
     l1: float,

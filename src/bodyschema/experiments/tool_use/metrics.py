@@ -11,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
-import bodyschema.experiments.tool_use.grading as grading
 from bodyschema.experiments.tool_use.config import ToolUseConfig
+from bodyschema.experiments.tool_use.grading import jc_theory
 from bodyschema.experiments.tool_use.records import (
     ControllerLearning,
     DelayTrial,
@@ -111,7 +111,7 @@ def timing_control(trials: list[DelayTrial], pokes: list[list[str | None]], deco
 
 def controller(rec: ControllerLearning | None, l2: float, stick: float) -> Out:
     """The learned J_c against the true one, and Fig. 13 (learning error at 2 Hz, first episode's paths)."""
-    theory = grading.jc_theory(l2, stick)
+    theory = jc_theory(l2, stick)
     m: dict[str, Any] = {
         "jc_learned": rec.jc if rec is not None else None,
         "jc_relative_error": relative_error(rec.jc, theory) if rec is not None else None,

@@ -14,9 +14,6 @@ from typing import Any
 
 import numpy as np
 
-import bodyschema.experiments.tool_use.grading as grading
-import bodyschema.experiments.tool_use.metrics as metrics
-import bodyschema.experiments.tool_use.records as records
 from bodyschema.behaviour import babbling, effectors, paths, poking, reaching
 from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
 from bodyschema.behaviour.hit_judge import HitJudge
@@ -27,6 +24,23 @@ from bodyschema.embodiments.planar_arm import PlanarArm
 from bodyschema.errors import ConfigError
 from bodyschema.experiments import registry
 from bodyschema.experiments.tool_use.config import NAME, ToolUseConfig
+from bodyschema.experiments.tool_use.grading import (
+    Witness,
+    draw_test_targets,
+    reach_succeeded,
+    stick_pose,
+    tip_hit,
+    touched_with,
+)
+from bodyschema.experiments.tool_use.metrics import assemble
+from bodyschema.experiments.tool_use.records import (
+    ControllerLearning,
+    DelayTrial,
+    HandLearning,
+    HandReach,
+    Swinging,
+    TestReach,
+)
 from bodyschema.experiments.tool_use.rig import Rig
 from bodyschema.models import kinematics
 from bodyschema.models.jacobian_learner import JacobianLearner, babbling_pairs
@@ -66,9 +80,7 @@ def calibrate(arm: Any) -> MarkerTracker:
 
 
 # ------------------------------------------------------------------ 1: temporal integration (sec. 5)
-def _hand_reach(
-    rig: Rig, mem: VisuotactileMemory, target: np.ndarray, phi: float
-) -> records.HandReach | None:
+def _hand_reach(rig: Rig, mem: VisuotactileMemory, target: np.ndarray, phi: float) -> HandReach | None:
     """Reach ``target`` from ``phi`` with the bare hand (simulated first) and learn the episode.
 
     The arm is placed where a Bezier path arrives along ``phi`` (target hidden meanwhile), the
@@ -106,15 +118,15 @@ def _hand_reach(
     still = run_commands(arm, rest, tracker=rig.tracker, control_dt=rig.dt, frame_sink=rig.sink)
     rig.grade(still)
     rec = reaching.execute(arm, plan, rig.tracker, control_dt=rig.dt, hold_s=pr.hold_s, frame_sink=rig.sink)
-    touched = grading.touched_with(rec, rig.grade(rec), "fingertip")
+    touched = touched_with(rec, rig.grade(rec), "fingertip")
     t, d, phi_t, touch = rig.streams(concat_records(still, rec), "hand")
     stored = mem.learn_episode(t, d, phi_t, touch) > 0
-    return records.HandReach(float(phi), t, d, phi_t, touch, stored, touched)
+    return HandReach(float(phi), t, d, phi_t, touch, stored, touched)
 
 
 def learn_bare_hand(
     rig: Rig, mem: VisuotactileMemory, rng: np.random.Generator, ctx: registry.RunContext
-) -> records.HandLearning:
+) -> HandLearning:
     """Reach targets with the bare hand from every approach direction; the memory learns each episode.
 
     "The hand reaches the target by approaching it from four different directions ... The robot
@@ -137,7 +149,7 @@ def learn_bare_hand(
     """
     pr = rig.cfg.protocol
     rig.arm.hold_stick(False)
-    out = records.HandLearning(planned=pr.hand_targets * len(pr.approach_deg))
+    out = HandLearning(planned=pr.hand_targets * len(pr.approach_deg))
     with ctx.phase("1 bare-hand reaching", total=out.planned) as ph:
         for _ in range(pr.hand_targets):
             rho = rng.uniform(*pr.hand_target_rho)
@@ -159,7 +171,7 @@ def learn_bare_hand(
 # ---------------------------------------------------- 2: stick swinging and rationalization (sec. 5)
 def swing_stick(
     rig: Rig, mem: VisuotactileMemory, rng: np.random.Generator, ctx: registry.RunContext
-) -> records.Swinging:
+) -> Swinging:
     """Hold the stick and swing it across a target only the stick reaches, judging each hit as it comes.
 
     "When the robot accidentally hits the target with the tip of the stick, it obtains concurrent
@@ -195,7 +207,7 @@ def swing_stick(
         raise ConfigError(
             f"the swing target at {rho:.3f} m is out of the stick's reach; set protocol.swing_target_rho"
         )
-    setup = records.Swinging(target=target, centre=centre, start_s=0.0, times=[], judged=[])
+    setup = Swinging(target=target, centre=centre, start_s=0.0, times=[], judged=[])
     with ctx.phase("2 stick swinging", total=1) as ph:
         rig.arm.hold_stick(True)
         judge = HitJudge(mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, stop_on_tip=True)
@@ -209,8 +221,8 @@ def swing_stick(
 
 # ----------------------------------------------------- 2b: timing control (ours; "timing is crucial")
 def delay_touch(
-    rig: Rig, mem: VisuotactileMemory, setup: records.Swinging, streams: RngStreams, ctx: registry.RunContext
-) -> list[records.DelayTrial]:
+    rig: Rig, mem: VisuotactileMemory, setup: Swinging, streams: RngStreams, ctx: registry.RunContext
+) -> list[DelayTrial]:
     """Repeat the swing with touch delayed behind vision by each ``protocol.delay_sweep_s``.
 
     Hits delayed by ``protocol.decoy_min_delay_s`` or more, and hits on the stick's shaft, are
@@ -241,12 +253,10 @@ def delay_touch(
             )
             truth = rig.grade(rec)
             trials.append(
-                records.DelayTrial(
+                DelayTrial(
                     delay_s=float(delay),
                     to_tip=[dec.source == "stick_tip" for _, dec, _ in judge.decisions],
-                    at_tip=[
-                        grading.tip_hit(truth, on - lag, pr.tip_contact_tol_m) for on, _, _ in judge.decisions
-                    ],
+                    at_tip=[tip_hit(truth, on - lag, pr.tip_contact_tol_m) for on, _, _ in judge.decisions],
                 )
             )
             ph.advance()
@@ -256,7 +266,7 @@ def delay_touch(
 def poke_decoys(
     rig: Rig,
     mem: VisuotactileMemory,
-    setup: records.Swinging,
+    setup: Swinging,
     rng: np.random.Generator,
     ctx: registry.RunContext,
 ) -> list[list[str | None]]:
@@ -282,7 +292,7 @@ def poke_decoys(
         for _ in range(pr.poke_decoys):
             rig.arm.hide_target()
             rig.place(setup.centre)
-            tip, hand = grading.stick_pose(rig.arm)  # the experimenter sees where the stick is
+            tip, hand = stick_pose(rig.arm)  # the experimenter sees where the stick is
             path = poking.poke_path(
                 tip, hand, rng, cfg.poke, stick_length=cfg.tool.length, contact_m=contact, control_dt=rig.dt
             )
@@ -303,9 +313,7 @@ def poke_decoys(
 
 
 # ------------------------------------------------ 3: controller learning (sec. 4.3, 5; Figs. 13-14)
-def learn_controller(
-    rig: Rig, rng: np.random.Generator, ctx: registry.RunContext
-) -> records.ControllerLearning:
+def learn_controller(rig: Rig, rng: np.random.Generator, ctx: registry.RunContext) -> ControllerLearning:
     """Joint babbling with the stick in free space; the perceptron learns J_c^-1 every 500 ms (eqs. 13-16).
 
     "During the learning of the controller, the robot moved individually its joints for 25 [sec]
@@ -352,13 +360,11 @@ def learn_controller(
             if ep == 0:
                 first = {"hand": rec["vision"]["hand"][at], "tip": rec["vision"]["stick_tip"][at]}
             ph.advance()
-    return records.ControllerLearning(jc=learner.jc, errors=errors, hand=first["hand"], tip=first["tip"])
+    return ControllerLearning(jc=learner.jc, errors=errors, hand=first["hand"], tip=first["tip"])
 
 
 # -------------------------------------------------------- 4: reaching with hand or stick (Fig. 15)
-def _test_reach(
-    rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effector | None
-) -> records.TestReach:
+def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effector | None) -> TestReach:
     """Simulate hand and stick reaches to ``target``, take the hand if it can, else the stick; execute.
 
     The arm starts at rest holding the stick; a target the camera cannot see is not reached. The
@@ -400,13 +406,13 @@ def _test_reach(
             frame_sink=rig.sink,
         )
         truth = rig.grade(rec)
-    ok = grading.reach_succeeded(choice, zone, rec, truth)
-    return records.TestReach(target, zone, visible, dec, choice, rec, ok)
+    ok = reach_succeeded(choice, zone, rec, truth)
+    return TestReach(target, zone, visible, dec, choice, rec, ok)
 
 
 def reach_hand_or_stick(
     rig: Rig, jc: np.ndarray | None, rng: np.random.Generator, ctx: registry.RunContext
-) -> list[records.TestReach]:
+) -> list[TestReach]:
     """Reach each test target with the hand, the stick (through the learned ``jc``) or not at all.
 
     "The robot was able to judge whether the target was reachable by the hand or if the stick had to
@@ -421,7 +427,7 @@ def reach_hand_or_stick(
     """
     cfg = rig.cfg
     l1, l2 = cfg.arm.l1, cfg.arm.l2
-    targets, zone = grading.test_targets(rig.zones, cfg.protocol, l1, l2, cfg.tool.length, rig.limits, rng)
+    targets, zone = draw_test_targets(rig.zones, cfg.protocol, l1, l2, cfg.tool.length, rig.limits, rng)
     stick = effectors.tool_effector(l1, l2, jc) if jc is not None else None
     trials = []
     with ctx.phase("4 reaching: hand or stick", total=len(targets)) as ph:
@@ -455,7 +461,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     arm_cfg = apply_overrides(cfg.arm, {"stick_length": cfg.tool.length})  # the stick is tool.length
     timings: dict[str, float] = {}
     with PlanarArm(arm_cfg) as body:
-        arm = grading.Witness(body)
+        arm = Witness(body)
         with _timed(timings, "calibration"), ctx.phase("camera calibration", total=1) as ph:
             tracker = calibrate(arm)
             ph.advance()
@@ -474,7 +480,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         with _timed(timings, "tool_reaching"):
             tests = reach_hand_or_stick(rig, controller.jc if controller else None, streams["targets"], ctx)
         sim_time = arm.time  # the arm is never reset: its clock is the run's robot time
-    m, series = metrics.assemble(cfg, hand, swing, delays, pokes, controller, tests, arm.vision_errors())
+    m, series = assemble(cfg, hand, swing, delays, pokes, controller, tests, arm.vision_errors())
     return RunResult(
         experiment=NAME,
         seed=seed,

@@ -10,12 +10,12 @@ from typing import Any
 
 import numpy as np
 
-import bodyschema.experiments.tool_use.grading as grading
 from bodyschema.behaviour import babbling
 from bodyschema.behaviour.hit_judge import HitJudge
 from bodyschema.behaviour.recording import move_joints
 from bodyschema.behaviour.workspace import Zones
 from bodyschema.experiments.tool_use.config import ToolUseConfig
+from bodyschema.experiments.tool_use.grading import Truth, Witness
 from bodyschema.perception.approach import distance_and_direction
 from bodyschema.perception.markers import MarkerTracker
 from bodyschema.sensors.delay import TouchDelay
@@ -28,14 +28,14 @@ class Rig:
     """The robot as every step drives it.
 
     Attributes:
-        arm: The body, seen through the :class:`~.grading.Witness` (behaviours command it as the body).
+        arm: The body, seen through the :class:`~.Witness` (behaviours command it as the body).
         tracker: The calibrated marker tracker.
         cfg: The experiment's configuration.
         zones: Radial zones of the hand's and the stick's reach (the experimenter's geometry).
         sink: Receives rendered frames for the video, or ``None``.
     """
 
-    arm: grading.Witness
+    arm: Witness
     tracker: MarkerTracker
     cfg: ToolUseConfig
     zones: Zones
@@ -55,7 +55,7 @@ class Rig:
         """Move the joints to ``theta`` without vision (between trials)."""
         move_joints(self.arm, theta, control_dt=self.dt, duration_s=self.cfg.protocol.move_s)
 
-    def grade(self, rec: dict[str, Any]) -> grading.Truth:
+    def grade(self, rec: dict[str, Any]) -> Truth:
         """The simulator's truth of a record just made (its vision errors are kept for the metrics)."""
         return self.arm.grade(rec)
 
