@@ -8,7 +8,7 @@ curvature) and ``action-mirroring`` (a humanoid finds its own arm and mirrors a 
 The public API is small::
 
     import bodyschema
-    bodyschema.experiments()                 # registered experiment names
+    bodyschema.experiment_names()            # registered experiment names
     result, folder = bodyschema.run("tool-use", seed=0, quick=True)
 
 Importing the package registers its Gymnasium environments (Gymnasium 1.x's ``gym.register_envs``
@@ -46,13 +46,13 @@ __all__ = [
     "UnknownNameError",
     "RngStreams",
     "envs",
-    "experiments",
+    "experiment_names",
     "run",
 ]
 
 
-def experiments() -> list[str]:
-    """Names of the registered experiments."""
+def experiment_names() -> list[str]:
+    """Names of the registered experiments (``bodyschema.experiments`` is the subpackage)."""
     return registry.names()
 
 

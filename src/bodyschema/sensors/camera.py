@@ -33,6 +33,20 @@ __all__ = ["Camera"]
 _FOREIGN: list[Any] = []
 
 
+def _option_fields(opt: Any) -> dict[str, Any]:
+    """The fields of a ``mujoco.MjvOption`` (which does not pickle) as arrays and numbers."""
+    out: dict[str, Any] = {}
+    for name in dir(opt):
+        if name.startswith("_"):
+            continue
+        value = getattr(opt, name)
+        if isinstance(value, np.ndarray):
+            out[name] = value.copy()
+        elif isinstance(value, int | float) and not isinstance(value, bool):
+            out[name] = value
+    return out
+
+
 class Camera:
     """Renders one named fixed camera of a model.
 
@@ -147,10 +161,22 @@ class Camera:
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
         state["_renderer"] = None  # a GL context does not travel between processes
+        opt = state.pop("scene_option")
+        state["_scene_option"] = None if opt is None else _option_fields(opt)
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
+        saved = state.pop("_scene_option")
         self.__dict__.update(state)
+        self.scene_option = None
+        if saved is not None:
+            opt = mujoco.MjvOption()
+            for name, value in saved.items():
+                if isinstance(value, np.ndarray):
+                    getattr(opt, name)[:] = value
+                else:
+                    setattr(opt, name, value)
+            self.scene_option = opt
         self._pid = os.getpid()
 
     def __enter__(self) -> Camera:

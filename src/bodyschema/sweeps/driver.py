@@ -33,6 +33,7 @@ from typing import Any
 
 from bodyschema.errors import InputError
 from bodyschema.experiments import registry
+from bodyschema.plots.sweep import sweep_figures
 from bodyschema.results import atomic_write_text, is_complete
 from bodyschema.results.store import read_fingerprint, staging_folder
 from bodyschema.results.sweep import Cell, find_sweeps, manifest_path
@@ -191,77 +192,21 @@ def run_sweep(
         InputError: If another driver holds the sweep folder, or the backend cannot start.
     """
     t0 = time.perf_counter()
-    spec = registry.get(plan.experiment)
     be = backend if isinstance(backend, Backend) else make_backend(backend, workers, address)
     outcome = SweepOutcome(plan)
-    root, exp_dir = plan.root, plan.root / plan.experiment
-    module = spec_module(spec)
-    with _lock(exp_dir):
-        todo = []
-        for idx, cell in enumerate(plan.cells):
-            folder = cell.folder(root)
-            state = cell_state(plan, cell)
-            if state == "complete" or (state == "stale" and keep_stale):
-                outcome.skipped.append(cell)
-                outcome.kept_stale += state == "stale"
-                continue
-            outcome.stale += state == "stale"
-            shutil.rmtree(staging_folder(folder), ignore_errors=True)
-            todo.append(
-                CellTask(
-                    index=idx,
-                    experiment=plan.experiment,
-                    seed=cell.seed,
-                    overrides=tuple(plan.overrides(cell)),
-                    quick=plan.quick,
-                    folder=str(folder.resolve()),
-                    spec_module=module,
-                    sys_path=tuple(sys.path),
-                )
-            )
+    with _lock(plan.root / plan.experiment):
+        todo = _tasks(plan, outcome, keep_stale)
         _write_manifest(plan, [], be.name, "running")
         if progress and console is not None:
             prog, update = _progress(console, len(plan.cells), len(outcome.skipped))
         else:
             prog, update = contextlib.nullcontext(), _NullProgress().update
         inflight: dict[Any, CellTask] = {}
-        attempts: dict[int, int] = {}
         interrupted = False
         try:
             # Nothing to run: do not start a pool or a Ray for it.
             with prog, be if todo else contextlib.nullcontext():
-                queue = deque(todo)
-                while queue or inflight:
-                    while queue and len(inflight) < be.workers:
-                        task = queue.popleft()
-                        inflight[be.submit(task)] = task
-                    update(running=len(inflight))
-                    for handle in be.wait(list(inflight), POLL_S):
-                        task = inflight.pop(handle)
-                        cell = plan.cells[task.index]
-                        try:
-                            res = be.result(handle)
-                        except WorkerLost as exc:
-                            attempts[task.index] = attempts.get(task.index, 0) + 1
-                            if attempts[task.index] < 2:
-                                queue.appendleft(task)
-                                continue
-                            res = CellOutcome(
-                                task.index,
-                                False,
-                                f"WorkerLost: the worker process died twice running this cell ({exc})",
-                            )
-                        if res.ok:
-                            outcome.ran.append(cell)
-                        else:
-                            outcome.failures.append(Failure(cell, res.error, res.traceback))
-                        if on_done is not None:
-                            on_done(cell, res)
-                        update(
-                            completed=len(outcome.skipped) + len(outcome.ran) + len(outcome.failures),
-                            failed=len(outcome.failures),
-                            running=len(inflight),
-                        )
+                _drive(plan, be, todo, inflight, outcome, update, on_done)
         except KeyboardInterrupt:
             interrupted = True
             raise
@@ -275,9 +220,78 @@ def run_sweep(
     return outcome
 
 
-def _finish(plan: SweepPlan, outcome: SweepOutcome) -> None:
-    from bodyschema.plots.sweep import sweep_figures
+def _tasks(plan: SweepPlan, outcome: SweepOutcome, keep_stale: bool) -> list[CellTask]:
+    """The cells to run, as worker tasks; complete cells (and stale ones, if kept) are skipped."""
+    module = spec_module(registry.get(plan.experiment))
+    todo = []
+    for idx, cell in enumerate(plan.cells):
+        folder = cell.folder(plan.root)
+        state = cell_state(plan, cell)
+        if state == "complete" or (state == "stale" and keep_stale):
+            outcome.skipped.append(cell)
+            outcome.kept_stale += state == "stale"
+            continue
+        outcome.stale += state == "stale"
+        shutil.rmtree(staging_folder(folder), ignore_errors=True)
+        todo.append(
+            CellTask(
+                index=idx,
+                experiment=plan.experiment,
+                seed=cell.seed,
+                overrides=tuple(plan.overrides(cell)),
+                quick=plan.quick,
+                folder=str(folder.resolve()),
+                spec_module=module,
+                sys_path=tuple(sys.path),
+            )
+        )
+    return todo
 
+
+def _drive(
+    plan: SweepPlan,
+    be: Backend,
+    todo: list[CellTask],
+    inflight: dict[Any, CellTask],
+    outcome: SweepOutcome,
+    update: Callable[..., None],
+    on_done: Callable[[Cell, CellOutcome], None] | None,
+) -> None:
+    """Keep the backend's workers busy until every task has an outcome (a lost worker: one retry)."""
+    attempts: dict[int, int] = {}
+    queue = deque(todo)
+    while queue or inflight:
+        while queue and len(inflight) < be.workers:
+            task = queue.popleft()
+            inflight[be.submit(task)] = task
+        update(running=len(inflight))
+        for handle in be.wait(list(inflight), POLL_S):
+            task = inflight.pop(handle)
+            cell = plan.cells[task.index]
+            try:
+                res = be.result(handle)
+            except WorkerLost as exc:
+                attempts[task.index] = attempts.get(task.index, 0) + 1
+                if attempts[task.index] < 2:
+                    queue.appendleft(task)
+                    continue
+                res = CellOutcome(
+                    task.index, False, f"WorkerLost: the worker process died twice running this cell ({exc})"
+                )
+            if res.ok:
+                outcome.ran.append(cell)
+            else:
+                outcome.failures.append(Failure(cell, res.error, res.traceback))
+            if on_done is not None:
+                on_done(cell, res)
+            update(
+                completed=len(outcome.skipped) + len(outcome.ran) + len(outcome.failures),
+                failed=len(outcome.failures),
+                running=len(inflight),
+            )
+
+
+def _finish(plan: SweepPlan, outcome: SweepOutcome) -> None:
     outcome.summary, outcome.aggregate = write_tables(plan.root)
     keys = [k for k, _ in plan.vary]
     for rec in find_sweeps(plan.root):

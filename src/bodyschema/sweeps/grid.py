@@ -149,6 +149,21 @@ def parse_vary(text: str) -> tuple[str, tuple[Any, ...]]:
     return key, values
 
 
+def _held_values(base: Any, key: str, values: Sequence[Any]) -> tuple[Any, ...]:
+    """The values of ``--vary key`` as the config holds them, each validated, none repeated."""
+    held = []
+    for v in values:
+        try:
+            cfg = apply_overrides(base, {key: v})
+        except ConfigError as exc:
+            raise ConfigError(f"--vary {key}: {exc}") from None
+        held.append(flatten(cfg)[key])
+    for i, v in enumerate(held):
+        if any(same_value(v, w) for w in held[:i]):
+            raise InputError(f"--vary {key}: value {value_text(v)} is repeated; give it once")
+    return tuple(held)
+
+
 def plan_sweep(
     experiment: str,
     vary: Sequence[str] = (),
@@ -194,19 +209,7 @@ def plan_sweep(
     if clash:
         k = sorted(clash)[0]
         raise InputError(f"{k}: both --set and --vary; keep it in one of them")
-    normalised: list[tuple[str, tuple[Any, ...]]] = []
-    for key, values in parsed:
-        held = []
-        for v in values:
-            try:
-                cfg = apply_overrides(base, {key: v})
-            except ConfigError as exc:
-                raise ConfigError(f"--vary {key}: {exc}") from None
-            held.append(flatten(cfg)[key])
-        for i, v in enumerate(held):
-            if any(same_value(v, w) for w in held[:i]):
-                raise InputError(f"--vary {key}: value {value_text(v)} is repeated; give it once")
-        normalised.append((key, tuple(held)))
+    normalised = [(key, _held_values(base, key, values)) for key, values in parsed]
     defaults = flatten(build_config(spec.name, (), quick))
     with_sets = flatten(base)
     fixed = tuple((k, with_sets[k]) for k in dict.fromkeys(parse_assignment(s)[0] for s in sets))
