@@ -59,6 +59,10 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
     return [save_figure(fig, Path(folder) / "series.png")]
 
 
+def estimate(cfg: SyntheticConfig) -> registry.Estimate:
+    return registry.Estimate(robot_time_s=float(cfg.steps), memory_bytes=16.0 * cfg.steps, drivers=("steps",))
+
+
 SPEC = registry.ExperimentSpec(
     name=NAME,
     title="A synthetic experiment",
@@ -73,6 +77,7 @@ SPEC = registry.ExperimentSpec(
     ),
     paper={"value": 1.0},
     quick={"steps": 5},
+    estimate=estimate,
 )
 
 

@@ -9,12 +9,16 @@ Messages follow one pattern: what was given, what was expected, how to fix it.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 __all__ = [
     "BodySchemaError",
     "ConfigError",
     "InputError",
     "SensorError",
     "UnknownNameError",
+    "ProtocolError",
+    "ResourceError",
 ]
 
 
@@ -39,3 +43,24 @@ class InputError(BodySchemaError):
 
 class SensorError(BodySchemaError, RuntimeError):
     """A sensor produced a value the pipeline cannot use (e.g. NaN or inf)."""
+
+
+class ProtocolError(BodySchemaError, RuntimeError):
+    """A protocol step could not do its work with the settings given.
+
+    Args:
+        step: The step that failed, as the experiment names it (``"hand learning"``).
+        reason: What went wrong (``"no bare-hand reach touched the target"``).
+        settings: The dotted config keys that feed the step, for the user to look at.
+    """
+
+    def __init__(self, step: str, reason: str, settings: Sequence[str] = ()) -> None:
+        self.step = step
+        self.reason = reason
+        self.settings = tuple(settings)
+        feed = f" (settings that feed it: {', '.join(self.settings)})" if self.settings else ""
+        super().__init__(f"{step}: {reason}{feed}")
+
+
+class ResourceError(BodySchemaError):
+    """A run would need more of this machine (memory) than it has."""

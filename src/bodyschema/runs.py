@@ -26,6 +26,7 @@ from typing import Any
 from bodyschema import plots
 from bodyschema._version import __version__
 from bodyschema.config import Config, apply_overrides, flatten, parse_assignment
+from bodyschema.errors import ResourceError
 from bodyschema.experiments import registry
 from bodyschema.results import RunResult, atomic_path, is_complete, load_run, save_run
 from bodyschema.results.naming import config_label
@@ -40,7 +41,10 @@ from bodyschema.results.store import (
     write_error,
 )
 
-__all__ = ["build_config", "execute", "command_line", "RunPlan", "plan_run", "run_folder"]
+__all__ = [
+    "build_config", "execute", "command_line", "RunPlan", "plan_run", "run_folder", "check_resources",
+    "available_memory_bytes",
+]
 
 
 def build_config(name: str, overrides: Iterable[str] = (), quick: bool = False) -> Config:
@@ -85,12 +89,44 @@ class RunPlan:
         folder: The run folder.
         state: ``"new"`` (nothing there), ``"complete"`` (done with the same fingerprint: reused),
             ``"stale"`` (done with another fingerprint: moved aside first) or ``"incomplete"``.
+        estimate: The experiment's estimate of robot time and memory (``None`` if it gives none).
     """
 
     config: Config
     fingerprint: str
     folder: Path
     state: str
+    estimate: registry.Estimate | None = None
+
+
+def available_memory_bytes() -> float:
+    """Memory this machine can give a new run now (``MemAvailable``; all of RAM where unknown)."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return float("inf")
+
+
+def check_resources(name: str, estimate: registry.Estimate, available: float | None = None) -> None:
+    """Refuse a run whose estimated memory does not fit this machine.
+
+    Raises:
+        ResourceError: One line with what it would need, what there is, and the settings to lower.
+    """
+    have = available_memory_bytes() if available is None else available
+    if estimate.memory_bytes > have:
+        lower = f"; lower {', '.join(estimate.drivers)}" if estimate.drivers else ""
+        raise ResourceError(
+            f"{name}: these settings need about {estimate.memory_bytes / 2**30:.3g} GiB of memory and this "
+            f"machine has {have / 2**30:.3g} GiB available{lower}"
+        )
 
 
 def plan_run(
@@ -102,7 +138,14 @@ def plan_run(
     out: str | os.PathLike[str] = "results",
     folder: str | os.PathLike[str] | None = None,
 ) -> RunPlan:
-    """Validate a run's settings and find its folder and state; nothing runs, nothing is written."""
+    """Validate a run's settings, estimate what it needs and find its folder and state.
+
+    Nothing runs and nothing is written.
+
+    Raises:
+        ConfigError: A setting is invalid.
+        ResourceError: The run would not fit this machine's memory.
+    """
     spec = registry.get(name)
     cfg = build_config(spec.name, overrides, quick)
     fp = fingerprint(cfg.to_dict())
@@ -117,7 +160,10 @@ def plan_run(
         state = "complete" if read_fingerprint(folder) == fp else "stale"
     else:
         state = "incomplete" if folder.exists() else "new"
-    return RunPlan(cfg, fp, folder, state)
+    estimate = spec.estimate(cfg) if spec.estimate is not None else None
+    if estimate is not None:
+        check_resources(spec.name, estimate)
+    return RunPlan(cfg, fp, folder, state, estimate)
 
 
 def execute(

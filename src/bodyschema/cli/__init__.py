@@ -169,6 +169,11 @@ def _run_one(
         console.print(f"{name} seed {seed}: already complete in {plan.folder} (same code and settings; "
                       "--overwrite runs it again)")
         return load_run(plan.folder, series=False)
+    if plan.estimate is not None:
+        console.print(
+            f"{name} seed {seed}: about {plan.estimate.robot_time_s:.0f} s of robot time and "
+            f"{plan.estimate.memory_bytes / 2**20:.0f} MiB of memory (estimated from the settings)"
+        )
     if plan.state == "stale":
         console.print(f"{plan.folder} holds a run of other code or settings: it is kept beside the new one "
                       f"as {plan.folder.name}.stale-<fingerprint>")

@@ -30,6 +30,7 @@ from bodyschema.results import RunResult
 
 __all__ = [
     "Comparison",
+    "Estimate",
     "ExperimentSpec",
     "SweepPreset",
     "Phase",
@@ -92,6 +93,21 @@ class Comparison:
 
 
 @dataclass(frozen=True)
+class Estimate:
+    """What a run will need, estimated from its settings before it starts.
+
+    Attributes:
+        robot_time_s: Simulated robot time the protocol covers, s.
+        memory_bytes: Peak memory the run allocates beyond the interpreter and libraries, bytes.
+        drivers: The dotted config keys that drive the estimate most (named when a run is refused).
+    """
+
+    robot_time_s: float
+    memory_bytes: float
+    drivers: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
 class SweepPreset:
     """A named sweep of one experiment: ``bodyschema sweep EXPERIMENT --preset NAME``.
 
@@ -124,6 +140,8 @@ class ExperimentSpec:
         paper: The paper's values keyed like ``metrics`` (written to ``metrics.json``).
         quick: Dotted-key overrides of the ``--quick`` preset (small enough for the test suite).
         sweep_presets: The papers' named sweeps of this experiment.
+        estimate: ``estimate(config) -> Estimate``: robot time and memory from the settings, checked
+            before a run starts (``None``: not estimated).
     """
 
     name: str
@@ -137,6 +155,7 @@ class ExperimentSpec:
     paper: Mapping[str, Any] = field(default_factory=dict)
     quick: Mapping[str, Any] = field(default_factory=dict)
     sweep_presets: tuple[SweepPreset, ...] = ()
+    estimate: Callable[[Any], Estimate] | None = None
 
 
 class Phase:
