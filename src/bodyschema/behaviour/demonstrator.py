@@ -30,13 +30,38 @@ class DemonstratorStyle(Config):
     speed_scale: float = param(
         1.0, doc="speed of the demonstrator relative to the robot's synergies", gt=0, le=4
     )
-    speed_jitter: float = param(0.15, doc="log-normal spread of each trial's speed", ge=0)
-    path_jitter: float = param(0.03, unit="m", doc="largest way-point displacement per transport", ge=0)
-    start_jitter: float = param(0.02, unit="m", doc="largest displacement of the start position", ge=0)
-    aim_jitter: float = param(
-        0.008, unit="m", doc="largest error of where it grasps, places and pushes", ge=0
+    speed_jitter: float = param(
+        0.15,
+        doc="log-normal spread of each trial's speed; at most 1 (a factor e either way, one trial in "
+        "twenty beyond 7x)",
+        ge=0,
+        le=1.0,
     )
-    pull: float = param(0.17, unit="m", doc="how far towards itself it pulls an object in a take", gt=0)
+    path_jitter: float = param(
+        0.03,
+        unit="m",
+        doc="largest way-point displacement per transport; at most 0.15 m (half the table's depth)",
+        ge=0,
+        le=0.15,
+    )
+    start_jitter: float = param(
+        0.02, unit="m", doc="largest displacement of the start position; at most 0.1 m", ge=0, le=0.1
+    )
+    aim_jitter: float = param(
+        0.008,
+        unit="m",
+        doc="largest error of where it grasps, places and pushes; at most 0.05 m (an object's size: "
+        "beyond, it misses every object)",
+        ge=0,
+        le=0.05,
+    )
+    pull: float = param(
+        0.17,
+        unit="m",
+        doc="how far towards itself it pulls an object in a take; at most 0.3 m (its arm's reach)",
+        gt=0,
+        le=0.3,
+    )
 
 
 def demonstrator_controller(

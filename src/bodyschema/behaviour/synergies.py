@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from pydantic import model_validator
 
 from bodyschema.behaviour.profiles import min_jerk
 from bodyschema.config import Config, param
@@ -156,28 +157,84 @@ class SynergyTiming(Config):
         0.25,
         unit="m/s",
         doc="grasp-point travel speed of the synergies, in synergy coordinates per second (m/s for "
-        "metric ones)",
+        "metric ones); at most 2 m/s, faster than a human arm moves an object",
         gt=0,
+        le=2.0,
     )
-    min_duration: float = param(0.35, unit="s", doc="shortest movement", gt=0)
-    approach_height: float = param(0.11, unit="m", doc="height of the way point above a target", gt=0)
+    min_duration: float = param(
+        0.35,
+        unit="s",
+        doc="shortest movement; at most 5 s (a code then lasts longer than a clip)",
+        gt=0,
+        le=5.0,
+    )
+    approach_height: float = param(
+        0.11,
+        unit="m",
+        doc="height of the way point above a target; at most 0.3 m (the arm's reach above the table)",
+        gt=0,
+        le=0.3,
+    )
     grasp_height: float = param(
-        0.03, unit="m", doc="height of the grasp point when grasping on the table", gt=0
+        0.03,
+        unit="m",
+        doc="height of the grasp point when grasping on the table; below approach_height, at most 0.15 m",
+        gt=0,
+        le=0.15,
     )
     place_height: float = param(
-        0.035, unit="m", doc="height of the grasp point when setting a held object down", gt=0
+        0.035,
+        unit="m",
+        doc="height of the grasp point when setting a held object down; below approach_height, at most "
+        "0.15 m",
+        gt=0,
+        le=0.15,
     )
-    grip_time: float = param(0.5, unit="s", doc="time the fingers take to close", gt=0)
-    release_time: float = param(0.35, unit="s", doc="time the fingers take to open", gt=0)
-    settle: float = param(0.15, unit="s", doc="pause after each code", ge=0)
-    open_width: float = param(0.05, unit="m", doc="finger slide position when open", gt=0)
-    squeeze: float = param(0.02, unit="m", doc="how far the grip reflex presses past the contact", ge=0)
+    grip_time: float = param(0.5, unit="s", doc="time the fingers take to close; at most 5 s", gt=0, le=5.0)
+    release_time: float = param(
+        0.35, unit="s", doc="time the fingers take to open; at most 5 s", gt=0, le=5.0
+    )
+    settle: float = param(0.15, unit="s", doc="pause after each code; at most 5 s", ge=0, le=5.0)
+    open_width: float = param(
+        0.05,
+        unit="m",
+        doc="finger slide position when open; at most 0.07 m, the end of the finger slides' range",
+        gt=0,
+        le=0.07,
+    )
+    squeeze: float = param(
+        0.02,
+        unit="m",
+        doc="how far the grip reflex presses past the contact; at most 0.05 m (the slides' servo "
+        "then presses with its full force)",
+        ge=0,
+        le=0.05,
+    )
     touch_threshold: float = param(
-        0.05, unit="N", symbol="T_i", doc="finger activation T_i (eq. 12) that counts as touch", gt=0
+        0.05,
+        unit="N",
+        symbol="T_i",
+        doc="finger activation T_i (eq. 12) that counts as touch; at most 6 N, the finger servos' "
+        "largest force (a higher threshold is never reached)",
+        gt=0,
+        le=6.0,
     )
     push_offset: float = param(
-        0.07, unit="m", doc="how far behind a target the hand comes down before pushing it", ge=0
+        0.07,
+        unit="m",
+        doc="how far behind a target the hand comes down before pushing it; at most 0.2 m",
+        ge=0,
+        le=0.2,
     )
+
+    @model_validator(mode="after")
+    def _heights(self) -> SynergyTiming:
+        if max(self.grasp_height, self.place_height) >= self.approach_height:
+            raise ValueError(
+                f"grasp_height={self.grasp_height:g} and place_height={self.place_height:g} must be below "
+                f"approach_height={self.approach_height:g} (the way point is above the target)"
+            )
+        return self
 
 
 @dataclass

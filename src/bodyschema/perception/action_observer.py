@@ -54,34 +54,79 @@ class ObserverConfig(Config):
         0.1, doc="initial/final part of each profile used by the vision code", paper=0.1, gt=0, le=0.5
     )
     effector_threshold: float = param(
-        0.5, doc="threshold of target-effector (normalised distance)", paper=0.5, gt=0
+        0.5,
+        doc="threshold of target-effector (normalised distance; at most 2, the image's diameter)",
+        paper=0.5,
+        gt=0,
+        le=2.0,
     )
     side_threshold: float = param(
-        0.85, doc="threshold of target-near and target-far (normalised distance)", paper=0.85, gt=0
+        0.85,
+        doc="threshold of target-near and target-far (normalised distance; at most 2, as above)",
+        paper=0.85,
+        gt=0,
+        le=2.0,
     )
     side_radius: float = param(
-        1.0, doc="distance of the near/far points from the image centre (corner distance 1)", gt=0
+        1.0,
+        doc="distance of the near/far points from the image centre (corner distance 1); at most 2 "
+        "(beyond, every target is far from both)",
+        gt=0,
+        le=2.0,
     )
     start_distance: float = param(
-        0.9, symbol="d_e", doc="d_e below which an observation starts (paper: 'a threshold')", gt=0
+        0.9,
+        symbol="d_e",
+        doc="d_e below which an observation starts (paper: 'a threshold'); at most 2 (normalised)",
+        gt=0,
+        le=2.0,
     )
     still_time: float = param(
-        0.8, unit="s", doc="stillness that ends an observation (longer than a grasp's pause)", gt=0
+        0.8,
+        unit="s",
+        doc="stillness that ends an observation (longer than a grasp's pause); at most 10 s, half the "
+        "longest clip the protocol records (20 s)",
+        gt=0,
+        le=10.0,
     )
     own_side: Literal["left", "right", "top", "bottom"] = param(
         "bottom", doc="the image border the robot's own body is at (its body is below the view)"
     )
-    body_dilate: int = param(5, unit="px", doc="dilation of the own-body mask before it hides motion", ge=1)
+    body_dilate: int = param(
+        5,
+        unit="px",
+        doc="dilation of the own-body mask before it hides motion; at most 40 px (a hand's width at 320 px)",
+        ge=1,
+        le=40,
+    )
     hand_radius: float = param(
-        14.0, unit="px", doc="radius round the expected own-hand location refined on the body mask", gt=0
+        14.0,
+        unit="px",
+        doc="radius round the expected own-hand location refined on the body mask; at most 160 px",
+        gt=0,
+        le=160.0,
     )
     target_move: float = param(
-        1.0, unit="px", doc="target displacement per frame that counts as activity", gt=0
+        1.0,
+        unit="px",
+        doc="target displacement per frame that counts as activity; at most 100 px",
+        gt=0,
+        le=100.0,
     )
     motion_level: float = param(
-        20.0, doc="accumulated motion I_v that makes a pixel part of the other's moving arm", gt=0
+        20.0,
+        doc="accumulated motion I_v that makes a pixel part of the other's moving arm; at most 1000 "
+        "(as the body filter's v_u)",
+        gt=0,
+        le=1000.0,
     )
-    min_arm_area: int = param(20, unit="px", doc="smallest moving area counted as the other's arm", ge=1)
+    min_arm_area: int = param(
+        20,
+        unit="px",
+        doc="smallest moving area counted as the other's arm; at most a 640x480 image",
+        ge=1,
+        le=307200,
+    )
 
 
 @dataclass

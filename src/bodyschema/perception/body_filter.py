@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+from pydantic import model_validator
 
 from bodyschema.config import Config, param
 from bodyschema.errors import InputError
@@ -51,27 +52,37 @@ class BodyFilterConfig(Config):
         0.3,
         unit="rad/s",
         symbol="p_u",
-        doc="joint speed above which the body counts as moving, eq. (6)",
+        doc="joint speed above which the body counts as moving, eq. (6); at most 5 rad/s: the arm's "
+        "servos never turn a joint faster, so a larger p_u never marks the body",
         gt=0,
+        le=5.0,
     )
     p_l: float = param(
         0.1,
         unit="rad/s",
         symbol="p_l",
         doc="joint speed below which the body counts as still, eq. (6) (the experiment's value; the "
-        "former default 0.05 changes no metric of the quick run)",
+        "former default 0.05 changes no metric of the quick run); below p_u, at most 5 rad/s like p_u",
         gt=0,
+        le=5.0,
     )
     v_u: float = param(
-        20.0, symbol="v_u", doc="accumulated motion I_v that counts as seen motion, eq. (6)", gt=0
+        20.0,
+        symbol="v_u",
+        doc="accumulated motion I_v that counts as seen motion, eq. (6); at most 1000: I_v of a moving "
+        "pixel stays far below (a kernel's gain over 1 - gamma)",
+        gt=0,
+        le=1000.0,
     )
     alpha: float = param(
         6.0,
         symbol="alpha",
         doc="gain of C(t) per frame, eq. (6) [grey levels]; 6: a pixel seen moving through one 0.6 s "
         "move (6 frames) gains about 35 < margin, so only motion that goes with the joints over "
-        "several moves marks the body (the former default 12 marks it after one move)",
+        "several moves marks the body (the former default 12 marks it after one move); at most 127: "
+        "one frame then spans the whole grey range",
         gt=0,
+        le=127.0,
     )
     gamma: float = param(
         0.985,
@@ -90,15 +101,34 @@ class BodyFilterConfig(Config):
     )
     bins: int = param(8, doc="colour histogram bins per RGB channel of the appearance model", ge=2, le=64)
     ratio: float = param(
-        1.5, doc="a colour is the body's when this many times more frequent on it than in the scene", gt=1.0
+        1.5,
+        doc="a colour is the body's when this many times more frequent on it than in the scene; at "
+        "most 1000 (a colour only on the body is infinitely more frequent there, so any finite "
+        "ratio keeps it)",
+        gt=1.0,
+        le=1000.0,
     )
-    min_area: int = param(30, unit="px", doc="smallest body component kept by the appearance model", ge=1)
+    min_area: int = param(
+        30,
+        unit="px",
+        doc="smallest body component kept by the appearance model; at most a 640x480 image",
+        ge=1,
+        le=307200,
+    )
     still_frames: int = param(
         5,
         doc="frames the joints must have been still before seen motion counts against the body (the "
-        "accumulated motion image lags the joints by its decay)",
+        "accumulated motion image lags the joints by its decay); at most 100 (10 s at 10 frames/s, "
+        "longer than any pause)",
         ge=0,
+        le=100,
     )
+
+    @model_validator(mode="after")
+    def _still_below_moving(self) -> BodyFilterConfig:
+        if self.p_l >= self.p_u:
+            raise ValueError(f"p_l={self.p_l:g} must be below p_u={self.p_u:g} (still below moving, eq. 6)")
+        return self
 
 
 class CorrelationMap:

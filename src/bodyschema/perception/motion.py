@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+from pydantic import model_validator
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
@@ -51,19 +52,58 @@ class MotionConfig(Config):
     """
 
     flicker_threshold: float = param(
-        18.0, doc="grey-level difference of a bright flicker pixel, eq. (1) [0-255]", gt=0
+        18.0, doc="grey-level difference of a bright flicker pixel, eq. (1) [0-255]", gt=0, lt=255
     )
-    n_samples: int = param(200, doc="points sampled from the bright flicker pixels per frame", ge=10)
+    n_samples: int = param(
+        200,
+        doc="points sampled from the bright flicker pixels per frame; at most 20000 (the disks' "
+        "pairwise merging grows with the square of the count)",
+        ge=10,
+        le=20000,
+    )
     r0: float = param(
-        4.0, unit="px", symbol="r_i", doc="initial disk radius of a sampled point, eq. (2)", gt=0
+        4.0,
+        unit="px",
+        symbol="r_i",
+        doc="initial disk radius of a sampled point, eq. (2); at most 320 px (an image width)",
+        gt=0,
+        le=320.0,
     )
-    min_members: int = param(4, doc="disks with fewer member points are dropped as noise", ge=1)
+    min_members: int = param(
+        4, doc="disks with fewer member points are dropped as noise; at most n_samples", ge=1, le=20000
+    )
     gamma: float = param(
         0.5, symbol="gamma", doc="decay of the accumulated motion image per frame, eq. (4)", gt=0, lt=1
     )
-    alpha: float = param(30.0, symbol="alpha", doc="gain of each point's kernel, eq. (4)", gt=0)
-    sigma: float = param(2.5, unit="px", symbol="sigma", doc="width of the Gaussian kernel K, eq. (5)", gt=0)
-    fill_points: int = param(300, doc="random points interpolated inside each moving segment per frame", ge=1)
+    alpha: float = param(
+        30.0,
+        symbol="alpha",
+        doc="gain of each point's kernel, eq. (4); at most 255 (one point then fills the grey range)",
+        gt=0,
+        le=255.0,
+    )
+    sigma: float = param(
+        2.5,
+        unit="px",
+        symbol="sigma",
+        doc="width of the Gaussian kernel K, eq. (5); at most 100 px (a third of an image width)",
+        gt=0,
+        le=100.0,
+    )
+    fill_points: int = param(
+        300,
+        doc="random points interpolated inside each moving segment per frame; at most 20000 (as n_samples)",
+        ge=1,
+        le=20000,
+    )
+
+    @model_validator(mode="after")
+    def _members_of_samples(self) -> MotionConfig:
+        if self.min_members > self.n_samples:
+            raise ValueError(
+                f"min_members={self.min_members} exceeds n_samples={self.n_samples}: no disk could survive"
+            )
+        return self
 
 
 def to_gray(frame: np.ndarray) -> np.ndarray:

@@ -19,9 +19,11 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass, field
+from typing import Annotated
 
 import cv2
 import numpy as np
+from pydantic import Field
 
 from bodyschema.config import Config, param
 from bodyschema.errors import InputError, UnknownNameError
@@ -41,6 +43,7 @@ N_CUES = 8
 
 # Four UV prototypes: grey, and saturated red, green and blue (the chroma of strongly coloured
 # things; pale colours such as skin stay nearer grey).
+_Chroma = Annotated[float, Field(ge=-0.5, le=0.5)]  # U or V of OpenCV's YUV, scaled to [-0.5, 0.5]
 _DEFAULT_UV = ((0.0, 0.0), (-0.10, 0.42), (-0.12, -0.30), (0.26, -0.12))
 
 
@@ -51,13 +54,20 @@ class CueConfig(Config):
     a 320-pixel-wide image and scales it).
     """
 
-    uv_prototypes: tuple[tuple[float, float], ...] = param(
+    uv_prototypes: tuple[Annotated[tuple[_Chroma, _Chroma], Field(max_length=2)], ...] = param(
         _DEFAULT_UV,
         doc="the four colour cues c_1..c_4, points (U, V) in YUV space (R, G, B in [0, 1]): grey, "
-        "and saturated red, green and blue",
+        "and saturated red, green and blue; exactly four (the paper's c_1..c_4), each chroma in "
+        "[-0.5, 0.5] (the range of U and V)",
+        min_length=4,
+        max_length=4,
     )
     edge_threshold: float = param(
-        60.0, doc="Sobel gradient magnitude that makes a pixel an edge [grey levels / px]", gt=0
+        60.0,
+        doc="Sobel gradient magnitude that makes a pixel an edge [grey levels / px]; at most 1443, "
+        "the largest magnitude a 3x3 Sobel gives on 0-255 grey levels",
+        gt=0,
+        le=1443.0,
     )
     overlap: float = param(
         0.62,
@@ -66,12 +76,18 @@ class CueConfig(Config):
         lt=1,
     )
     stop_factor: float = param(
-        1.6, doc="the search stops when the region is this many times the object's size", gt=1
+        1.6,
+        doc="the search stops when the region is this many times the object's size; at most 20 (an "
+        "object then fills a twentieth of the region, where the matching can no longer tell it)",
+        gt=1,
+        le=20.0,
     )
     min_score: float = param(
         0.35, doc="channel-matching score below which an object is not found", gt=0, lt=1
     )
-    refine: int = param(3, unit="px", doc="shift of the final region in the last local search", ge=1)
+    refine: int = param(
+        3, unit="px", doc="shift of the final region in the last local search; at most 40 px", ge=1, le=40
+    )
 
 
 @dataclass

@@ -31,16 +31,34 @@ class SalienceConfig(Config):
     for a 320-pixel-wide image and scales them to its camera.
     """
 
-    min_area: int = param(30, unit="px", doc="smallest coloured blob that counts as an object", ge=1)
+    min_area: int = param(
+        30,
+        unit="px",
+        doc="smallest coloured blob that counts as an object; at most a 640x480 image",
+        ge=1,
+        le=307200,
+    )
     max_jump: float = param(
         25.0,
         unit="px",
-        doc="a blob farther than this from the followed one in the next frame is another blob",
+        doc="a blob farther than this from the followed one in the next frame is another blob; at most "
+        "800 px (a 640x480 image's diagonal)",
         gt=0,
+        le=800.0,
     )
-    min_move: float = param(1.0, unit="px", doc="blob displacement per frame that counts as moving", gt=0)
+    min_move: float = param(
+        1.0,
+        unit="px",
+        doc="blob displacement per frame that counts as moving; at most 100 px (a pushed object moves a few)",
+        gt=0,
+        le=100.0,
+    )
     min_points: int = param(
-        8, doc="fewest moving points inside the blob for a cue histogram to be voted", ge=1
+        8,
+        doc="fewest moving points inside the blob for a cue histogram to be voted; at most 20000 (the "
+        "most points motion sampling gives)",
+        ge=1,
+        le=20000,
     )
 
 

@@ -65,13 +65,15 @@ Choices where the paper is silent (each is a config field or a named constant):
   names; the grader names them after the effect their executions had, for the confusion matrix;
 - the head camera renders 160x120 by default (pixel sizes are given for 320 px and scale).
 
-Modules: :mod:`.config` (the nested configs), :mod:`.session` (the run's state and clock),
+Modules: :mod:`.config` (the nested configs), :mod:`.estimate` (robot time and memory from the
+settings), :mod:`.session` (the run's state and clock),
 :mod:`.protocol` (the steps), :mod:`.grading` (ground truth), :mod:`.metrics` (the record).
 """
 
 from __future__ import annotations
 
 from bodyschema.experiments.action_mirroring.config import ActionMirroringConfig
+from bodyschema.experiments.action_mirroring.estimate import estimate
 from bodyschema.experiments.action_mirroring.protocol import run
 from bodyschema.experiments.registry import Comparison, ExperimentSpec, SweepPreset, register
 
@@ -99,6 +101,7 @@ SPEC = register(
         ),
         config_cls=ActionMirroringConfig,
         run=run,
+        estimate=estimate,
         figures="bodyschema.plots.action_mirroring",
         sweep_presets=(
             SweepPreset(

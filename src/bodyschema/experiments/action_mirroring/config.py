@@ -23,9 +23,10 @@ camera's width by :func:`at_camera_scale`, with the floors given there.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, field_validator
+import numpy as np
+from pydantic import Field, field_validator, model_validator
 
 from bodyschema.behaviour.demonstrator import DemonstratorStyle
 from bodyschema.behaviour.synergies import ACTION_CODES, SynergyTiming
@@ -51,6 +52,7 @@ __all__ = [
 ]
 
 ACTIONS = tuple(ACTION_CODES)
+_Unit = Annotated[float, Field(ge=0.0, le=1.0)]  # a colour channel
 REFERENCE_WIDTH = 320  # image width [px] for which the pixel sizes of the configs are stated
 
 
@@ -58,11 +60,22 @@ class BodyConfig(BodyFilterConfig):
     """Body discovery by visuo-proprioceptive correlation (eq. 6): the filter and the babbling."""
 
     babbling_moves: int = param(
-        100, doc="random arm movements (half on the table); the paper babbles 'a few seconds'", ge=8
+        100,
+        doc="random arm movements (half on the table); the paper babbles 'a few seconds'; at most 1000 "
+        "(about 40 min of robot time at the default timing)",
+        ge=8,
+        le=1000,
     )
-    move_time: float = param(0.6, unit="s", doc="duration of one random movement", gt=0.1)
+    move_time: float = param(
+        0.6, unit="s", doc="duration of one random movement; at most 5 s", gt=0.1, le=5.0
+    )
     pause_time: float = param(
-        1.6, unit="s", doc="pause after each movement (the body must also be seen still)", gt=0.1
+        1.6,
+        unit="s",
+        doc="pause after each movement (the body must also be seen still; the finger wiggle needs "
+        "0.45 s of it); at most 10 s",
+        gt=0.1,
+        le=10.0,
     )
     train_fraction: float = param(
         0.4, doc="part of the babbling at which Fig. 9's snapshot of I_v and I_vp is taken", gt=0.05, lt=1.0
@@ -72,10 +85,17 @@ class BodyConfig(BodyFilterConfig):
 class ObjectsConfig(CueConfig):
     """Object discovery (pokes) and identification: the cues, the search and the salient blob."""
 
-    presentations: int = param(2, doc="pokes per object while its cues are voted", ge=1)
-    queries: int = param(20, doc="test scenes with all objects for the identification rate", ge=0)
+    presentations: int = param(2, doc="pokes per object while its cues are voted; at most 20", ge=1, le=20)
+    queries: int = param(
+        20, doc="test scenes with all objects for the identification rate; at most 500", ge=0, le=500
+    )
     position_jitter: float = param(
-        0.03, unit="m", doc="spread of object positions round the workspace centre", ge=0
+        0.03,
+        unit="m",
+        doc="spread of object positions round the workspace centre; at most 0.08 m (beyond, objects "
+        "leave the postures the robot babbled on the table)",
+        ge=0,
+        le=0.08,
     )
     salience: SalienceConfig = Field(default_factory=SalienceConfig)
 
@@ -84,33 +104,55 @@ class FeatureConfig(ObserverConfig):
     """Visual features, action observation and the vision code (Table III)."""
 
     place_x: float = param(
-        0.0, doc="where the robot places, normalised image x (paper: 'quasi centre in sight')"
+        0.0,
+        doc="where the robot places, normalised image x (paper: 'quasi centre in sight'); inside the "
+        "image (|x| at most the border, 0.8 for a 4:3 camera)",
+        ge=-1.0,
+        le=1.0,
     )
-    place_y: float = param(0.0, doc="where the robot places, normalised image y")
+    place_y: float = param(
+        0.0, doc="where the robot places, normalised image y; inside the image (0.6 for 4:3)", ge=-1.0, le=1.0
+    )
 
 
 class RobotConfig(SynergyTiming):
     """The robot's own actions: the synergies' timing and the vocabulary it learns."""
 
     trials_per_action: int = param(
-        5, doc="self-executed actions per action stored in the mirror", paper=5, ge=1
+        5,
+        doc="self-executed actions per action stored in the mirror; at most 50 (about 15 min of robot "
+        "time for three actions)",
+        paper=5,
+        ge=1,
+        le=50,
     )
     vocabulary: Literal["manual", "babbling"] = param(
         "manual", doc="'manual': Table II's codes as in the paper; 'babbling': random codes (action babbling)"
     )
-    babbling_codes: int = param(30, doc="random codes executed when vocabulary=babbling", ge=1)
+    babbling_codes: int = param(
+        30, doc="random codes executed when vocabulary=babbling; at most 500", ge=1, le=500
+    )
 
 
 class DemonstratorConfig(DemonstratorStyle):
     """The human demonstrator: how it moves, where it stands, what it looks like."""
 
-    trials_per_action: int = param(20, doc="demonstrations per action (paper: 5)", paper=5, ge=1)
+    trials_per_action: int = param(
+        20,
+        doc="demonstrations per action (paper: 5); at most 200 (about 3 h of robot time for three actions)",
+        paper=5,
+        ge=1,
+        le=200,
+    )
     side: Literal["opposite", "left", "right"] = param(
         "opposite",
         doc="where the demonstrator stands: across the table, or 40 degrees towards the robot's left/right",
     )
-    rgba: list[float] = param(
-        list(HUMAN_HAND_RGBA), doc="colour of the demonstrator's hand (skin by default)"
+    rgba: list[_Unit] = param(
+        list(HUMAN_HAND_RGBA),
+        doc="colour of the demonstrator's hand (skin by default): R, G, B[, A] in [0, 1]",
+        min_length=3,
+        max_length=4,
     )
 
     @field_validator("rgba")
@@ -124,19 +166,34 @@ class DemonstratorConfig(DemonstratorStyle):
 class RobustnessConfig(Config):
     """Demonstrators that differ from the default ('show how far'; beyond the paper)."""
 
-    trials_per_action: int = param(3, doc="demonstrations per action and condition (0 skips the study)", ge=0)
-    speeds: list[float] = param([0.5, 1.5, 2.0], doc="speed scales tried")
-    sides: list[str] = param(["left", "right"], doc="sides tried")
-    rgbas: list[list[float]] = param(
+    trials_per_action: int = param(
+        3,
+        doc="demonstrations per action and condition (0 skips the study); at most 100",
+        ge=0,
+        le=100,
+    )
+    speeds: list[Annotated[float, Field(gt=0, le=4)]] = param(
+        [0.5, 1.5, 2.0],
+        doc="speed scales tried, each in (0, 4] like demonstrator.speed_scale; at most 8",
+        max_length=8,
+    )
+    sides: list[Literal["opposite", "left", "right"]] = param(
+        ["left", "right"], doc="sides tried (opposite, left, right); at most 3", max_length=3
+    )
+    rgbas: list[Annotated[list[_Unit], Field(min_length=3, max_length=4)]] = param(
         [[0.88, 0.88, 0.9, 1.0], [0.8, 0.15, 0.15, 1.0]],
-        doc="hand colours tried: the robot's own white, and a red glove like the red ball",
+        doc="hand colours tried: the robot's own white, and a red glove like the red ball; each R, G, "
+        "B[, A] in [0, 1]; at most 8",
+        max_length=8,
     )
 
 
 class ActionMirroringConfig(Config):
     """The action-mirroring experiment's settings (defaults: the paper's where it gives them)."""
 
-    actions: list[str] = param(list(ACTIONS), doc="actions demonstrated (Table II)")
+    actions: list[str] = param(
+        list(ACTIONS), doc="actions demonstrated (Table II): a subset of hold, place, take", max_length=3
+    )
     camera: HeadCameraConfig = Field(default_factory=HeadCameraConfig)
     body: BodyConfig = Field(default_factory=BodyConfig)
     motion: MotionConfig = Field(default_factory=MotionConfig)
@@ -153,6 +210,18 @@ class ActionMirroringConfig(Config):
         if bad or not v:
             raise ValueError(f"unknown action(s) {bad}; expected a non-empty subset of {list(ACTION_CODES)}")
         return list(v)
+
+    @model_validator(mode="after")
+    def _place_in_view(self) -> ActionMirroringConfig:
+        w, h = self.camera.width, self.camera.height
+        bx, by = w / float(np.hypot(w, h)), h / float(np.hypot(w, h))
+        f = self.features
+        if abs(f.place_x) > bx or abs(f.place_y) > by:
+            raise ValueError(
+                f"features.place_x={f.place_x:g}, features.place_y={f.place_y:g}: the place point must be "
+                f"inside the image (|x| <= {bx:.2f}, |y| <= {by:.2f} for camera.width x camera.height)"
+            )
+        return self
 
 
 @dataclass(frozen=True)

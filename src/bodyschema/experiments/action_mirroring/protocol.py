@@ -16,7 +16,7 @@ from bodyschema.behaviour.demonstrator import DemonstratorStyle, IndependentMove
 from bodyschema.behaviour.synergies import SynergyController, action_code, code_text, random_code
 from bodyschema.behaviour.synergy_babbling import BabblingMove, SynergyBabbling
 from bodyschema.embodiments.humanoid import OBJECTS, WORKSPACE
-from bodyschema.errors import ConfigError
+from bodyschema.errors import ProtocolError
 from bodyschema.experiments.action_mirroring.config import (
     ActionMirroringConfig,
     DemonstratorConfig,
@@ -45,6 +45,17 @@ __all__ = [
 
 LEARN_AFTER_MOVES = 4  # the appearance is learned once the correlation map has seen this many moves
 WIGGLE_CORRELATION = 0.5  # long-term correlation of the body parts searched for the wiggling hand
+MIN_CONTEXT = 3  # fewest (posture, hand location) samples a visuo-motor context decodes from
+BODY_SETTINGS = (
+    "body.babbling_moves",
+    "body.pause_time",
+    "body.p_u",
+    "body.p_l",
+    "body.v_u",
+    "body.alpha",
+    "body.margin",
+    "motion.flicker_threshold",
+)
 
 
 # ---------------------------------------------------------------------------------- 1. body discovery
@@ -79,6 +90,13 @@ def discover_body(s: Session, g: Grader) -> dict[str, Any]:
             ph.advance()
     workspace = s.body_filter.correlation.long_term_body()
     _hand_locations(s, samples)
+    if len(s.reach) < MIN_CONTEXT or len(s.track) < MIN_CONTEXT:
+        raise ProtocolError(
+            "body discovery",
+            f"the finger wiggle found the hand at {len(s.reach)} table postures and {len(s.track)} postures "
+            f"in all (the visuo-motor contexts need {MIN_CONTEXT})",
+            BODY_SETTINGS,
+        )
     # Fig. 9 (c) and the body IoU on a fresh posture, with the mover's hand in view
     final = body.camera_frame()
     mask = s.appearance.segment(final)
@@ -240,6 +258,18 @@ def build_vocabulary(s: Session, g: Grader) -> Vocabulary:
         for label, code in jobs:
             _self_action(s, g, label, code, rng, out)
             ph.advance()
+    if len(s.mirror) == 0:
+        raise ProtocolError(
+            "vocabulary",
+            "no self-executed action gave a vision code: the mirror has nothing to recall",
+            (
+                "robot.trials_per_action",
+                "robot.babbling_codes",
+                "features.start_distance",
+                "features.still_time",
+                "features.effector_threshold",
+            ),
+        )
     return out
 
 
@@ -385,7 +415,11 @@ def run(cfg: ActionMirroringConfig, seed: int, ctx: RunContext) -> RunResult:
         ident = g.identification_test()
         if len(s.memory.templates) < len(OBJECTS):
             missing = sorted(set(OBJECTS) - set(s.memory.templates))
-            raise ConfigError(f"objects {missing} were never seen moving; raise objects.presentations")
+            raise ProtocolError(
+                "object discovery",
+                f"objects {missing} were never seen moving while poked",
+                ("objects.presentations", "objects.salience.min_area", "objects.salience.min_points"),
+            )
         vocab = build_vocabulary(s, g)
         d = cfg.demonstrator
         trials = mirror_trials(s, g, d.trials_per_action, d, s.streams["demonstrations"], "mirroring")
