@@ -142,3 +142,14 @@ def test_non_finite_sensor_stream_names_step_and_sensor(
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1
     assert "joint_positions" in err and "step" in err
+
+
+def test_a_setting_that_keeps_the_hand_from_touching_names_the_step_and_settings(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Bare-hand targets beyond the arm: hand learning fails in one line naming the settings, exit 2."""
+    over = "protocol.hand_target_rho=[0.5,0.6]"
+    code = main(["run", "tool-use", "--quick", "--set", over, "--out", str(tmp_path)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err
+    assert "hand learning: no bare-hand reach touched the target" in err and "protocol.hand_target_rho" in err

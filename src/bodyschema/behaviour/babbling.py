@@ -51,18 +51,32 @@ class BabblingConfig(Config):
         25.0,
         unit="s",
         paper=25.0,
-        doc="length of one episode ('moved individually its joints for 25 sec')",
-        gt=0,
+        doc="length of one episode ('moved individually its joints for 25 sec')"
+        "; 0.5-600 s of robot time per episode",
+        ge=0.5,
+        le=600,
     )
     amplitude_rad: float = param(
         0.35,
         unit="rad",
-        doc="largest oscillation amplitude (paper silent; 0.35 rad moves a 0.22 m tip by about 8 cm)",
+        doc="largest oscillation amplitude (paper silent; 0.35 rad moves a 0.22 m tip by about 8 cm)"
+        "; at most half a turn",
         gt=0,
+        le=3.2,
     )
-    period_s: float = param(2.5, unit="s", doc="period of one single-joint oscillation (paper silent)", gt=0)
+    period_s: float = param(
+        2.5,
+        unit="s",
+        doc="period of one single-joint oscillation (paper silent); 0.2-60 s: at least four control periods",
+        ge=0.2,
+        le=60,
+    )
     margin_rad: float = param(
-        0.02, unit="rad", doc="distance kept from the joint limits (amplitudes shrink to fit)", ge=0
+        0.02,
+        unit="rad",
+        doc="distance kept from the joint limits (amplitudes shrink to fit); at most 1 rad",
+        ge=0,
+        le=1,
     )
 
 
@@ -74,13 +88,35 @@ class SwingConfig(Config):
     swing reaches the target near its end, decelerating as a reach arrives.
     """
 
-    amplitude_rad: float = param(0.4, unit="rad", doc="largest shoulder swing amplitude (paper silent)", gt=0)
-    period_s: float = param(4.0, unit="s", doc="swing period (paper silent)", gt=0)
-    elbow_jitter_rad: float = param(
-        0.15, unit="rad", doc="largest random elbow offset from the centre posture, drawn per swing", ge=0
+    amplitude_rad: float = param(
+        0.4,
+        unit="rad",
+        doc="largest shoulder swing amplitude (paper silent); at most half a turn",
+        gt=0,
+        le=3.2,
     )
-    move_s: float = param(1.0, unit="s", doc="minimum-jerk move to the centre posture before swinging", gt=0)
-    after_hit_s: float = param(1.5, unit="s", doc="recording time after the last requested hit", ge=0)
+    period_s: float = param(4.0, unit="s", doc="swing period (paper silent); 0.5-60 s", ge=0.5, le=60)
+    elbow_jitter_rad: float = param(
+        0.15,
+        unit="rad",
+        doc="largest random elbow offset from the centre posture, drawn per swing; at most half a turn",
+        ge=0,
+        le=3.2,
+    )
+    move_s: float = param(
+        1.0,
+        unit="s",
+        doc="minimum-jerk move to the centre posture before swinging; 0.05-30 s of robot time",
+        ge=0.05,
+        le=30,
+    )
+    after_hit_s: float = param(
+        1.5,
+        unit="s",
+        doc="recording time after the last requested hit; at most 30 s of robot time",
+        ge=0,
+        le=30,
+    )
 
 
 def _check_limits(limits: np.ndarray) -> np.ndarray:

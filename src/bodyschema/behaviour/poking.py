@@ -39,8 +39,10 @@ class PokeConfig(Config):
     tip_gap_m: float = param(
         0.04,
         unit="m",
-        doc="a poke lands at least this far from the stick tip (nearer, it is a tip touch)",
+        doc="a poke lands at least this far from the stick tip (nearer, it is a tip touch)"
+        "; at most tool.length's largest value",
         gt=0,
+        le=0.4,
     )
     shaft_fraction: float = param(
         0.8,
@@ -49,11 +51,22 @@ class PokeConfig(Config):
         gt=0,
         le=1,
     )
-    start_m: float = param(0.05, unit="m", doc="gap between target and stick when a poke starts", gt=0)
-    depth_m: float = param(0.01, unit="m", doc="how far a poke pushes past the stick's surface", gt=0)
-    duration_s: float = param(1.5, unit="s", doc="duration of the push", gt=0)
+    start_m: float = param(
+        0.05, unit="m", doc="gap between target and stick when a poke starts; at most 0.5 m", gt=0, le=0.5
+    )
+    depth_m: float = param(
+        0.01, unit="m", doc="how far a poke pushes past the stick's surface; at most 0.1 m", gt=0, le=0.1
+    )
+    duration_s: float = param(
+        1.5, unit="s", doc="duration of the push; 0.05-30 s of robot time", ge=0.05, le=30
+    )
     settle_s: float = param(
-        0.5, unit="s", doc="the arm keeps still this long beyond the visual delay after the push", ge=0
+        0.5,
+        unit="s",
+        doc="the arm keeps still this long beyond the visual delay after the push"
+        "; at most 30 s of robot time",
+        ge=0,
+        le=30,
     )
 
 

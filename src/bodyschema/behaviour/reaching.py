@@ -63,23 +63,49 @@ class ReachConfig(Config):
     """Parameters of the Bezier reach planner and its internal simulation (the paper gives none)."""
 
     control_fraction: float = param(
-        0.6, unit="", doc="Bezier control distance |P2 - P1| as a fraction of the start-target distance", gt=0
+        0.6,
+        unit="",
+        doc="Bezier control distance |P2 - P1| as a fraction of the start-target distance; at most 5",
+        gt=0,
+        le=5,
     )
     min_control_m: float = param(
         0.06,
         unit="m",
-        doc="smallest Bezier control distance: keeps the last centimetres of a path along phi",
+        doc="smallest Bezier control distance: keeps the last centimetres of a path along phi; at most 1 m",
         ge=0,
+        le=1,
     )
-    n_points: int = param(200, unit="", doc="segments of each Bezier curve", ge=2)
-    min_duration_s: float = param(1.0, unit="s", doc="shortest reach", gt=0)
-    sim_dt: float = param(0.02, unit="s", doc="step of the internal simulation", gt=0)
-    max_joint_speed: float = param(4.0, unit="rad/s", doc="fastest joint motion the servos follow", gt=0)
+    n_points: int = param(
+        200, unit="", doc="segments of each Bezier curve; at most 10000 segments", ge=2, le=10000
+    )
+    min_duration_s: float = param(
+        1.0, unit="s", doc="shortest reach; 0.05-60 s of robot time", ge=0.05, le=60
+    )
+    sim_dt: float = param(
+        0.02,
+        unit="s",
+        doc="step of the internal simulation; 0.001-1 s (finer steps only cost time and memory)",
+        ge=0.001,
+        le=1,
+    )
+    max_joint_speed: float = param(
+        4.0, unit="rad/s", doc="fastest joint motion the servos follow; at most 100 rad/s", gt=0, le=100
+    )
     min_abs_det: float = param(
-        1e-5, unit="m^2/rad^2", doc="smallest |det J| accepted before a posture counts as singular", gt=0
+        1e-5,
+        unit="m^2/rad^2",
+        doc="smallest |det J| accepted before a posture counts as singular"
+        "; at most 0.01 m^2/rad^2 (|det J_h| <= l1 l2)",
+        gt=0,
+        le=0.01,
     )
     tol_m: float = param(
-        0.003, unit="m", doc="largest deviation from the path (hand: by its forward model) accepted", gt=0
+        0.003,
+        unit="m",
+        doc="largest deviation from the path (hand: by its forward model) accepted; at most 0.1 m",
+        gt=0,
+        le=0.1,
     )
 
 

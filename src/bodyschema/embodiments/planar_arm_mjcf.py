@@ -11,8 +11,9 @@ from __future__ import annotations
 import math
 import string
 from pathlib import Path
+from typing import Annotated
 
-from pydantic import ValidationInfo, field_validator
+from pydantic import Field, ValidationInfo, field_validator
 
 from bodyschema.config import Config, param
 from bodyschema.errors import ConfigError
@@ -83,6 +84,12 @@ def _rgba(name: str) -> str:
     return f"{r} {g} {b} 1"
 
 
+ServoDeg = Annotated[float, Field(ge=-360.0, le=360.0)]
+"""A joint angle or servo travel end, deg: within one turn either way."""
+TableXY = Annotated[float, Field(ge=-1.0, le=1.0)]
+"""A table coordinate, m: within a metre of the shoulder."""
+
+
 class PlanarArmConfig(Config):
     """Parameters of the planar-arm robot. The paper gives no dimensions: defaults are a small
     table-top robot (links of 10 cm, hobby-servo travel), chosen so that targets at 0.1-0.2 m are
@@ -92,49 +99,108 @@ class PlanarArmConfig(Config):
     a :class:`~bodyschema.errors.ConfigError` for a bad value (direct construction raises pydantic's
     ``ValidationError``, a ``ValueError``)."""
 
-    l1: float = param(0.10, unit="m", symbol="l_1", doc="upper-arm length (paper silent)", gt=0)
+    l1: float = param(
+        0.10,
+        unit="m",
+        symbol="l_1",
+        doc="upper-arm length (paper silent); at most 0.4 m: the arm and stick stay in the 0.72 m view",
+        gt=0,
+        le=0.4,
+    )
     l2: float = param(
-        0.10, unit="m", symbol="l_2", doc="forearm length, elbow to hand point (paper silent)", gt=0
+        0.10,
+        unit="m",
+        symbol="l_2",
+        doc="forearm length, elbow to hand point (paper silent)"
+        "; at most 0.4 m: the arm and stick stay in the 0.72 m view",
+        gt=0,
+        le=0.4,
     )
     stick_length: float = param(
         0.12,
         unit="m",
         doc="stick length from the hand point to the tip marker, collinear with the forearm "
-        "(paper silent; extends the reach from 0.20 to 0.32 m)",
+        "(paper silent; extends the reach from 0.20 to 0.32 m)"
+        "; as tool.length",
         gt=0,
+        le=0.4,
     )
     stick_radius: float = param(0.004, unit="m", doc="stick radius", gt=0, le=0.02)
-    stick_density: float = param(400.0, unit="kg/m^3", doc="stick density (light wood)", gt=0)
-    shoulder_servo_deg: tuple[float, float] = param(
-        (-45.0, 225.0), unit="deg", doc="shoulder servo travel; the joint limits must lie inside it"
+    stick_density: float = param(
+        400.0,
+        unit="kg/m^3",
+        doc="stick density (light wood); 10-20000 kg/m^3: balsa to tungsten",
+        ge=10,
+        le=20000,
     )
-    elbow_servo_deg: tuple[float, float] = param(
-        (-160.0, 160.0), unit="deg", doc="elbow servo travel; the joint limits must lie inside it"
+    shoulder_servo_deg: tuple[ServoDeg, ServoDeg] = param(
+        (-45.0, 225.0),
+        unit="deg",
+        doc="shoulder servo travel; the joint limits must lie inside it; each within +-360 deg",
     )
-    shoulder_limits_deg: tuple[float, float] = param(
-        (-30.0, 210.0), unit="deg", doc="shoulder joint limits (a 240 deg servo sweep in front of the torso)"
+    elbow_servo_deg: tuple[ServoDeg, ServoDeg] = param(
+        (-160.0, 160.0),
+        unit="deg",
+        doc="elbow servo travel; the joint limits must lie inside it; each within +-360 deg",
     )
-    elbow_limits_deg: tuple[float, float] = param(
+    shoulder_limits_deg: tuple[ServoDeg, ServoDeg] = param(
+        (-30.0, 210.0),
+        unit="deg",
+        doc="shoulder joint limits (a 240 deg servo sweep in front of the torso); each within +-360 deg",
+    )
+    elbow_limits_deg: tuple[ServoDeg, ServoDeg] = param(
         (0.0, 150.0),
         unit="deg",
         doc="elbow joint limits: one elbow posture (bent to the left) and no straight-arm singularity "
-        "beyond 0 deg",
+        "beyond 0 deg"
+        "; each within +-360 deg",
     )
     kp: float = param(
-        6.0, unit="N m/rad", doc="servo position gain: a 10 deg step settles to 0.2 deg in 50 ms", gt=0
+        6.0,
+        unit="N m/rad",
+        doc="servo position gain: a 10 deg step settles to 0.2 deg in 50 ms"
+        "; 0.5-60 N m/rad: weaker servos sag under the stick, stiffer ones ring at the 2 ms step",
+        ge=0.5,
+        le=60,
     )
-    kv: float = param(0.1, unit="N m s/rad", doc="servo velocity gain (near critical damping)", ge=0)
-    max_torque: float = param(1.0, unit="N m", doc="servo torque limit (stall torque)", gt=0)
-    joint_damping: float = param(0.002, unit="N m s/rad", doc="passive joint damping", ge=0)
-    armature: float = param(2e-4, unit="kg m^2", doc="reflected rotor inertia of each servo", ge=0)
-    timestep: float = param(0.002, unit="s", doc="physics time step", gt=0, le=0.01)
+    kv: float = param(
+        0.1,
+        unit="N m s/rad",
+        doc="servo velocity gain (near critical damping); at most 2 N m s/rad (about 20x critical damping)",
+        ge=0,
+        le=2,
+    )
+    max_torque: float = param(
+        1.0,
+        unit="N m",
+        doc="servo torque limit (stall torque); 0.05-20 N m: hobby servo to large servo stall torque",
+        ge=0.05,
+        le=20,
+    )
+    joint_damping: float = param(
+        0.002, unit="N m s/rad", doc="passive joint damping; at most 1 N m s/rad", ge=0, le=1
+    )
+    armature: float = param(
+        2e-4, unit="kg m^2", doc="reflected rotor inertia of each servo; at most 0.01 kg m^2", ge=0, le=0.01
+    )
+    timestep: float = param(
+        0.002,
+        unit="s",
+        doc="physics time step; at least 0.2 ms (finer steps only cost time)",
+        ge=0.0002,
+        le=0.01,
+    )
     wrist_stiffness: float = param(
         0.6,
         unit="N m/rad",
-        doc="palm spring hinge stiffness (sets the force that closes a switch)",
-        gt=0,
+        doc="palm spring hinge stiffness (sets the force that closes a switch)"
+        "; 0.01-20 N m/rad: the pads must still close under a push",
+        ge=0.01,
+        le=20,
     )
-    wrist_damping: float = param(0.006, unit="N m s/rad", doc="palm hinge damping", ge=0)
+    wrist_damping: float = param(
+        0.006, unit="N m s/rad", doc="palm hinge damping; at most 1 N m s/rad", ge=0, le=1
+    )
     wrist_range_deg: float = param(
         5.0, unit="deg", doc="hard stop of the palm hinge, beyond the pads", gt=0, le=20
     )
@@ -142,27 +208,53 @@ class PlanarArmConfig(Config):
         0.0004, unit="m", doc="free travel of the lever before it touches a pad", gt=0, le=0.003
     )
     switch_threshold_n: float = param(
-        0.05, unit="N", doc="pad force that closes a switch (above swinging-inertia forces)", gt=0
+        0.05,
+        unit="N",
+        doc="pad force that closes a switch (above swinging-inertia forces)"
+        "; 0.001-5 N: the servo's 1 N m pushes at most ~5 N at 0.2 m",
+        ge=0.001,
+        le=5,
     )
-    switch_debounce: int = param(1, doc="samples (control steps) a switch change must persist", ge=1)
-    friction: float = param(0.3, doc="sliding friction of fingertip, stick and target", ge=0)
-    hand_radius: float = param(0.010, unit="m", doc="fingertip cylinder radius", gt=0)
-    target_radius: float = param(0.018, unit="m", doc="target cylinder radius", gt=0)
-    target_xy: tuple[float, float] = param(
+    switch_debounce: int = param(
+        1,
+        doc="samples (control steps) a switch change must persist; at most 20 samples (1 s at 20 Hz)",
+        ge=1,
+        le=20,
+    )
+    friction: float = param(
+        0.3, doc="sliding friction of fingertip, stick and target; at most 2 (rubber on rubber)", ge=0, le=2
+    )
+    hand_radius: float = param(0.010, unit="m", doc="fingertip cylinder radius; at most 5 cm", gt=0, le=0.05)
+    target_radius: float = param(
+        0.018, unit="m", doc="target cylinder radius; 2 mm (seen as a marker) to 10 cm", ge=0.002, le=0.1
+    )
+    target_xy: tuple[TableXY, TableXY] = param(
         (0.0, 0.12),
         unit="m",
         doc="initial target position on the table (the hand reaches it from "
-        "all four of the paper's approach directions)",
+        "all four of the paper's approach directions)"
+        "; each within +-1 m",
     )
-    initial_angles_deg: tuple[float, float] = param(
-        (-20.0, 130.0), unit="deg", doc="rest posture (theta1, theta2): hand at (0.06, 0.06) m"
+    initial_angles_deg: tuple[ServoDeg, ServoDeg] = param(
+        (-20.0, 130.0),
+        unit="deg",
+        doc="rest posture (theta1, theta2): hand at (0.06, 0.06) m; each within +-360 deg",
     )
     cam_width: int = param(320, unit="px", doc="camera image width", ge=32, le=2048)
     cam_height: int = param(240, unit="px", doc="camera image height", ge=24, le=2048)
-    cam_height_m: float = param(0.8, unit="m", doc="camera height above the table", gt=0.2)
-    cam_center: tuple[float, float] = param((0.0, 0.15), unit="m", doc="table point under the camera centre")
+    cam_height_m: float = param(
+        0.8, unit="m", doc="camera height above the table; at most 5 m above the table", gt=0.2, le=5
+    )
+    cam_center: tuple[TableXY, TableXY] = param(
+        (0.0, 0.15), unit="m", doc="table point under the camera centre; each within +-1 m"
+    )
     cam_view_width_m: float = param(
-        0.72, unit="m", doc="table width seen across the image (sets the field of view)", gt=0.1
+        0.72,
+        unit="m",
+        doc="table width seen across the image (sets the field of view)"
+        "; at most 4 m of table across the image",
+        gt=0.1,
+        le=4,
     )
 
     @field_validator("shoulder_limits_deg", "elbow_limits_deg")

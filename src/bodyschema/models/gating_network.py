@@ -57,7 +57,13 @@ N_TACTILE = 2
 class GNNConfig(Config):
     """Parameters of the gating network (the paper gives none beyond the neuron counts)."""
 
-    n_direction: int = param(10, unit="", doc="direction neurons / Gaussian kernels of phi (paper: 10)", ge=2)
+    n_direction: int = param(
+        10,
+        unit="",
+        doc="direction neurons / Gaussian kernels of phi (paper: 10); at most 72 (every 5 deg)",
+        ge=2,
+        le=72,
+    )
     mu: float = param(
         0.5,
         unit="",
@@ -67,7 +73,12 @@ class GNNConfig(Config):
         lt=1,
     )
     kernel_width_deg: float = param(
-        36.0, unit="deg", symbol="σ", doc="std of the direction kernels; one kernel spacing (36 deg)", gt=0
+        36.0,
+        unit="deg",
+        symbol="σ",
+        doc="std of the direction kernels; one kernel spacing (36 deg); at most a full turn",
+        gt=0,
+        le=360,
     )
     eta: float = param(
         0.02,
@@ -80,7 +91,9 @@ class GNNConfig(Config):
     learn_on_touch: bool = param(
         True, doc="learn only the steps with a closed switch (False: every step, as the text says)"
     )
-    max_iterations: int = param(20, unit="", doc="synchronous recall updates at most", ge=1)
+    max_iterations: int = param(
+        20, unit="", doc="synchronous recall updates at most; at most 1000", ge=1, le=1000
+    )
 
 
 class GatingNetwork:

@@ -45,13 +45,22 @@ class JacobianLearnerConfig(Config):
         unit="",
         symbol="η",
         doc="fixed learning coefficient of the delta rule (paper: fixed, value not given); 0.03 converges "
-        "within ~100 pairs (two 25 s episodes at 2 Hz) and keeps the fluctuation of J_c near 2%",
+        "within ~100 pairs (two 25 s episodes at 2 Hz) and keeps the fluctuation of J_c near 2%"
+        "; below 2, where the normalized update diverges",
         gt=0,
+        le=1.9,
     )
     normalized: bool = param(True, doc="divide the update by |x|^2 (NLMS), making eta scale-free")
-    eps: float = param(1e-8, unit="rad^2", doc="regulariser of the NLMS denominator", gt=0)
+    eps: float = param(
+        1e-8, unit="rad^2", doc="regulariser of the NLMS denominator; at most 1 rad^2", gt=0, le=1
+    )
     period_s: float = param(
-        0.5, unit="s", paper=0.5, doc="sampling period of the training pairs (paper: 500 ms)", gt=0
+        0.5,
+        unit="s",
+        paper=0.5,
+        doc="sampling period of the training pairs (paper: 500 ms); 0.01-25 s: within one babbling episode",
+        ge=0.01,
+        le=25,
     )
 
 

@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from pydantic import model_validator
 from scipy.special import expit
 
 from bodyschema.config import Config, param
@@ -66,55 +67,119 @@ class NNNConfig(Config):
     """Parameters of the nonmonotone network (paper Table 1 and our choices where it is silent)."""
 
     dt: float = param(
-        0.05, unit="", symbol="Δt", paper=0.05, doc="Euler step of eq. (4) (network time units)", gt=0
+        0.05,
+        unit="",
+        symbol="Δt",
+        paper=0.05,
+        doc="Euler step of eq. (4) (network time units); at most 1; below tau for a stable Euler step",
+        gt=0,
+        le=1,
     )
-    tau: float = param(2.0, unit="", symbol="τ", paper=2, doc="state time constant of eq. (4)", gt=0)
+    tau: float = param(
+        2.0, unit="", symbol="τ", paper=2, doc="state time constant of eq. (4); at most 1000", gt=0, le=1000
+    )
     tau_w: float = param(
-        30000.0, unit="", symbol="τ'", paper=30000, doc="learning time constant of eq. (7)", gt=0
+        30000.0,
+        unit="",
+        symbol="τ'",
+        paper=30000,
+        doc="learning time constant of eq. (7); at most 1e7",
+        gt=0,
+        le=10000000.0,
     )
-    lam: float = param(0.2, unit="", symbol="λ", paper=0.2, doc="gain of the external input z = λ r", gt=0)
+    lam: float = param(
+        0.2,
+        unit="",
+        symbol="λ",
+        paper=0.2,
+        doc="gain of the external input z = λ r; at most 10 (the input swamps the recurrence beyond)",
+        gt=0,
+        le=10,
+    )
     alpha_prime: float = param(
         0.2,
         unit="",
         symbol="α'",
         paper=0.2,
         doc="Table 1's learning-coefficient factor; eq. (7)'s use of it is garbled, the error-correcting "
-        "rule uses `alpha` instead (kept for the record, unused)",
+        "rule uses `alpha` instead (kept for the record, unused)"
+        "; at most 10",
         ge=0,
+        le=10,
     )
     alpha: float = param(
         2.0,
         unit="",
         symbol="α",
         doc="gain of the error-correcting rule tau' dw/dt = -w + α (r - u) y; paper garbled, 2 stores the "
-        "synthetic sequence of the tests",
+        "synthetic sequence of the tests"
+        "; at most 100",
         gt=0,
+        le=100,
     )
-    c: float = param(50.0, unit="", symbol="c", paper=50, doc="slope of f at the origin, eq. (6)", gt=0)
+    c: float = param(
+        50.0,
+        unit="",
+        symbol="c",
+        paper=50,
+        doc="slope of f at the origin, eq. (6); at most 1000",
+        gt=0,
+        le=1000,
+    )
     c_prime: float = param(
-        10.0, unit="", symbol="c'", paper=10, doc="steepness of f's turn-back, eq. (6)", gt=0
+        10.0,
+        unit="",
+        symbol="c'",
+        paper=10,
+        doc="steepness of f's turn-back, eq. (6); at most 1000",
+        gt=0,
+        le=1000,
     )
-    h: float = param(0.5, unit="", symbol="h", paper=0.5, doc="|u| at which f turns back, eq. (6)", gt=0)
-    kappa: float = param(-1.0, unit="", symbol="κ", paper=-1.0, doc="value f tends to for large |u|, eq. (6)")
+    h: float = param(
+        0.5, unit="", symbol="h", paper=0.5, doc="|u| at which f turns back, eq. (6); at most 10", gt=0, le=10
+    )
+    kappa: float = param(
+        -1.0,
+        unit="",
+        symbol="κ",
+        paper=-1.0,
+        doc="value f tends to for large |u|, eq. (6); -10 to 1 (1: a monotone sigmoid)",
+        ge=-10,
+        le=1,
+    )
     hold_time: float = param(
         20.0,
         unit="",
         doc="network time each pattern is presented during learning (weight integration time); paper: "
-        "'until its state stabilizes', we take 10 τ",
+        "'until its state stabilizes', we take 10 τ"
+        "; at most 1e4",
         gt=0,
+        le=10000.0,
     )
     relax_steps: int = param(
         200,
         unit="",
-        doc="Euler steps of eq. (4) per pattern (200 dt = 5 τ: the state has stabilized)",
+        doc="Euler steps of eq. (4) per pattern (200 dt = 5 τ: the state has stabilized)"
+        "; at most 5000 per pattern (time grows with it)",
         ge=1,
+        le=5000,
     )
     epochs: int = param(
         10,
         unit="",
-        doc="presentations of the stored sequences per learning call (paper silent; 10 measured enough)",
+        doc="presentations of the stored sequences per learning call (paper silent; 10 measured enough)"
+        "; at most 200 presentations (time grows with it)",
         ge=1,
+        le=200,
     )
+
+    @model_validator(mode="after")
+    def _stable_step(self) -> NNNConfig:
+        if self.dt >= self.tau:
+            raise ValueError(
+                f"memory.nnn.dt={self.dt:g} must be below tau={self.tau:g} (a stable Euler step)"
+            )
+        return self
 
 
 def nonmonotone(

@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from pydantic import model_validator
 
 from bodyschema.config import Config, param
 from bodyschema.errors import InputError
@@ -72,15 +73,21 @@ class RationalizationConfig(Config):
         le=1,
     )
     lag_tol_s: float = param(
-        0.25, unit="s", doc="largest accepted best-matching lag (five 50 ms samples)", ge=0
+        0.25,
+        unit="s",
+        doc="largest accepted best-matching lag (five 50 ms samples); at most 5 s; at most max_lag_s",
+        ge=0,
+        le=5,
     )
-    max_lag_s: float = param(1.0, unit="s", doc="lags searched on each side of zero", gt=0)
+    max_lag_s: float = param(1.0, unit="s", doc="lags searched on each side of zero; at most 5 s", gt=0, le=5)
     fit_window_s: float = param(
         0.6,
         unit="s",
         doc="final part of the recall window used for the lag fit (a shorter window is less sensitive to "
-        "the difference in speed profile between a hand reach and a stick swing)",
+        "the difference in speed profile between a hand reach and a stick swing)"
+        "; at most 10 s",
         gt=0,
+        le=10,
     )
     level_tol_m: float = param(
         0.01,
@@ -88,18 +95,36 @@ class RationalizationConfig(Config):
         doc="observed distance at touch onset may exceed the recalled contact distance by this. Settled "
         "at the tool-use robot's 1 cm (earlier versions defaulted to 3 cm and the experiment overrode "
         "it): a touch on the stick's shaft leaves the tip several centimetres from the target, and the "
-        "hand's and the tip's contact distances differ by the 6 mm between their radii",
+        "hand's and the tip's contact distances differ by the 6 mm between their radii"
+        "; at most 0.5 m",
         ge=0,
+        le=0.5,
     )
     phi_tol_deg: float | None = param(
         None,
         unit="deg",
         doc="if set, recalled vs observed approach direction must agree within this (None: not used, the "
-        "switch pattern of a stick hit need not match the hand's)",
+        "switch pattern of a stick hit need not match the hand's)"
+        "; at most 180 deg (any direction agrees)",
+        gt=0,
+        le=180,
     )
     min_window_samples: int = param(
-        5, unit="", doc="fewest samples in a recall window to decide at all", ge=3
+        5,
+        unit="",
+        doc="fewest samples in a recall window to decide at all; at most 200 samples",
+        ge=3,
+        le=200,
     )
+
+    @model_validator(mode="after")
+    def _lag_inside_search(self) -> RationalizationConfig:
+        if self.lag_tol_s > self.max_lag_s:
+            raise ValueError(
+                f"memory.rationalization.lag_tol_s={self.lag_tol_s:g} exceeds max_lag_s={self.max_lag_s:g}: "
+                "the accepted lag must lie inside the lags searched"
+            )
+        return self
 
 
 @dataclass(frozen=True)

@@ -44,9 +44,11 @@ What we choose where the paper is silent:
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from bodyschema.config import Config, param
 from bodyschema.errors import InputError
@@ -72,6 +74,10 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 
+CodeM = Annotated[float, Field(ge=0.0, le=2.0)]
+"""A coded distance, m."""
+
+
 class MemoryConfig(Config):
     """Parameters of the visuo-tactile memory."""
 
@@ -79,29 +85,59 @@ class MemoryConfig(Config):
         1.5,
         unit="s",
         paper=1.5,
-        doc="delay of the visual learning signal behind touch (section 5: 1500 ms)",
+        doc="delay of the visual learning signal behind touch (section 5: 1500 ms)"
+        "; at most 5 s (the history kept before a touch)",
         ge=0,
+        le=5,
     )
-    d_range: tuple[float, float] | None = param(
+    d_range: tuple[CodeM, CodeM] | None = param(
         None,
         unit="m",
         doc="coded distance range [lo, hi]; None: the range of the learned (delayed) distances, so the "
-        "20 kernels resolve the approach actually seen",
+        "20 kernels resolve the approach actually seen"
+        "; each 0-2 m, lo < hi",
     )
     p_max: float | None = param(
-        None, unit="s", doc="upper end of the coded p range [0, p_max]; None: the largest learned p"
+        None,
+        unit="s",
+        doc="upper end of the coded p range [0, p_max]; None: the largest learned p"
+        "; 0.01-60 s of closed switch",
+        ge=0.01,
+        le=60,
     )
-    n_d: int = param(20, unit="", paper=20, doc="NNN neurons coding d[t]", ge=2)
-    n_p: int = param(20, unit="", paper=20, doc="NNN neurons coding p[t]", ge=2)
+    n_d: int = param(
+        20,
+        unit="",
+        paper=20,
+        doc="NNN neurons coding d[t]; at most 200: the NNN's relaxation costs (n_d + n_p)^2 per step",
+        ge=2,
+        le=200,
+    )
+    n_p: int = param(
+        20,
+        unit="",
+        paper=20,
+        doc="NNN neurons coding p[t]; at most 200: the NNN's relaxation costs (n_d + n_p)^2 per step",
+        ge=2,
+        le=200,
+    )
     code_width: float = param(
         4.0,
         unit="kernel spacings",
-        doc="std of the NNN's Gaussian kernels (about a third of neurons active)",
+        doc="std of the NNN's Gaussian kernels (about a third of neurons active)"
+        "; at most 50 spacings (all neurons alike beyond)",
         gt=0,
+        le=50,
     )
     nnn: NNNConfig = Field(default_factory=NNNConfig)
     gnn: GNNConfig = Field(default_factory=GNNConfig)
     rationalization: RationalizationConfig = Field(default_factory=RationalizationConfig)
+
+    @model_validator(mode="after")
+    def _range_ordered(self) -> MemoryConfig:
+        if self.d_range is not None and not self.d_range[0] < self.d_range[1]:
+            raise ValueError(f"memory.d_range={list(self.d_range)}: the first value must be below the second")
+        return self
 
 
 def integrate_touch(t: ArrayLike, y: ArrayLike) -> FloatArray:

@@ -56,6 +56,7 @@ from __future__ import annotations
 
 from bodyschema.experiments import registry
 from bodyschema.experiments.tool_use.config import NAME, ToolUseConfig
+from bodyschema.experiments.tool_use.estimate import estimate
 from bodyschema.experiments.tool_use.protocol import run
 
 __all__ = ["SPEC", "ToolUseConfig", "run"]
@@ -75,6 +76,7 @@ SPEC = registry.register(
         config_cls=ToolUseConfig,
         run=run,
         figures="bodyschema.plots.tool_use",
+        estimate=estimate,
         sweep_presets=(
             registry.SweepPreset(
                 "delay",

@@ -20,6 +20,8 @@ key           what                                                          defi
 
 from __future__ import annotations
 
+from typing import Annotated
+
 from pydantic import Field, model_validator
 
 from bodyschema.behaviour.babbling import BabblingConfig, SwingConfig
@@ -30,10 +32,40 @@ from bodyschema.embodiments.planar_arm import PlanarArmConfig
 from bodyschema.models.jacobian_learner import JacobianLearnerConfig
 from bodyschema.models.visuotactile_memory import MemoryConfig
 
-__all__ = ["NAME", "ToolConfig", "TimingConfig", "ProtocolConfig", "ToolUseConfig"]
+__all__ = ["NAME", "HAND_SETTINGS", "ToolConfig", "TimingConfig", "ProtocolConfig", "ToolUseConfig"]
 
 NAME = "tool-use"
 """The experiment's registered name."""
+
+Deg = Annotated[float, Field(ge=-360.0, le=360.0)]
+"""A direction or angle, deg: within one turn either way."""
+TableM = Annotated[float, Field(ge=0.02, le=1.0)]
+"""A distance from the shoulder on the table, m: beyond the base, within the camera's view."""
+TableM2 = Annotated[float, Field(ge=-2.0, le=2.0)]
+"""A table coordinate, m: the camera sees at most a few metres."""
+DelayS = Annotated[float, Field(ge=0.0, le=5.0)]
+"""An injected delay of touch behind vision, s (``timing.visuotactile_delay_s``'s range)."""
+
+
+def _ordered(pair: tuple[float, float], key: str, strict: bool = False) -> None:
+    """Refuse a [lo, hi] pair whose lo exceeds hi (or equals it, ``strict``), naming ``key``."""
+    if pair[0] > pair[1] or (strict and pair[0] == pair[1]):
+        raise ValueError(f"{key}: the first value must be below the second, got {list(pair)}")
+
+
+HAND_SETTINGS = (
+    "protocol.approach_deg",
+    "protocol.hand_target_rho",
+    "protocol.hand_target_deg",
+    "protocol.reach_start_m",
+    "arm.kp",
+    "arm.kv",
+    "arm.max_torque",
+    "arm.wrist_stiffness",
+    "arm.switch_threshold_n",
+    "arm.friction",
+)
+"""Settings that decide whether a bare-hand reach touches the target and closes a switch."""
 
 
 class ToolConfig(Config):
@@ -68,123 +100,247 @@ class TimingConfig(Config):
 class ProtocolConfig(Config):
     """The paper's section-5 protocol: where targets go, in which directions, how often, how long."""
 
-    approach_deg: tuple[float, ...] = param(
+    approach_deg: tuple[Deg, ...] = param(
         (60.0, 90.0, 240.0, 270.0),
         unit="deg",
         symbol="phi[t_c]",
         paper=[60, 90, 240, 270],
-        doc="approach directions of the bare-hand reaches",
+        doc="approach directions of the bare-hand reaches"
+        "; at most 12 directions (each adds a memory episode per target)",
+        max_length=12,
     )
     hand_targets: int = param(
         1,
         doc="target positions reached with the bare hand, each from every approach direction (paper Fig. 11: "
-        "one target, four directions; with two targets the NNN's recall blurs, see the closing notes)",
+        "one target, four directions; with two targets the NNN's recall blurs, see the closing notes)"
+        "; at most 8 (each is len(approach_deg) reaches and episodes)",
         ge=1,
+        le=8,
     )
-    hand_target_rho: tuple[float, float] = param(
-        (0.125, 0.135), unit="m", doc="range of the bare-hand targets' distance from the shoulder"
+    hand_target_rho: tuple[TableM, TableM] = param(
+        (0.125, 0.135),
+        unit="m",
+        doc="range of the bare-hand targets' distance from the shoulder; each within [0.02, 1] m, lo <= hi",
     )
-    hand_target_deg: tuple[float, float] = param(
+    hand_target_deg: tuple[Deg, Deg] = param(
         (110.0, 118.0),
         unit="deg",
         doc="range of the bare-hand targets' direction from the shoulder: with the default arm all four "
-        "approach directions are executable there without the forearm touching the target",
+        "approach directions are executable there without the forearm touching the target"
+        "; each within [-360, 360] deg, lo <= hi",
     )
     reach_start_m: float = param(
-        0.05, unit="m", doc="distance from the target where a bare-hand reach starts", gt=0
+        0.05,
+        unit="m",
+        doc="distance from the target where a bare-hand reach starts; at most 0.2 m, the bare arm's length",
+        gt=0,
+        le=0.2,
     )
     reach_offset_deg: float = param(
-        -25.0, unit="deg", doc="turn of a reach's start point about the target (a curved Bezier path)"
+        -25.0,
+        unit="deg",
+        doc="turn of a reach's start point about the target (a curved Bezier path)"
+        "; a turn about the target: +-180 deg covers every start",
+        ge=-180,
+        le=180,
     )
     reach_speed: float = param(
         0.03,
         unit="m/s",
         doc="mean hand speed along a bare-hand learning reach (paper silent; slow, so the 1.5 s before "
-        "contact that the memory learns is an approach)",
-        gt=0,
+        "contact that the memory learns is an approach)"
+        "; 0.005-0.8 m/s: slower reaches last minutes, faster ones outrun the servos (4 rad/s x 0.2 m)",
+        ge=0.005,
+        le=0.8,
     )
-    still_s: float = param(1.0, unit="s", doc="time the hand rests, seen, before each reach", ge=0)
+    still_s: float = param(
+        1.0,
+        unit="s",
+        doc="time the hand rests, seen, before each reach; at most 30 s of robot time per reach",
+        ge=0,
+        le=30,
+    )
     hold_s: float = param(
         2.0,
         unit="s",
-        doc="time the effector keeps pressing after its path ends (> the 1.5 s visual delay)",
+        doc="time the effector keeps pressing after its path ends (> the 1.5 s visual delay)"
+        "; at most 30 s of robot time per reach",
         gt=0,
+        le=30,
     )
     move_s: float = param(
-        1.0, unit="s", doc="duration of the minimum-jerk joint move that places the arm before a trial", gt=0
+        1.0,
+        unit="s",
+        doc="duration of the minimum-jerk joint move that places the arm before a trial"
+        "; 0.05-30 s: one control period at least, 30 s of robot time at most",
+        ge=0.05,
+        le=30,
     )
     swing_max_s: float = param(
-        120.0, unit="s", doc="longest stick swinging before giving up on incorporation (robot time)", gt=0
+        120.0,
+        unit="s",
+        doc="longest stick swinging before giving up on incorporation (robot time)"
+        "; 1 s to an hour of robot time",
+        ge=1,
+        le=3600,
     )
     swing_target_rho: float | None = param(
         None,
         unit="m",
         doc="distance of the swing target from the shoulder; None: the middle of the zone only the stick "
-        "reaches (0.26 m with the default arm and stick)",
-        gt=0,
+        "reaches (0.26 m with the default arm and stick)"
+        "; 0.02-1 m: the table the camera sees",
+        ge=0.02,
+        le=1.0,
     )
     swing_target_deg: float = param(
-        90.0, unit="deg", doc="direction of the swing target from the shoulder (straight ahead)"
+        90.0,
+        unit="deg",
+        doc="direction of the swing target from the shoulder (straight ahead)"
+        "; a direction, within one turn either way",
+        ge=-360,
+        le=360,
     )
     swing_offset_rad: float = param(
         0.32,
         unit="rad",
         doc="shoulder offset of the swing centre from the posture that puts the tip on the target (turned "
-        "back): swings that reach the target do so near their end, decelerating as a reach arrives",
+        "back): swings that reach the target do so near their end, decelerating as a reach arrives"
+        "; within half a turn either way",
+        ge=-3.2,
+        le=3.2,
     )
-    jacobian_episodes: int = param(50, paper=50, doc="joint-babbling episodes (Fig. 13)", ge=1)
-    babble_centre_deg: tuple[float, float] = param(
+    jacobian_episodes: int = param(
+        50,
+        paper=50,
+        doc="joint-babbling episodes (Fig. 13); at most 1000 (25 s each: 7 h of robot time, ~20 min wall)",
+        ge=1,
+        le=1000,
+    )
+    babble_centre_deg: tuple[Deg, Deg] = param(
         (50.0, 130.0),
         unit="deg",
         doc="range of directions from the shoulder of the stick tip at each babbling episode's centre "
-        "(its distance is drawn within the stick's zone)",
+        "(its distance is drawn within the stick's zone)"
+        "; each within [-360, 360] deg, lo <= hi",
     )
     babble_limit_margin_rad: float = param(
-        0.1, unit="rad", doc="a babbling centre posture keeps this far from the joint limits", ge=0
+        0.1,
+        unit="rad",
+        doc="a babbling centre posture keeps this far from the joint limits"
+        "; at most 1 rad, leaving the elbow's 150 deg some travel",
+        ge=0,
+        le=1.0,
     )
-    test_approach_deg: tuple[float, ...] = param(
+    test_approach_deg: tuple[Deg, ...] = param(
         (0.0, 45.0, 60.0, 90.0, 135.0, 180.0, 225.0, 240.0, 270.0, 315.0),
         unit="deg",
         doc="approach directions the robot simulates when deciding hand or stick (the paper's four plus "
-        "every 45 deg: near the edge of the stick's reach none of the four is executable, paper silent)",
+        "every 45 deg: near the edge of the stick's reach none of the four is executable, paper silent)"
+        "; at most 72 directions (every 5 deg), each within +-360 deg",
+        max_length=72,
     )
-    n_test_targets: int = param(24, doc="test targets for hand-or-stick reaching (Fig. 15)", ge=1)
+    n_test_targets: int = param(
+        24,
+        doc="test targets for hand-or-stick reaching (Fig. 15); at most 2000 (~5 s of robot time each)",
+        ge=1,
+        le=2000,
+    )
     test_reach_speed: float = param(
-        0.08, unit="m/s", doc="mean effector speed of the hand-or-stick test reaches (paper silent)", gt=0
+        0.08,
+        unit="m/s",
+        doc="mean effector speed of the hand-or-stick test reaches (paper silent)"
+        "; 0.01-0.8 m/s: slower reaches last minutes, faster ones outrun the servos",
+        ge=0.01,
+        le=0.8,
     )
     test_hold_s: float = param(
-        0.5, unit="s", doc="time a test reach keeps pressing after its path ends", ge=0
+        0.5,
+        unit="s",
+        doc="time a test reach keeps pressing after its path ends; at most 30 s of robot time per reach",
+        ge=0,
+        le=30,
     )
     test_stop_after_touch_s: float = param(
-        0.3, unit="s", doc="a test reach stops this long after its first touch", ge=0
+        0.3,
+        unit="s",
+        doc="a test reach stops this long after its first touch; at most 30 s of robot time per reach",
+        ge=0,
+        le=30,
     )
-    test_view_lo: tuple[float, float] = param(
+    test_view_lo: tuple[TableM2, TableM2] = param(
         (-0.28, 0.0),
         unit="m",
-        doc="lower corner of the table area test targets are drawn in (calibrated view)",
+        doc="lower corner of the table area test targets are drawn in (calibrated view)"
+        "; each within +-2 m, below test_view_hi",
     )
-    test_view_hi: tuple[float, float] = param(
+    test_view_hi: tuple[TableM2, TableM2] = param(
         (0.28, 0.33),
         unit="m",
-        doc="upper corner of the table area test targets are drawn in (calibrated view)",
+        doc="upper corner of the table area test targets are drawn in (calibrated view)"
+        "; each within +-2 m, above test_view_lo",
     )
-    delay_sweep_s: tuple[float, ...] = param(
-        (0.0, 0.25, 0.5, 1.0, 1.5, 2.0), unit="s", doc="injected delays of the timing control"
+    delay_sweep_s: tuple[DelayS, ...] = param(
+        (0.0, 0.25, 0.5, 1.0, 1.5, 2.0),
+        unit="s",
+        doc="injected delays of the timing control"
+        "; at most 20 delays, each 0-5 s (timing.visuotactile_delay_s's range)",
+        max_length=20,
     )
-    hits_per_delay: int = param(4, doc="hits rationalized at each injected delay", ge=1)
-    delay_swing_max_s: float = param(60.0, unit="s", doc="longest swing at each injected delay", gt=0)
+    hits_per_delay: int = param(
+        4,
+        doc="hits rationalized at each injected delay; at most 100 (each a swing of up to delay_swing_max_s)",
+        ge=1,
+        le=100,
+    )
+    delay_swing_max_s: float = param(
+        60.0,
+        unit="s",
+        doc="longest swing at each injected delay; 1 s to an hour of robot time per delay",
+        ge=1,
+        le=3600,
+    )
     decoy_min_delay_s: float = param(
-        0.5, unit="s", doc="hits delayed this much or more count as decoys (must be rejected)", ge=0
+        0.5,
+        unit="s",
+        doc="hits delayed this much or more count as decoys (must be rejected)"
+        "; within timing.visuotactile_delay_s's range",
+        ge=0,
+        le=5,
     )
     poke_decoys: int = param(
-        4, doc="decoy touches made by pushing the target into the stick's shaft while the arm is still", ge=0
+        4,
+        doc="decoy touches made by pushing the target into the stick's shaft while the arm is still"
+        "; at most 100 pokes (~3.5 s of robot time each)",
+        ge=0,
+        le=100,
     )
     window_before_s: float = param(
-        3.0, unit="s", doc="history before a touch onset handed to rationalization", gt=0
+        3.0,
+        unit="s",
+        doc="history before a touch onset handed to rationalization"
+        "; at most 30 s of history per judged touch; must cover memory.delay_s",
+        gt=0,
+        le=30,
     )
     tip_contact_tol_m: float = param(
-        0.02, unit="m", doc="a stick contact within this of the tip counts as a tip hit (grading only)", gt=0
+        0.02,
+        unit="m",
+        doc="a stick contact within this of the tip counts as a tip hit (grading only)"
+        "; at most tool.length's largest value",
+        gt=0,
+        le=0.4,
     )
+
+    @model_validator(mode="after")
+    def _ranges_ordered(self) -> ProtocolConfig:
+        _ordered(self.hand_target_rho, "protocol.hand_target_rho")
+        _ordered(self.hand_target_deg, "protocol.hand_target_deg")
+        _ordered(self.babble_centre_deg, "protocol.babble_centre_deg")
+        for axis in (0, 1):
+            pair = (self.test_view_lo[axis], self.test_view_hi[axis])
+            _ordered(pair, f"protocol.test_view_lo / protocol.test_view_hi (axis {axis})", strict=True)
+        return self
 
 
 class ToolUseConfig(Config):
@@ -211,4 +367,28 @@ class ToolUseConfig(Config):
         default = PlanarArmConfig.model_fields["stick_length"].default
         if self.arm.stick_length not in (default, self.tool.length):
             raise ValueError("set the stick length with tool.length, not arm.stick_length")
+        return self
+
+    @model_validator(mode="after")
+    def _windows_fit(self) -> ToolUseConfig:
+        pr, delay = self.protocol, self.memory.delay_s
+        if pr.window_before_s <= delay:
+            raise ValueError(
+                f"protocol.window_before_s={pr.window_before_s:g} must exceed memory.delay_s={delay:g}: "
+                "the recall window reaches that far back before a touch"
+            )
+        if pr.hold_s <= delay:
+            raise ValueError(
+                f"protocol.hold_s={pr.hold_s:g} must exceed memory.delay_s={delay:g}: the delayed vision "
+                "of the contact must arrive while the hand still presses"
+            )
+        if self.jacobian.period_s < self.timing.control_period_s or (
+            self.jacobian.period_s > self.babbling.duration_s
+        ):
+            raise ValueError(
+                f"jacobian.period_s={self.jacobian.period_s:g} must lie between timing.control_period_s="
+                f"{self.timing.control_period_s:g} and babbling.duration_s={self.babbling.duration_s:g}"
+            )
+        if self.protocol.tip_contact_tol_m > self.tool.length:
+            raise ValueError("protocol.tip_contact_tol_m must not exceed tool.length")
         return self

@@ -7,9 +7,6 @@ place that reads the simulator's truth.  The package docstring maps each step to
 
 from __future__ import annotations
 
-import contextlib
-import time
-from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -21,9 +18,9 @@ from bodyschema.behaviour.recording import concat_records, run_commands
 from bodyschema.behaviour.workspace import zones
 from bodyschema.config import apply_overrides
 from bodyschema.embodiments.planar_arm import PlanarArm
-from bodyschema.errors import ConfigError
+from bodyschema.errors import ProtocolError
 from bodyschema.experiments import registry
-from bodyschema.experiments.tool_use.config import NAME, ToolUseConfig
+from bodyschema.experiments.tool_use.config import HAND_SETTINGS, NAME, ToolUseConfig
 from bodyschema.experiments.tool_use.grading import (
     Witness,
     draw_test_targets,
@@ -41,7 +38,7 @@ from bodyschema.experiments.tool_use.records import (
     Swinging,
     TestReach,
 )
-from bodyschema.experiments.tool_use.rig import Rig
+from bodyschema.experiments.tool_use.rig import Rig, timed
 from bodyschema.models import kinematics
 from bodyschema.models.jacobian_learner import JacobianLearner, babbling_pairs
 from bodyschema.models.visuotactile_memory import VisuotactileMemory
@@ -144,8 +141,8 @@ def learn_bare_hand(
         The reaches planned and executed, with the memory's streams of each.
 
     Raises:
-        ConfigError: If no reach gave the memory an episode (no touch): the bare-hand targets are
-            out of reach with these settings.
+        ProtocolError: If no reach gave the memory an episode (no touch): the bare-hand targets are
+            out of reach, or the arm cannot press its switches, with these settings.
     """
     pr = rig.cfg.protocol
     rig.arm.hold_stick(False)
@@ -161,9 +158,10 @@ def learn_bare_hand(
                 if reach is not None:
                     out.reaches.append(reach)
     if not any(r.stored for r in out.reaches):
-        raise ConfigError(
-            "no bare-hand reach touched the target, so the memory learned nothing; set "
-            "protocol.hand_target_rho / protocol.hand_target_deg inside the hand's reach"
+        raise ProtocolError(
+            "hand learning",
+            "no bare-hand reach touched the target, so the memory learned nothing",
+            HAND_SETTINGS,
         )
     return out
 
@@ -191,7 +189,7 @@ def swing_stick(
         The swing's set-up (target, centre, start time) and every judged hit.
 
     Raises:
-        ConfigError: If the swing target is out of the stick's reach.
+        ProtocolError: If the swing target is out of the stick's reach.
     """
     cfg, pr = rig.cfg, rig.cfg.protocol
     rho = (
@@ -204,8 +202,15 @@ def swing_stick(
     l_tip = cfg.arm.l2 + cfg.tool.length
     centre = babbling.swing_centre(cfg.arm.l1, l_tip, target, rig.limits, -pr.swing_offset_rad)
     if centre is None:
-        raise ConfigError(
-            f"the swing target at {rho:.3f} m is out of the stick's reach; set protocol.swing_target_rho"
+        raise ProtocolError(
+            "stick swinging",
+            f"the swing target at {rho:.3f} m is out of the stick's reach",
+            (
+                "protocol.swing_target_rho",
+                "protocol.swing_target_deg",
+                "protocol.swing_offset_rad",
+                "tool.length",
+            ),
         )
     setup = Swinging(target=target, centre=centre, start_s=0.0, times=[], judged=[])
     with ctx.phase("2 stick swinging", total=1) as ph:
@@ -360,6 +365,12 @@ def learn_controller(rig: Rig, rng: np.random.Generator, ctx: registry.RunContex
             if ep == 0:
                 first = {"hand": rec["vision"]["hand"][at], "tip": rec["vision"]["stick_tip"][at]}
             ph.advance()
+    if not np.all(np.isfinite(learner.jc)):
+        raise ProtocolError(
+            "controller learning",
+            "the J_c perceptron diverged (J_c not finite)",
+            ("jacobian.eta", "jacobian.normalized", "babbling.amplitude_rad"),
+        )
     return ControllerLearning(jc=learner.jc, errors=errors, hand=first["hand"], tip=first["tip"])
 
 
@@ -438,14 +449,6 @@ def reach_hand_or_stick(
 
 
 # ---------------------------------------------------------------------------------------- the run
-@contextlib.contextmanager
-def _timed(timings: dict[str, float], name: str) -> Iterator[None]:
-    """Record the wall time of the block under ``name`` (s)."""
-    t0 = time.perf_counter()
-    yield
-    timings[name] = time.perf_counter() - t0
-
-
 def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     """Execute the tool-use protocol (see the package docstring) and grade it.
 
@@ -462,22 +465,22 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     timings: dict[str, float] = {}
     with PlanarArm(arm_cfg) as body:
         arm = Witness(body)
-        with _timed(timings, "calibration"), ctx.phase("camera calibration", total=1) as ph:
+        with timed(timings, "calibration"), ctx.phase("camera calibration", total=1) as ph:
             tracker = calibrate(arm)
             ph.advance()
         z = zones(arm_cfg.l1, arm_cfg.l2, cfg.tool.length, elbow_max_deg=arm_cfg.elbow_limits_deg[1])
         rig = Rig(arm, tracker, cfg, z, ctx.add_frame if ctx.video else None)
         mem = VisuotactileMemory(cfg.memory)
-        with _timed(timings, "hand_reaching"):
+        with timed(timings, "hand_reaching"):
             hand = learn_bare_hand(rig, mem, streams["protocol"], ctx)
-        with _timed(timings, "swinging"):
+        with timed(timings, "swinging"):
             swing = swing_stick(rig, mem, streams["swing"], ctx)
-        with _timed(timings, "timing_control"):
+        with timed(timings, "timing_control"):
             delays = delay_touch(rig, mem, swing, streams, ctx)
             pokes = poke_decoys(rig, mem, swing, streams["pokes"], ctx)
-        with _timed(timings, "controller_learning"):
+        with timed(timings, "controller_learning"):
             controller = learn_controller(rig, streams["babbling"], ctx) if swing.incorporated else None
-        with _timed(timings, "tool_reaching"):
+        with timed(timings, "tool_reaching"):
             tests = reach_hand_or_stick(rig, controller.jc if controller else None, streams["targets"], ctx)
         sim_time = arm.time  # the arm is never reset: its clock is the run's robot time
     m, series = assemble(cfg, hand, swing, delays, pokes, controller, tests, arm.vision_errors())

@@ -4,7 +4,9 @@ swinging the stick across the target)."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import contextlib
+import time
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,7 +22,15 @@ from bodyschema.perception.approach import distance_and_direction
 from bodyschema.perception.markers import MarkerTracker
 from bodyschema.sensors.delay import TouchDelay
 
-__all__ = ["Rig"]
+__all__ = ["Rig", "timed"]
+
+
+@contextlib.contextmanager
+def timed(timings: dict[str, float], name: str) -> Iterator[None]:
+    """Record the wall time of the block under ``name`` (s)."""
+    t0 = time.perf_counter()
+    yield
+    timings[name] = time.perf_counter() - t0
 
 
 @dataclass
