@@ -16,6 +16,7 @@ import math
 from collections.abc import Callable
 
 import numpy as np
+from pydantic import model_validator
 
 from bodyschema.behaviour.touch import Touch, Toucher
 from bodyschema.config import Config, param
@@ -35,24 +36,85 @@ __all__ = [
 class CircularReactionConfig(Config):
     """Random feature-enhancement micro-movements and where their walks start (paper silent on sizes)."""
 
-    angle_min_deg: float = param(0.5, unit="deg", gt=0, doc="smallest rotation along theta/alpha")
+    angle_min_deg: float = param(
+        0.5, unit="deg", gt=0, le=5.0, doc="smallest rotation along theta/alpha (at most angle_max_deg)"
+    )
     angle_max_deg: float = param(
         2.0,
         unit="deg",
         gt=0,
+        le=5.0,
         doc="largest rotation; above ~2 deg a rotation about the contact presses the curved pad in "
-        "as much as the smallest z step lifts it",
+        "as much as the smallest z step lifts it; at most 5 deg, beyond which a micro-movement is "
+        "an exploratory one (the contact leaves the 10 mm cones' patch)",
     )
-    z_min_mm: float = param(0.05, unit="mm", gt=0, doc="smallest shift along z")
-    z_max_mm: float = param(0.3, unit="mm", gt=0, doc="largest shift along z")
-    start_angle_deg: float = param(4.0, unit="deg", ge=0, doc="random offset of theta/alpha at a start")
-    walk: int = param(8, ge=1, doc="movements chained from one random start")
-    start_force_min_n: float = param(4.0, unit="N", gt=0, doc="smallest force of random starts")
-    start_force_max_n: float = param(16.0, unit="N", gt=0, le=20, doc="largest force of random starts")
+    z_min_mm: float = param(0.05, unit="mm", gt=0, le=1.0, doc="smallest shift along z (at most z_max_mm)")
+    z_max_mm: float = param(
+        0.3,
+        unit="mm",
+        gt=0,
+        le=1.0,
+        doc="largest shift along z; at most 1 mm, the whole indentation of a 13 N press (about 0.9 mm)",
+    )
+    start_angle_deg: float = param(
+        4.0,
+        unit="deg",
+        ge=0,
+        le=10.0,
+        doc="random offset of theta/alpha at a start; at most 10 deg, beyond which the 29 mm array "
+        "no longer holds the contact of a 30 mm cone",
+    )
+    walk: int = param(
+        8, ge=1, le=1000, doc="movements chained from one random start (1000: a walk longer than any run)"
+    )
+    start_force_min_n: float = param(
+        4.0, unit="N", gt=0, le=20, doc="smallest force of random starts (below start_force_max_n)"
+    )
+    start_force_max_n: float = param(
+        16.0,
+        unit="N",
+        gt=0,
+        le=20,
+        doc="largest force of random starts; at most 20 N, the array's range and the F/T safety limit",
+    )
     angle_limit_deg: float = param(
-        9.0, unit="deg", gt=0, doc="offset of theta or alpha from the start pose that ends a walk"
+        9.0,
+        unit="deg",
+        gt=0,
+        le=20.0,
+        doc="offset of theta or alpha from the start pose that ends a walk; at most 20 deg, where the "
+        "pad's edge would touch",
     )
-    force_low_n: float = param(1.5, unit="N", ge=0, doc="force below which a walk ends (contact nearly lost)")
+    force_low_n: float = param(
+        1.5,
+        unit="N",
+        ge=0,
+        le=10.0,
+        doc="force below which a walk ends (contact nearly lost); below start_force_min_n",
+    )
+
+    @model_validator(mode="after")
+    def _check_ranges(self) -> CircularReactionConfig:
+        if self.angle_min_deg > self.angle_max_deg:
+            raise ValueError(f"angle_min_deg={self.angle_min_deg} exceeds angle_max_deg={self.angle_max_deg}")
+        if self.z_min_mm > self.z_max_mm:
+            raise ValueError(f"z_min_mm={self.z_min_mm} exceeds z_max_mm={self.z_max_mm}")
+        if self.start_force_min_n > self.start_force_max_n:
+            raise ValueError(
+                f"start_force_min_n={self.start_force_min_n} exceeds "
+                f"start_force_max_n={self.start_force_max_n}"
+            )
+        if self.force_low_n >= self.start_force_min_n:
+            raise ValueError(
+                f"force_low_n={self.force_low_n} must lie below start_force_min_n={self.start_force_min_n} "
+                "(every walk would end at its start)"
+            )
+        if self.start_angle_deg >= self.angle_limit_deg:
+            raise ValueError(
+                f"start_angle_deg={self.start_angle_deg} must lie below "
+                f"angle_limit_deg={self.angle_limit_deg}"
+            )
+        return self
 
     @property
     def angle_range(self) -> tuple[float, float]:

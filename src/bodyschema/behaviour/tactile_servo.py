@@ -48,16 +48,24 @@ __all__ = [
 class TactileServoConfig(Config):
     """Tactile servoing towards a target pattern (Fig. 14)."""
 
-    max_moves: int = param(30, ge=1, doc="largest number of movements of one servo run")
+    max_moves: int = param(
+        30, ge=1, le=500, doc="largest number of movements of one servo run (500: 40 robot seconds)"
+    )
     distance_threshold: float = param(
         0.3,
         gt=0,
+        le=16.0,
         unit="full scale",
         paper=2.0,
-        doc="stop distance; the paper's 2 is in unknown units, ours is in full-scale units over 256 sites",
+        doc="stop distance; the paper's 2 is in unknown units, ours is in full-scale units over 256 sites "
+        "(at most 16, the distance of a full frame from an empty one)",
     )
-    angle_step_deg: float = param(1.0, unit="deg", gt=0, doc="first rotation step")
-    z_step_mm: float = param(0.1, unit="mm", gt=0, doc="first z step")
+    angle_step_deg: float = param(
+        1.0, unit="deg", gt=0, le=5.0, doc="first rotation step (at most 5 deg, a micro-movement's limit)"
+    )
+    z_step_mm: float = param(
+        0.1, unit="mm", gt=0, le=1.0, doc="first z step (at most 1 mm, a whole 13 N indentation)"
+    )
     reselect: bool = param(
         True, doc="choose the most similar prototype after every move (paper: once, at the start)"
     )
@@ -70,18 +78,24 @@ class TactileServoConfig(Config):
     rounds: int = param(
         3,
         ge=1,
+        le=20,
         doc="servo-and-press rounds (with restore_force): after the force is restored the tactile servo "
         "centres the contact again with the rotations only (to refine_threshold, or until the maps "
-        "can resolve no further change), then the force is restored once more",
+        "can resolve no further change), then the force is restored once more; at most 20",
     )
     refine_tau: float = param(
         0.15,
         gt=0,
+        lt=1.0,
         doc="output threshold the later rounds act on (below the maps' tau: centring needs the "
-        "small changes the maps call undetermined; the shrinking steps stop oscillation)",
+        "small changes the maps call undetermined; the shrinking steps stop oscillation); below 1",
     )
     refine_threshold: float = param(
-        0.02, gt=0, unit="full scale", doc="stop distance of the later rounds (small: run to the maps' limit)"
+        0.02,
+        gt=0,
+        le=16.0,
+        unit="full scale",
+        doc="stop distance of the later rounds (small: run to the maps' limit; at most 16 full scale)",
     )
 
     @property
@@ -98,9 +112,17 @@ class TactileServoConfig(Config):
 class RotationConfig(Config):
     """Active curvature measurement: rotate along theta until a centroid shift (Fig. 15)."""
 
-    target_shift_mm: float = param(2.0, unit="mm", gt=0, doc="prefixed centroid shift along y")
-    step_deg: float = param(0.5, unit="deg", gt=0, doc="rotation step along theta")
-    max_steps: int = param(80, ge=1, doc="largest number of steps")
+    target_shift_mm: float = param(
+        2.0,
+        unit="mm",
+        gt=0,
+        le=10.0,
+        doc="prefixed centroid shift along y (at most 10 mm: a third of the array)",
+    )
+    step_deg: float = param(0.5, unit="deg", gt=0, le=5.0, doc="rotation step along theta (at most 5 deg)")
+    max_steps: int = param(
+        80, ge=1, le=1000, doc="largest number of steps (1000 half-degree steps: far past the force limit)"
+    )
 
 
 @dataclass

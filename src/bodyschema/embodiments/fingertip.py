@@ -128,12 +128,46 @@ def default_cones() -> tuple[ConeSpec, ...]:
 class FingertipConfig(Config):
     """The servoed wrist, its force/torque sensor and the pad (paper silent on all but the 20 N)."""
 
-    timestep: float = param(0.002, unit="s", gt=0, le=0.005, doc="physics step (stiff servos need <= 5 ms)")
-    kp_lin: float = param(5.0e4, unit="N/m", gt=0, doc="stiffness of the three slide servos")
-    kp_rot: float = param(200.0, unit="N m/rad", gt=0, doc="stiffness of the three hinge servos")
-    settle_s: float = param(0.06, unit="s", gt=0, doc="time a movement takes to settle (servo bandwidth)")
+    timestep: float = param(
+        0.002,
+        unit="s",
+        ge=2.5e-4,
+        le=0.005,
+        doc="physics step (stiff servos need <= 5 ms; below 0.25 ms a run takes 8x as long for nothing)",
+    )
+    kp_lin: float = param(
+        5.0e4,
+        unit="N/m",
+        ge=5.0e3,
+        le=2.0e5,
+        doc="stiffness of the three slide servos; from 5e3 (20 N sags the wrist 4 mm, beyond the micro-"
+        "movements' range) to 2e5 (omega dt = 0.7 on the 1.6 kg chain at a 2 ms step: still stable)",
+    )
+    kp_rot: float = param(
+        200.0,
+        unit="N m/rad",
+        ge=20.0,
+        le=1000.0,
+        doc="stiffness of the three hinge servos; from 20 (the pad's torque at 20 N turns the finger "
+        "by degrees) to 1000 (omega dt = 0.6 with the hinges' 0.01 kg m^2 armature at 2 ms)",
+    )
+    settle_s: float = param(
+        0.06,
+        unit="s",
+        ge=0.01,
+        le=1.0,
+        doc="time a movement takes to settle (servo bandwidth); 10 ms is five steps of the servo's "
+        "time constant at the default stiffness, 1 s is far beyond any settling and makes a paper "
+        "run last 10 robot hours",
+    )
     force_limit_n: float = param(
-        20.0, unit="N", gt=0, paper=20.0, doc="safety threshold of the wrist F/T sensor (paper: 20 N)"
+        20.0,
+        unit="N",
+        ge=2.0,
+        le=20.0,
+        paper=20.0,
+        doc="safety threshold of the wrist F/T sensor (paper: 20 N, also the top of the ARTS array's "
+        "0.1-20 N range); at least 2 N so that the walks' 1.5 N contact-lost limit lies below it",
     )
     pad: PadConfig = Field(default_factory=PadConfig)
 

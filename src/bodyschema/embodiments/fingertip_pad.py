@@ -14,9 +14,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
+from pydantic import Field, model_validator
 from scipy.spatial import ConvexHull
 
 from bodyschema._mujoco import mujoco
@@ -55,15 +56,37 @@ class PadConfig(Config):
     and finds this one by calibration against the wrist force/torque sensor.
     """
 
-    radius_x: float = param(0.025, unit="m", gt=0, doc="pad curvature radius across the finger (x_f)")
-    radius_y: float = param(0.060, unit="m", gt=0, doc="pad curvature radius along the finger (y_f)")
-    depth: float = param(0.020, unit="m", gt=0, doc="ellipsoid semi-axis along the pad normal")
+    radius_x: float = param(
+        0.025,
+        unit="m",
+        ge=0.008,
+        le=0.1,
+        doc="pad curvature radius across the finger (x_f); 8-100 mm: a fingertip's range (below 8 mm the "
+        "pad is narrower than the 29 mm array it carries, above 100 mm nearly flat)",
+    )
+    radius_y: float = param(
+        0.060,
+        unit="m",
+        ge=0.008,
+        le=0.2,
+        doc="pad curvature radius along the finger (y_f); 8-200 mm (a fingertip is flatter along its axis)",
+    )
+    depth: float = param(
+        0.020,
+        unit="m",
+        ge=0.005,
+        le=0.05,
+        doc="ellipsoid semi-axis along the pad normal; 5-50 mm: deep enough to carry the array, no "
+        "deeper than the finger is long",
+    )
     modulus: float = param(
         2.5e8,
         unit="Pa/m",
-        gt=0,
+        ge=1.0e7,
+        le=1.0e10,
         doc="the elastomer's true Winkler modulus E/t (0.75 MPa / 3 mm), the physics' value the "
-        "array's calibration must find (the array starts from sensor.nominal_modulus)",
+        "array's calibration must find (the array starts from sensor.nominal_modulus); 1e7-1e10 "
+        "spans soft silicone under a thick cover to hard rubber under a thin one",
     )
     contact: Literal["foundation", "point"] = param(
         "foundation",
@@ -71,19 +94,55 @@ class PadConfig(Config):
         "foundation's stiffness at the current overlap (force = modulus x overlap volume); 'point' = "
         "MuJoCo's plain point contact, whose force ignores the contact area",
     )
-    solref: tuple[float, float] = param(
+    solref: tuple[
+        Annotated[float, Field(ge=0.001, le=0.1)],
+        Annotated[float, Field(ge=0.1, le=10.0)],
+    ] = param(
         (0.004, 1.0),
         doc="MuJoCo solref (time constant s, damping ratio) of the pad at unit scale; the pad has "
-        "contact priority, so its values are used unmixed",
+        "contact priority, so its values are used unmixed; time constant 1-100 ms (MuJoCo needs at "
+        "least two physics steps), damping ratio 0.1-10",
     )
-    solimp: tuple[float, float, float, float, float] = param(
+    solimp: tuple[
+        Annotated[float, Field(ge=0.0001, le=0.9999)],
+        Annotated[float, Field(ge=0.0001, le=0.9999)],
+        Annotated[float, Field(ge=1e-4, le=0.05)],
+        Annotated[float, Field(ge=0.0, le=1.0)],
+        Annotated[float, Field(ge=1.0, le=10.0)],
+    ] = param(
         (0.1, 0.95, 0.005, 0.5, 1.0),
-        doc="MuJoCo solimp of the pad: force grows about as the square of the penetration over 1-20 N "
-        "and 13 N gives about 0.9 mm",
+        doc="MuJoCo solimp (d_min, d_max, width m, midpoint, power) of the pad: force grows about as the "
+        "square of the penetration over 1-20 N and 13 N gives about 0.9 mm; impedances in (0, 1) as "
+        "MuJoCo requires, width 0.1-50 mm, power 1-10",
     )
-    grid_pitch: float = param(0.0007, unit="m", gt=0, doc="pitch of the penetration grid over the pad")
-    grid_half_u: float = param(0.0160, unit="m", gt=0, doc="half extent of the grid across the finger")
-    grid_half_v: float = param(0.0165, unit="m", gt=0, doc="half extent of the grid along the finger")
+    grid_pitch: float = param(
+        0.0007,
+        unit="m",
+        ge=0.0002,
+        le=0.0015,
+        doc="pitch of the penetration grid over the pad; 0.2-1.5 mm: finer than the 1.27 mm gap of the "
+        "array's fovea, and at 0.2 mm a field already has 26 000 points per frame",
+    )
+    grid_half_u: float = param(
+        0.0160,
+        unit="m",
+        ge=0.0150,
+        le=0.030,
+        doc="half extent of the grid across the finger; at least the array's 14.6 mm half extent",
+    )
+    grid_half_v: float = param(
+        0.0165,
+        unit="m",
+        ge=0.0155,
+        le=0.030,
+        doc="half extent of the grid along the finger; at least the array's 15.35 mm half extent",
+    )
+
+    @model_validator(mode="after")
+    def _check_solimp(self) -> PadConfig:
+        if self.solimp[0] > self.solimp[1]:
+            raise ValueError("solimp: d_min (first) must not exceed d_max (second)")
+        return self
 
     @property
     def semi_axes(self) -> tuple[float, float, float]:

@@ -17,8 +17,10 @@ from __future__ import annotations
 import copy
 import math
 import warnings
+from typing import Annotated
 
 import numpy as np
+from pydantic import Field
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.neural_network import MLPClassifier
 
@@ -38,20 +40,33 @@ __all__ = [
 class CurvatureClassifierConfig(Config):
     """The 256-8-5-10 back-propagation network and how it is trained."""
 
-    hidden: tuple[int, ...] = param((8, 5), paper=[8, 5], doc="hidden layer sizes (paper: 8 and 5 units)")
+    hidden: tuple[Annotated[int, Field(ge=1, le=1024)], ...] = param(
+        (8, 5),
+        paper=[8, 5],
+        min_length=1,
+        max_length=4,
+        doc="hidden layer sizes (paper: 8 and 5 units); 1-4 layers of 1-1024 units (a 256-input network "
+        "on a few hundred patterns needs no more)",
+    )
     l2: float = param(
         3.0,
         ge=0,
+        le=1000.0,
         doc="L2 penalty (scikit-learn alpha), chosen by 5-fold cross-validation on training patterns "
-        "of the cutaneo-motor run (0.3: 0.85-0.97, one fold stuck; 1: 0.96-0.97; 3: 0.96-0.98)",
+        "of the cutaneo-motor run (0.3: 0.85-0.97, one fold stuck; 1: 0.96-0.97; 3: 0.96-0.98); at "
+        "most 1000, where every weight is held at zero",
     )
     restarts: int = param(
         5,
         ge=1,
+        le=50,
         doc="initial weights tried until the network learns: with a strong L2 penalty L-BFGS on the "
-        "8-5 bottleneck can stop at zero weights (chance loss); one try would keep such a network",
+        "8-5 bottleneck can stop at zero weights (chance loss); one try would keep such a network; "
+        "at most 50 (each try is a full L-BFGS fit)",
     )
-    max_iter: int = param(5000, ge=1, doc="L-BFGS iterations")
+    max_iter: int = param(
+        5000, ge=1, le=100000, doc="L-BFGS iterations (at most 100 000: minutes per fit on 2 cores)"
+    )
 
 
 def class_edges(r_min: float, r_max: float, n_classes: int) -> np.ndarray:

@@ -44,16 +44,64 @@ DOFS: tuple[str, ...] = ("alpha", "theta", "z")  # output units, fed by F^x, F^y
 class CoordinationConfig(Config):
     """Feature and motor maps, eqs. (3)-(6): the paper's N, sigma, A, epsilon and our ranges."""
 
-    n_units: int = param(100, ge=2, symbol="N_x=N_y=N_p", paper=100, doc="units per feature map")
-    sigma: float = param(1.0, gt=0, symbol="sigma", paper=1.0, doc="tuning width, map units")
-    amplitude: float = param(1.0, gt=0, symbol="A", paper=1.0, doc="tuning amplitude")
-    centroid_unit_mm: float = param(0.1, unit="mm", gt=0, doc="one map unit of x^c, y^c (0.1 mm)")
-    centroid_range: float = param(50.0, gt=0, doc="x_sup = -x_inf, y_sup = -y_inf in map units (+-5 mm)")
-    intensity_unit: float = param(0.03, gt=0, doc="one map unit of p = log(p_t+1/p_t)")
-    intensity_range: float = param(50.0, gt=0, doc="p_sup = -p_inf in map units (+-1.5)")
-    tau: float = param(0.5, gt=0, symbol="tau", doc="output threshold; paper gives no value")
-    init_scale: float = param(0.5, ge=0, doc="initial weights uniform in [-s, s] (Fig. 6 left)")
-    epsilon: float = param(0.05, gt=0, le=1, symbol="epsilon", paper=0.05, doc="learning rate, eq. (6)")
+    n_units: int = param(
+        100,
+        ge=2,
+        le=10000,
+        symbol="N_x=N_y=N_p",
+        paper=100,
+        doc="units per feature map; at most 10 000 (100x the paper's; the maps are evaluated per movement)",
+    )
+    sigma: float = param(
+        1.0,
+        gt=0,
+        le=50.0,
+        symbol="sigma",
+        paper=1.0,
+        doc="tuning width, map units; at most 50 (wider than that every unit answers every change)",
+    )
+    amplitude: float = param(
+        1.0, gt=0, le=100.0, symbol="A", paper=1.0, doc="tuning amplitude (paper 1; at most 100)"
+    )
+    centroid_unit_mm: float = param(
+        0.1,
+        unit="mm",
+        ge=0.001,
+        le=5.0,
+        doc="one map unit of x^c, y^c (0.1 mm); 1 um-5 mm: from far below the array's resolution to a "
+        "sixth of its extent",
+    )
+    centroid_range: float = param(
+        50.0,
+        ge=1.0,
+        le=10000.0,
+        doc="x_sup = -x_inf, y_sup = -y_inf in map units (+-5 mm); at least one unit",
+    )
+    intensity_unit: float = param(
+        0.03, ge=1e-4, le=1.0, doc="one map unit of p = log(p_t+1/p_t); 1e-4 to 1 (a factor e per unit)"
+    )
+    intensity_range: float = param(
+        50.0, ge=1.0, le=10000.0, doc="p_sup = -p_inf in map units (+-1.5); at least one unit"
+    )
+    tau: float = param(
+        0.5,
+        gt=0,
+        lt=1.0,
+        symbol="tau",
+        doc="output threshold; paper gives no value; below 1, the teacher's magnitude (at 1 or more "
+        "every answer is undetermined)",
+    )
+    init_scale: float = param(
+        0.5, ge=0, le=2.0, doc="initial weights uniform in [-s, s] (Fig. 6 left); at most twice the target"
+    )
+    epsilon: float = param(
+        0.05,
+        gt=0,
+        le=1,
+        symbol="epsilon",
+        paper=0.05,
+        doc="learning rate, eq. (6); at most 1 (the normalised delta rule overshoots beyond)",
+    )
 
     def maps(self) -> tuple[GaussianFeatureMap, GaussianFeatureMap, GaussianFeatureMap]:
         """The feature maps F^x, F^y (centroid shifts, m) and F^p (log intensity ratio)."""

@@ -160,29 +160,53 @@ class TactileArrayConfig(Config):
     )
     gain_std: float = param(0.05, unit="", ge=0, lt=0.5, doc="per-site gain mismatch; paper silent: 5 %")
     saturation_kpa: float = param(
-        200.0, unit="kPa", gt=0, doc="pressure scale of the piezoresistive saturation 1 - exp(-p/p_sat)"
+        200.0,
+        unit="kPa",
+        ge=10.0,
+        le=5000.0,
+        doc="pressure scale of the piezoresistive saturation 1 - exp(-p/p_sat); 10 kPa-5 MPa brackets "
+        "FSR polymers (20 N over the array's 9 cm^2 is 22 kPa mean, a cone's peak some 100 kPa)",
     )
     threshold_kpa: float = param(
-        2.0, unit="kPa", ge=0, doc="pressure below which a site is silent (0.1 N range end)"
+        2.0,
+        unit="kPa",
+        ge=0,
+        le=100.0,
+        doc="pressure below which a site is silent (0.1 N range end); at most 100 kPa, beyond which "
+        "a 20 N press lights no site",
     )
-    spread_mm: float = param(0.6, unit="mm", ge=0, doc="elastomer pressure spread (Gaussian s.d.)")
+    spread_mm: float = param(
+        0.6,
+        unit="mm",
+        ge=0,
+        le=5.0,
+        doc="elastomer pressure spread (Gaussian s.d.); at most 5 mm, a cover thicker than the finger's",
+    )
     prefilter_sigma: float = param(
-        0.7, unit="sites", ge=0, doc="the paper's Gaussian pre-filter; width not given: 0.7 sites"
+        0.7,
+        unit="sites",
+        ge=0,
+        le=4.0,
+        doc="the paper's Gaussian pre-filter; width not given: 0.7 sites; at most 4 (a quarter of the "
+        "array: wider blurs every contact over the whole array)",
     )
     adc_bits: int = param(10, unit="bit", ge=4, le=16, doc="converter resolution; paper silent")
     nominal_modulus: float = param(
         2.0e8,
         unit="Pa/m",
-        gt=0,
+        ge=1.0e7,
+        le=1.0e10,
         doc="Winkler modulus the read-out assumes before calibration: a datasheet value, deliberately "
         "20 % below the pad's true one (finger.pad.modulus, 2.5e8) so that the calibration against "
-        "the F/T sensor has an error to find",
+        "the F/T sensor has an error to find; bounded like the pad's modulus (1e7-1e10)",
     )
     floor: float = param(
         0.02,
         unit="full scale",
         ge=0,
-        doc="noise floor: readings up to it are noise and are subtracted before features (4 x noise_std)",
+        lt=0.5,
+        doc="noise floor: readings up to it are noise and are subtracted before features (4 x noise_std); "
+        "below half of full scale, or a firm press would read as noise",
     )
 
 

@@ -7,7 +7,8 @@ its touch, then classifies cone curvature, servoes to prototype patterns, estima
 actively and re-adapts after damage.
 
 Package: ``config.py`` (the components' configs, nested), ``protocol.py`` (one function per step),
-``grading.py`` (every use of ground truth; it only grades), ``metrics.py`` (metrics and series).
+``grading.py`` (every use of ground truth; it only grades), ``metrics.py`` (metrics and series),
+``budget.py`` (robot time and memory estimated from the settings before a run starts).
 
 Paper step -> function (protocol.py) -> paper section, and the library parts each step assembles::
 
@@ -65,6 +66,7 @@ import time
 from threadpoolctl import threadpool_limits
 
 from bodyschema.experiments.cutaneo_motor import metrics, protocol
+from bodyschema.experiments.cutaneo_motor.budget import estimate
 from bodyschema.experiments.cutaneo_motor.config import CutaneoMotorConfig
 from bodyschema.experiments.registry import Comparison, ExperimentSpec, RunContext, SweepPreset, register
 from bodyschema.results import RunResult
@@ -103,6 +105,7 @@ SPEC = register(
         config_cls=CutaneoMotorConfig,
         run=run,
         figures="bodyschema.plots.cutaneo_motor",
+        estimate=estimate,
         sweep_presets=(
             SweepPreset(
                 "noise",

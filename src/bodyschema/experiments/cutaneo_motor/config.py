@@ -21,7 +21,9 @@ Where a section extends a component's config with the protocol's fields (``senso
 
 from __future__ import annotations
 
-from pydantic import Field
+from typing import Annotated
+
+from pydantic import Field, model_validator
 
 from bodyschema.behaviour.circular_reaction import CircularReactionConfig
 from bodyschema.behaviour.tactile_servo import RotationConfig, TactileServoConfig
@@ -60,75 +62,181 @@ class ContactConfig(Config):
     """The standard pressing force."""
 
     force_n: float = param(
-        13.0, unit="N", gt=0, le=20, symbol="F", paper=13.0, doc="pressure of the standard conditions"
+        13.0,
+        unit="N",
+        ge=0.5,
+        le=20,
+        symbol="F",
+        paper=13.0,
+        doc="pressure of the standard conditions; 0.5-20 N, inside the array's 0.1-20 N range and at "
+        "most the F/T safety limit (finger.force_limit_n)",
     )
 
 
 class TrainingConfig(Config):
     """Circular reaction: how long, and how it is measured."""
 
-    iterations: int = param(4000, ge=1, paper=4000, doc="learning movements")
-    eval_every: int = param(100, ge=1, doc="movements between learning-curve points")
-    n_test: int = param(300, ge=10, doc="fixed test movements of the learning curve (Fig. 11)")
-    n_eval: int = param(1000, ge=10, doc="fresh movements of Table I")
+    iterations: int = param(
+        4000,
+        ge=1,
+        le=100000,
+        paper=4000,
+        doc="learning movements (at most 100 000: 25x the paper's, about 2 robot hours and 15 minutes "
+        "on this machine)",
+    )
+    eval_every: int = param(
+        100, ge=1, le=100000, doc="movements between learning-curve points (at most iterations)"
+    )
+    n_test: int = param(
+        300, ge=10, le=10000, doc="fixed test movements of the learning curve (Fig. 11); at most 10 000"
+    )
+    n_eval: int = param(1000, ge=10, le=100000, doc="fresh movements of Table I (at most 100 000)")
+
+    @model_validator(mode="after")
+    def _check_curve(self) -> TrainingConfig:
+        if self.eval_every > self.iterations:
+            raise ValueError(
+                f"eval_every={self.eval_every} exceeds iterations={self.iterations} (no learning-curve point)"
+            )
+        return self
 
 
 class CurvatureConfig(Config):
     """Curvature classification: the paper's classes and the patterns of the standard conditions."""
 
-    n_classes: int = param(10, ge=2, paper=10, doc="classes over the radius range")
-    r_min_mm: float = param(10.0, unit="mm", gt=0, paper=10.0, doc="smallest radius")
-    r_max_mm: float = param(30.0, unit="mm", gt=0, paper=30.0, doc="largest radius")
-    train_per_class: int = param(60, ge=2, doc="training patterns per class (random heights)")
+    n_classes: int = param(
+        10, ge=2, le=50, paper=10, doc="classes over the radius range (at most 50: 0.4 mm per class)"
+    )
+    r_min_mm: float = param(
+        10.0,
+        unit="mm",
+        ge=10.0,
+        le=30.5,
+        paper=10.0,
+        doc="smallest radius; 10-30.5 mm: the scene's cones hold radii 9.9-30.6 mm 8 mm from their ends",
+    )
+    r_max_mm: float = param(
+        30.0,
+        unit="mm",
+        ge=10.0,
+        le=30.5,
+        paper=30.0,
+        doc="largest radius; 10-30.5 mm: the scene's cones hold radii 9.9-30.6 mm; at least 2.5 mm "
+        "above r_min_mm (the reference cones of step 0 keep 1 mm inside the range)",
+    )
+    train_per_class: int = param(
+        60, ge=2, le=1000, doc="training patterns per class (random heights); at most 1000"
+    )
     frames_per_pattern: int = param(
         8,
         ge=1,
+        le=200,
         doc="frames averaged into one pattern of a still press (noise / sqrt(frames)); the paper "
-        "gives only its spatial pre-filter",
+        "gives only its spatial pre-filter; at most 200 (4 s of a 50 Hz scan)",
     )
-    test_per_class: int = param(30, ge=1, doc="held-out patterns per class (other random heights)")
+    test_per_class: int = param(
+        30, ge=1, le=1000, doc="held-out patterns per class (other random heights); at most 1000"
+    )
+
+    @model_validator(mode="after")
+    def _check_range(self) -> CurvatureConfig:
+        if self.r_max_mm - self.r_min_mm < 2.5:
+            raise ValueError(
+                f"r_min_mm={self.r_min_mm} and r_max_mm={self.r_max_mm}: the range must span at least 2.5 mm"
+            )
+        return self
 
 
 class ServoConfig(TactileServoConfig):
     """Tactile servoing (Fig. 14): the servo's parameters and its trials from random poses."""
 
-    trials: int = param(100, ge=1, doc="servo trials from random poses")
-    link_trials: int = param(100, ge=1, doc="linking trials (two poses, same curvature)")
-    start_angle_deg: float = param(4.0, unit="deg", ge=0, doc="random theta/alpha offset of a start")
-    start_force_min_n: float = param(7.0, unit="N", gt=0, doc="smallest force of a start")
-    start_force_max_n: float = param(18.0, unit="N", gt=0, le=20, doc="largest force of a start")
+    trials: int = param(100, ge=1, le=10000, doc="servo trials from random poses (at most 10 000)")
+    link_trials: int = param(
+        100, ge=1, le=10000, doc="linking trials (two poses, same curvature); at most 10 000"
+    )
+    start_angle_deg: float = param(
+        4.0,
+        unit="deg",
+        ge=0,
+        le=10.0,
+        doc="random theta/alpha offset of a start (at most 10 deg, like movement.start_angle_deg)",
+    )
+    start_force_min_n: float = param(
+        7.0, unit="N", gt=0, le=20, doc="smallest force of a start (at most start_force_max_n)"
+    )
+    start_force_max_n: float = param(
+        18.0, unit="N", gt=0, le=20, doc="largest force of a start (at most the 20 N F/T limit)"
+    )
+
+    @model_validator(mode="after")
+    def _check_forces(self) -> ServoConfig:
+        if self.start_force_min_n > self.start_force_max_n:
+            raise ValueError(
+                f"start_force_min_n={self.start_force_min_n} exceeds "
+                f"start_force_max_n={self.start_force_max_n}"
+            )
+        return self
 
 
 class EstimationConfig(RotationConfig):
     """Active curvature estimation (Fig. 15): the rotation and the cones it is measured on."""
 
-    n_calibration: int = param(6, ge=2, doc="known cone radii fitting rotation-per-shift to curvature")
+    n_calibration: int = param(
+        6, ge=2, le=100, doc="known cone radii fitting rotation-per-shift to curvature (at most 100)"
+    )
     high_force_n: float = param(
         18.0, unit="N", gt=0, le=20, doc="start force of the second series (Fig. 15's force-stopped case)"
     )
-    n_test: int = param(20, ge=1, doc="radii estimated")
+    n_test: int = param(20, ge=1, le=1000, doc="radii estimated (at most 1000)")
 
 
 class AdaptationConfig(Config):
     """Damage after learning and renewed circular reaction."""
 
-    iterations: int = param(3000, ge=1, doc="learning movements after the damage")
+    iterations: int = param(
+        3000, ge=1, le=100000, doc="learning movements after the damage (at most 100 000, like training)"
+    )
     dead_fraction: float = param(0.15, ge=0, lt=1, doc="sites dead after the damage")
-    mount_rotation_deg: float = param(180.0, unit="deg", doc="array remounted rotated about the pad normal")
-    gain_drift: float = param(-0.2, gt=-1, doc="common gain drift of all sites (aging)")
+    mount_rotation_deg: float = param(
+        180.0,
+        unit="deg",
+        ge=-360.0,
+        le=360.0,
+        doc="array remounted rotated about the pad normal (one turn either way covers every mounting)",
+    )
+    gain_drift: float = param(
+        -0.2,
+        gt=-1,
+        le=10.0,
+        doc="common gain drift of all sites (aging); above -100 % and at most +1000 % (the readings "
+        "saturate long before)",
+    )
     recovery_fraction: float = param(
         0.95, gt=0, le=1, doc="recovered when every DoF's correct rate reaches this fraction of before"
     )
 
 
+NoiseLevel = Annotated[float, Field(ge=0, lt=0.5)]
+DeadLevel = Annotated[float, Field(ge=0, lt=1)]
+
+
 class RobustnessConfig(Config):
     """Degraded sensors (no relearning): how far Table I and classification hold up."""
 
-    noise_levels: list[float] = param(
-        [0.005, 0.01, 0.02, 0.04, 0.08], unit="full scale", doc="noise_std values"
+    noise_levels: list[NoiseLevel] = param(
+        [0.005, 0.01, 0.02, 0.04, 0.08],
+        unit="full scale",
+        max_length=20,
+        doc="noise_std values (each in [0, 0.5) like sensor.noise_std; at most 20 levels)",
     )
-    dead_levels: list[float] = param([0.0, 0.1, 0.2, 0.3, 0.5], doc="dead-site fractions")
-    n_movements: int = param(300, ge=10, doc="recorded movements re-sensed per condition")
+    dead_levels: list[DeadLevel] = param(
+        [0.0, 0.1, 0.2, 0.3, 0.5],
+        max_length=20,
+        doc="dead-site fractions (each in [0, 1); at most 20 levels)",
+    )
+    n_movements: int = param(
+        300, ge=10, le=10000, doc="recorded movements re-sensed per condition (at most 10 000)"
+    )
 
 
 class CutaneoMotorConfig(Config):
@@ -146,6 +254,19 @@ class CutaneoMotorConfig(Config):
     estimation: EstimationConfig = Field(default_factory=EstimationConfig)
     adaptation: AdaptationConfig = Field(default_factory=AdaptationConfig)
     robustness: RobustnessConfig = Field(default_factory=RobustnessConfig)
+
+    @model_validator(mode="after")
+    def _check_forces(self) -> CutaneoMotorConfig:
+        limit = self.finger.force_limit_n
+        for key, force in (
+            ("contact.force_n", self.contact.force_n),
+            ("movement.start_force_max_n", self.movement.start_force_max_n),
+            ("servo.start_force_max_n", self.servo.start_force_max_n),
+            ("estimation.high_force_n", self.estimation.high_force_n),
+        ):
+            if force >= limit:
+                raise ValueError(f"{key}={force} must lie below finger.force_limit_n={limit} (safety stop)")
+        return self
 
     @property
     def radius_range(self) -> tuple[float, float]:

@@ -14,7 +14,8 @@ robustness step (paper step 6) runs on the intact sensor, before the damage of s
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -30,6 +31,7 @@ from bodyschema.behaviour.tactile_servo import (
 from bodyschema.behaviour.touch import Touch, Toucher
 from bodyschema.embodiments.fingertip import Fingertip
 from bodyschema.embodiments.touch_rig import TouchRig
+from bodyschema.errors import ConfigError, InputError, ProtocolError, SensorError
 from bodyschema.experiments.cutaneo_motor.config import (
     CALIBRATION_FORCES_N,
     CALIBRATION_RADII,
@@ -341,19 +343,58 @@ def damage_and_readapt(
     records.adaptation = {**curve, "weights_end": coord.weights()}
 
 
+# the settings that feed each step, named when the step fails (ProtocolError)
+_FEEDS: dict[str, tuple[str, ...]] = {
+    "calibration": ("finger.pad.modulus", "finger.kp_lin", "curvature.r_min_mm", "curvature.r_max_mm"),
+    "circular reaction": ("movement.start_force_min_n", "movement.force_low_n", "movement.z_max_mm"),
+    "curvature classification": ("curvature.train_per_class", "classifier.l2", "classifier.hidden"),
+    "tactile servoing": ("servo.start_force_min_n", "servo.max_moves", "servo.distance_threshold"),
+    "linking": ("servo.start_force_min_n", "servo.max_moves", "servo.distance_threshold"),
+    "curvature estimation": ("estimation.step_deg", "estimation.target_shift_mm", "estimation.max_steps"),
+    "robustness": ("robustness.noise_levels", "robustness.dead_levels", "robustness.n_movements"),
+    "re-adaptation": ("adaptation.dead_fraction", "adaptation.mount_rotation_deg", "adaptation.gain_drift"),
+}
+# what a step raises when a setting leaves it nothing to work with (not a bug: the settings' doing)
+_SETTING_FAILURES = (InputError, SensorError, np.linalg.LinAlgError, ValueError)
+
+
+@contextmanager
+def _step(name: str) -> Iterator[None]:
+    """Turn a step's failure caused by the settings into a one-line ProtocolError naming them."""
+    try:
+        yield
+    except ConfigError:
+        raise
+    except _SETTING_FAILURES as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ProtocolError(name, reason, _FEEDS[name]) from exc
+
+
 def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
-    """Run every step in order on one setup (closed at the end, also on error)."""
+    """Run every step in order on one setup (closed at the end, also on error).
+
+    Raises:
+        ProtocolError: A step could not do its work with these settings (the line names them).
+    """
     setup = build_setup(cfg, seed)
     records = Records()
     try:
-        records.series["calibration"] = calibrate_array(setup, ctx)
-        coord = learn_by_circular_reaction(setup, ctx, records)
-        clf = classify_curvature(setup, ctx, records)
-        servo_to_prototypes(setup, ctx, records, coord, clf)
-        link_poses(setup, ctx, records, coord)
-        estimate_curvature(setup, ctx, records, coord)
-        resense_degraded(setup, ctx, records, coord, clf)
-        damage_and_readapt(setup, ctx, records, coord)
+        with _step("calibration"):
+            records.series["calibration"] = calibrate_array(setup, ctx)
+        with _step("circular reaction"):
+            coord = learn_by_circular_reaction(setup, ctx, records)
+        with _step("curvature classification"):
+            clf = classify_curvature(setup, ctx, records)
+        with _step("tactile servoing"):
+            servo_to_prototypes(setup, ctx, records, coord, clf)
+        with _step("linking"):
+            link_poses(setup, ctx, records, coord)
+        with _step("curvature estimation"):
+            estimate_curvature(setup, ctx, records, coord)
+        with _step("robustness"):
+            resense_degraded(setup, ctx, records, coord, clf)
+        with _step("re-adaptation"):
+            damage_and_readapt(setup, ctx, records, coord)
         records.force_log = np.array(setup.toucher.rig.force_log)
     finally:
         setup.finger.close()
