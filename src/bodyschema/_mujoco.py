@@ -79,8 +79,12 @@ class GLForkError(RuntimeError):
     EGL display was live."""
 
 
+def _egl() -> Any:
+    return sys.modules.get("mujoco.egl")
+
+
 def _egl_display_live() -> bool:
-    egl = sys.modules.get("mujoco.egl")
+    egl = _egl()
     return egl is not None and getattr(egl, "EGL_DISPLAY", None) is not None
 
 
@@ -90,21 +94,38 @@ def release_all() -> None:
         owner.release()
 
 
-def _terminate_egl() -> None:
-    egl = sys.modules.get("mujoco.egl")
-    terminate = getattr(egl, "_terminate_display", None)
-    if terminate is not None and _egl_display_live():
-        terminate()
+_reinitialise_after_fork = False
 
 
 def _before_fork() -> None:
+    """Release our renderers and terminate the EGL display, so neither side of the fork reuses it.
+
+    MuJoCo 3.3 and later make the display lazily (``mujoco.egl._terminate_display`` resets it); older
+    releases make it once at import, so it is initialised again after the fork, on both sides.
+    """
+    global _reinitialise_after_fork, _forked_with_display
+    if not _egl_display_live():
+        return
     release_all()
-    _terminate_egl()
+    egl = _egl()
+    try:
+        if hasattr(egl, "_terminate_display"):
+            egl._terminate_display()
+        else:
+            egl.EGL.eglTerminate(egl.EGL_DISPLAY)
+            _reinitialise_after_fork = True
+    except Exception:  # the display could not be terminated: a child must not render
+        _forked_with_display = True
 
 
-def _after_fork_in_child() -> None:
-    global _forked_with_display
-    _forked_with_display = _egl_display_live()
+def _after_fork(child: bool) -> None:
+    global _reinitialise_after_fork, _forked_with_display
+    if _reinitialise_after_fork:
+        egl = _egl()
+        egl.EGL_DISPLAY = egl.create_initialized_egl_device_display()
+        _reinitialise_after_fork = False
+    if not child:
+        _forked_with_display = False
 
 
 def _at_exit() -> None:
@@ -135,4 +156,8 @@ def check_can_render() -> None:
 
 
 if hasattr(os, "register_at_fork"):
-    os.register_at_fork(before=_before_fork, after_in_child=_after_fork_in_child)
+    os.register_at_fork(
+        before=_before_fork,
+        after_in_child=lambda: _after_fork(child=True),
+        after_in_parent=lambda: _after_fork(child=False),
+    )
