@@ -19,6 +19,11 @@ KEYS = (
     "hand_tracking_error_px",
     "object_identification_rate",
     "visual_codes",
+    "mirroring_success_ci",
+    "mirroring_success_by_condition",
+    "body_mask_iou_by_condition",
+    "babbling_mirroring_success_rate",
+    "babbling_success_by_actions",
 )
 
 
@@ -86,6 +91,19 @@ def test_quick_run_perceives_and_mirrors(quick_run):
     codes = m["visual_codes"]
     assert codes["hold"]["final"][0] == 0 and codes["place"]["initial"][0] == 0  # object in hand
     assert codes["take"]["initial"][0] == 1 and codes["hold"]["initial"][0] == 1  # hand away at the start
+
+
+def test_quick_run_reports_intervals_and_the_babbling_study(quick_run):
+    """The default rate has its Wilson interval and n; the babbling study reports every vocabulary size."""
+    m = quick_run[0].metrics
+    low, high = m["mirroring_success_ci"]
+    assert 0.0 <= low <= m["mirroring_success_rate"] <= high <= 1.0
+    default = m["mirroring_success_by_condition"]["default"]
+    assert default["n"] == 6 and default["rate"] == m["mirroring_success_rate"]
+    assert set(m["babbling_success_by_actions"]) == {"2", "4"}  # quick: 4 babbled actions, 2 sizes
+    assert all(v["n"] == 6 for v in m["babbling_success_by_actions"].values())
+    stored = [v["stored"] for v in m["babbling_success_by_actions"].values()]
+    assert stored == sorted(stored)  # a vocabulary only grows with more babbling
 
 
 def test_same_seed_same_metrics(quick_run, tmp_path):

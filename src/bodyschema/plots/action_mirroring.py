@@ -9,7 +9,9 @@
 - ``table3_visual_codes.png``: our vision codes (robot and human) beside Table III;
 - ``table4_success.png``: mirroring success by action beside Table IV, and the recognition
   confusion matrix;
-- ``how_far.png``: success for demonstrators that differ in speed, side and appearance.
+- ``how_far.png``: success for demonstrators that differ in speed, side and appearance (Wilson 95 %
+  intervals);
+- ``babbling.png``: success through a babbled vocabulary against the number of babbled actions.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ __all__ = [
     "table3_visual_codes",
     "table4_success",
     "how_far",
+    "babbling",
 ]
 
 ACTIONS = ("hold", "place", "take")
@@ -203,6 +206,12 @@ def how_far(result: RunResult, path: Path) -> Path | None:
     ax = ax[0, 0]
     colours = {"speed": "tab:blue", "side": "tab:orange", "appearance": "tab:green"}
     ax.bar(range(len(rates)), rates, color=[colours.get(k, "grey") for k in kinds])
+    by = result.metrics.get("mirroring_success_by_condition") or {}
+    cis = [by.get(f"{k} {n}", {}).get("ci") for k, n in zip(kinds, names, strict=True)]
+    if all(c is not None for c in cis) and cis:  # Wilson 95 % intervals
+        lo = np.array([r - c[0] for r, c in zip(rates, cis, strict=True)])
+        hi = np.array([c[1] - r for r, c in zip(rates, cis, strict=True)])
+        ax.errorbar(range(len(rates)), rates, yerr=[lo, hi], fmt="none", ecolor="k", lw=0.8, capsize=2)
     ax.set_xticks(range(len(rates)), [f"{k}\n{n}" for k, n in zip(kinds, names, strict=True)], fontsize=7)
     if base is not None:
         ax.axhline(base, color="k", ls="--", lw=0.8, label=f"default demonstrator ({base:.2f})")
@@ -210,6 +219,31 @@ def how_far(result: RunResult, path: Path) -> Path | None:
     ax.set_ylim(0, 1.05)
     ax.set_ylabel("mirroring success rate")
     ax.set_title("how far: demonstrators unlike the default", fontsize=9)
+    return save_figure(fig, path)
+
+
+def babbling(result: RunResult, path: Path) -> Path | None:
+    """Mirroring success through a babbled vocabulary against the number of babbled actions."""
+    by = result.metrics.get("babbling_success_by_actions") or {}
+    if not by:
+        return None
+    sizes = sorted(by, key=int)
+    k = np.array([int(s) for s in sizes])
+    rates = np.array([by[s]["rate"] if by[s]["rate"] is not None else np.nan for s in sizes], float)
+    cis = [by[s]["ci"] or [np.nan, np.nan] for s in sizes]
+    fig, ax = new_figure(1, 1, size=(5.0, 3.5))
+    ax = ax[0, 0]
+    lo = rates - np.array([c[0] for c in cis], float)
+    hi = np.array([c[1] for c in cis], float) - rates
+    ax.errorbar(k, rates, yerr=[lo, hi], marker="o", capsize=3, label="babbled vocabulary (Wilson 95 %)")
+    base = result.metrics.get("mirroring_success_rate")
+    if base is not None:
+        ax.axhline(base, color="k", ls="--", lw=0.8, label=f"Table II's codes ({base:.2f})")
+    ax.set_ylim(0, 1.05)
+    ax.set_xlabel("babbled actions")
+    ax.set_ylabel("mirroring success rate")
+    ax.set_title("action babbling without labels", fontsize=9)
+    ax.legend(fontsize=7)
     return save_figure(fig, path)
 
 
@@ -224,5 +258,6 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
         table3_visual_codes(result, folder / "table3_visual_codes.png"),
         table4_success(result, folder / "table4_success.png"),
         how_far(result, folder / "how_far.png"),
+        babbling(result, folder / "babbling.png"),
     ]
     return [p for p in out if p is not None]

@@ -27,12 +27,12 @@ def _cfg(*sets: str) -> ActionMirroringConfig:
         "robot.touch_threshold=1e12",
         "robustness.speeds=[1e12]",
         "robustness.speeds=[0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5]",
-        "robustness.sides=[\"behind\"]",
+        'robustness.sides=["behind"]',
         "robustness.rgbas=[[2,0,0]]",
         "demonstrator.rgba=[0.5]",
         "objects.uv_prototypes=[[0,0],[0,1],[0,0],[0,0]]",
         "objects.uv_prototypes=[[0,0]]",
-        "actions=[\"hold\",\"hold\",\"hold\",\"hold\"]",
+        'actions=["hold","hold","hold","hold"]',
     ],
 )
 def test_out_of_range_values_are_refused_naming_the_key(setting):
@@ -85,6 +85,8 @@ def test_a_run_that_would_not_fit_is_refused_before_it_starts(tmp_path):
 
 
 def test_protocol_errors_name_the_step_and_the_settings():
-    err = ProtocolError("body discovery", "the finger wiggle found the hand at 0 postures", ("body.pause_time",))
+    err = ProtocolError(
+        "body discovery", "the finger wiggle found the hand at 0 postures", ("body.pause_time",)
+    )
     assert str(err).startswith("body discovery: ") and "body.pause_time" in str(err)
     assert "\n" not in str(err)

@@ -33,8 +33,13 @@ Paper step -> function -> paper section
     detects the action from ``d_e``, codes it,     ``protocol.mirror_trials``
     recalls the nearest stored code and executes   (``behaviour.demonstrator``,
     it; success = the same effect on the object    ``models.mirror_memory``)
-5   how far (beyond the paper): demonstrators      ``protocol.how_far``                   --
-    slower/faster, elsewhere, unlike
+5   how far (beyond the paper): demonstrators      ``studies.how_far``                    --
+    slower/faster, elsewhere, unlike; success
+    with its Wilson interval and n per condition
+6   babbling without labels (beyond the paper):    ``studies.babbling_study``             IV-C ("the
+    random codes stored by what the robot saw      (``protocol.self_action``,             action code can
+    and did; the default demonstrations mirrored   ``protocol.execute_mirrored``)         be generated
+    again through the first k babbled actions                                             randomly")
 ==  =============================================  =====================================  ===================
 
 Equations -> where they are implemented
@@ -66,15 +71,16 @@ Choices where the paper is silent (each is a config field or a named constant):
 - the head camera renders 160x120 by default (pixel sizes are given for 320 px and scale).
 
 Modules: :mod:`.config` (the nested configs), :mod:`.estimate` (robot time and memory from the
-settings), :mod:`.session` (the run's state and clock),
-:mod:`.protocol` (the steps), :mod:`.grading` (ground truth), :mod:`.metrics` (the record).
+settings), :mod:`.runner` (the steps in order), :mod:`.studies` (steps 5-6), :mod:`.session`
+(the run's state and clock), :mod:`.protocol` (steps 1-4), :mod:`.grading` (ground truth),
+:mod:`.metrics` (the record).
 """
 
 from __future__ import annotations
 
 from bodyschema.experiments.action_mirroring.config import ActionMirroringConfig
 from bodyschema.experiments.action_mirroring.estimate import estimate
-from bodyschema.experiments.action_mirroring.protocol import run
+from bodyschema.experiments.action_mirroring.runner import run
 from bodyschema.experiments.registry import Comparison, ExperimentSpec, SweepPreset, register
 
 __all__ = ["ActionMirroringConfig", "run", "SPEC", "PAPER_CODES", "PAPER_SUCCESS"]
@@ -141,6 +147,8 @@ SPEC = register(
             "robot.trials_per_action": 2,
             "demonstrator.trials_per_action": 2,
             "robustness.trials_per_action": 0,
+            "babbling.actions": 4,
+            "babbling.checkpoints": 2,
         },
     )
 )

@@ -46,6 +46,7 @@ __all__ = [
     "RobotConfig",
     "DemonstratorConfig",
     "RobustnessConfig",
+    "BabblingConfig",
     "CameraScaled",
     "at_camera_scale",
     "REFERENCE_WIDTH",
@@ -188,6 +189,37 @@ class RobustnessConfig(Config):
     )
 
 
+class BabblingConfig(Config):
+    """Action babbling without labels (step 6, beyond the paper's manual codes).
+
+    After the mirroring, the robot babbles random codes into a vocabulary of its own (what it saw
+    and did; never a simulator judgement) and mirrors the default demonstrations through it.
+    """
+
+    actions: int = param(
+        30,
+        doc="babbled actions executed (0 skips the study); at most 300 (about 40 min of robot time)",
+        ge=0,
+        le=300,
+    )
+    checkpoints: int = param(
+        3,
+        doc="vocabulary sizes tried, evenly spaced up to all babbled actions (success against the "
+        "number of babbled actions); at most 10, and at most babbling.actions",
+        ge=1,
+        le=10,
+    )
+
+    @model_validator(mode="after")
+    def _checkpoints(self) -> BabblingConfig:
+        if self.actions and self.checkpoints > self.actions:
+            raise ValueError(
+                f"checkpoints={self.checkpoints} exceeds actions={self.actions}: "
+                "each vocabulary size needs at least one more babbled action"
+            )
+        return self
+
+
 class ActionMirroringConfig(Config):
     """The action-mirroring experiment's settings (defaults: the paper's where it gives them)."""
 
@@ -202,6 +234,7 @@ class ActionMirroringConfig(Config):
     robot: RobotConfig = Field(default_factory=RobotConfig)
     demonstrator: DemonstratorConfig = Field(default_factory=DemonstratorConfig)
     robustness: RobustnessConfig = Field(default_factory=RobustnessConfig)
+    babbling: BabblingConfig = Field(default_factory=BabblingConfig)
 
     @field_validator("actions")
     @classmethod

@@ -9,7 +9,10 @@ Robot time is the sum of the protocol's steps (see :mod:`.protocol`):
 - the vocabulary: ``robot.trials_per_action`` self-executed actions per action (or
   ``robot.babbling_codes`` babbled codes);
 - mirroring and the study of conditions: per demonstration, the demonstrator's action (slower by
-  ``1 / demonstrator.speed_scale``) and the robot's mirrored execution.
+  ``1 / demonstrator.speed_scale``) and the robot's mirrored execution;
+- the babbling study: ``babbling.actions`` babbled actions, then at most one execution per default
+  demonstration and vocabulary size (``babbling.checkpoints``; executions are reused when the same
+  code is recalled again).
 
 An action's time is :data:`SELF_ACTION_S` (a take, hold or place of the robot, 0.8 s tail
 included) scaled by how much slower than the default synergies move (``robot.speed``), capped by
@@ -72,7 +75,11 @@ def estimate(cfg: ActionMirroringConfig) -> Estimate:
 
     mirroring = demos(d.trials_per_action, d.speed_scale)
     study = sum(demos(cfg.robustness.trials_per_action, v) for v in _conditions(cfg))
-    robot_time = babble + pokes + ident + vocab + mirroring + study
+    bb = cfg.babbling
+    babbled = bb.actions * robot_action
+    if bb.actions:  # at most one execution per demonstration and vocabulary size
+        babbled += d.trials_per_action * n_actions * bb.checkpoints * robot_action
+    robot_time = babble + pokes + ident + vocab + mirroring + study + babbled
     pixels = cfg.camera.width * cfg.camera.height
     frames = robot_time / cfg.camera.frame_interval
     memory = BODY_BYTES + pixels * MAPS_PER_PIXEL + frames * pixels * 3

@@ -19,7 +19,20 @@ from bodyschema.experiments.action_mirroring.session import Session
 from bodyschema.perception.action_observer import Observation
 from bodyschema.results import RunResult
 
-__all__ = ["Trial", "Vocabulary", "HowFar", "summarise", "modal_codes", "profile_series", "result"]
+__all__ = [
+    "Trial",
+    "Vocabulary",
+    "HowFar",
+    "BabblingStudy",
+    "wilson_interval",
+    "rate_with_interval",
+    "summarise",
+    "modal_codes",
+    "profile_series",
+    "result",
+]
+
+WILSON_Z = 1.959963984540054  # the normal quantile of a two-sided 95 % interval
 
 
 @dataclass
@@ -34,6 +47,8 @@ class Trial:
         recalled: The recalled action's (graded) name, ``"none"`` if nothing was recalled.
         demo_effect: The demonstration's effect on the object (graded from the scene).
         robot_effect: The robot's execution's effect.
+        start: Where the object stood at the start, world (2,) [m] (the experimenter's record).
+        holding: Whether the demonstration started with the object in hand (place).
     """
 
     action: str
@@ -43,6 +58,8 @@ class Trial:
     recalled: str
     demo_effect: str
     robot_effect: str
+    start: np.ndarray | None = None
+    holding: bool = False
 
     @property
     def success(self) -> bool:
@@ -67,13 +84,52 @@ class Vocabulary:
     touch: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
 
 
+def wilson_interval(successes: int, n: int, z: float = WILSON_Z) -> tuple[float, float]:
+    """Wilson score interval of a binomial rate (95 % by default); ``(nan, nan)`` for ``n = 0``.
+
+    Unlike the normal approximation it stays inside [0, 1] and is not empty at 0 or ``n``
+    successes, which matters for the small counts of a robot experiment.
+    """
+    if n <= 0:
+        return (float("nan"), float("nan"))
+    p = successes / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    low = 0.0 if successes <= 0 else max(0.0, float(centre - half))  # exact ends, no rounding residue
+    high = 1.0 if successes >= n else min(1.0, float(centre + half))
+    return (low, high)
+
+
+def rate_with_interval(outcomes: list[bool]) -> dict[str, Any]:
+    """``{"rate", "ci": [low, high], "n"}`` of a list of successes (Wilson 95 %)."""
+    n, k = len(outcomes), int(sum(bool(x) for x in outcomes))
+    low, high = wilson_interval(k, n)
+    return {"rate": k / n if n else None, "ci": [low, high] if n else None, "n": n}
+
+
 @dataclass
 class HowFar:
-    """Success rates of demonstrators unlike the default: (kind, name, rate) per condition."""
+    """Success of demonstrators unlike the default: (kind, name, rate, outcomes) per condition."""
 
     kinds: list[str] = field(default_factory=list)
     names: list[str] = field(default_factory=list)
     rates: list[float] = field(default_factory=list)
+    outcomes: list[list[bool]] = field(default_factory=list)
+    ious: list[float | None] = field(default_factory=list)
+    default_iou: float | None = None
+
+    def by_condition(self) -> dict[str, dict[str, Any]]:
+        """``{"<kind> <name>": {"rate", "ci", "n"}}`` of every condition studied."""
+        return {
+            f"{kind} {name}": rate_with_interval(out)
+            for kind, name, out in zip(self.kinds, self.names, self.outcomes, strict=True)
+        }
+
+    def iou_by_condition(self) -> dict[str, float | None]:
+        """The mean own-body mask IoU graded while each condition's demonstrations were watched."""
+        names = [f"{k} {n}" for k, n in zip(self.kinds, self.names, strict=True)]
+        return {"default": self.default_iou, **dict(zip(names, self.ious, strict=True))}
 
     def summary(self) -> dict[str, dict[str, float]]:
         out: dict[str, dict[str, float]] = {}
@@ -85,6 +141,34 @@ class HowFar:
         if not self.rates:
             return {}
         return {"kind": np.array(self.kinds), "name": np.array(self.names), "rate": np.array(self.rates)}
+
+
+@dataclass
+class BabblingStudy:
+    """Mirroring through a babbled vocabulary: success per demonstration at each vocabulary size.
+
+    Attributes:
+        sizes: Numbers of babbled actions whose vocabulary was tried (ascending).
+        stored: Pairs stored in each of those vocabularies.
+        outcomes: Per demonstration, success at each size.
+    """
+
+    sizes: list[int] = field(default_factory=list)
+    stored: list[int] = field(default_factory=list)
+    outcomes: list[list[bool]] = field(default_factory=list)
+
+    def by_size(self) -> dict[str, dict[str, Any]]:
+        """``{"<k>": {"rate", "ci", "n", "stored"}}`` for every vocabulary size ``k``."""
+        out = {}
+        for i, k in enumerate(self.sizes):
+            out[str(k)] = {**rate_with_interval([o[i] for o in self.outcomes]), "stored": self.stored[i]}
+        return out
+
+    def final(self) -> dict[str, Any]:
+        """Success with the whole babbled vocabulary (``rate`` None when the study did not run)."""
+        if not self.sizes:
+            return {"rate": None, "ci": None, "n": 0}
+        return rate_with_interval([o[-1] for o in self.outcomes])
 
 
 def summarise(trials: list[Trial], actions: list[str]) -> dict[str, Any]:
@@ -147,19 +231,25 @@ def result(
     grades: Grader,
     session: Session,
     wall: float,
+    babbled: BabblingStudy | None = None,
 ) -> RunResult:
     """The run's record: metrics (``metrics.json``) and series (``series.h5``)."""
     summary = summarise(trials, actions)
     seen = [(t.action, t.observation.code.ravel()) for t in trials if t.observation.code is not None]
     iou, err = grades.iou, grades.hand_err
+    default = rate_with_interval([t.success for t in trials])
     metrics: dict[str, Any] = {
         "mirroring_success_rate": summary["success_rate"],
+        "mirroring_success_ci": default["ci"],
+        "mirroring_success_n": default["n"],
+        "mirroring_success_by_condition": {"default": default, **how_far.by_condition()},
         "mirroring_success_by_action": summary["by_action"],
         "recognition_confusion": summary["confusion"],
         "recognition_rate": summary["recognition_rate"],
         "demonstration_effect_rate": summary["demo_effect_rate"],
         "not_recognised": summary["not_recognised"],
         "body_mask_iou": _mean(iou),
+        "body_mask_iou_by_condition": how_far.iou_by_condition(),
         "hand_tracking_error_px": _mean(err),
         "hand_tracking_error_median_px": float(np.median(err)) if err else None,
         "object_identification_rate": ident["rate"],
@@ -173,6 +263,11 @@ def result(
         "frames_rendered": session.frames,
         "robustness": how_far.summary(),
     }
+    babbled = babbled or BabblingStudy()
+    final = babbled.final()
+    metrics["babbling_mirroring_success_rate"] = final["rate"]
+    metrics["babbling_mirroring_success_ci"] = final["ci"]
+    metrics["babbling_success_by_actions"] = babbled.by_size()
     human: dict[str, dict[str, np.ndarray]] = {}
     for t in trials:
         if t.action not in human and t.observation.profile is not None:

@@ -7,7 +7,6 @@ See the package docstring for the map from paper sections to these functions.
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import numpy as np
@@ -17,20 +16,14 @@ from bodyschema.behaviour.synergies import SynergyController, action_code, code_
 from bodyschema.behaviour.synergy_babbling import BabblingMove, SynergyBabbling
 from bodyschema.embodiments.humanoid import OBJECTS, WORKSPACE
 from bodyschema.errors import ProtocolError
-from bodyschema.experiments.action_mirroring.config import (
-    ActionMirroringConfig,
-    DemonstratorConfig,
-    RobustnessConfig,
-)
 from bodyschema.experiments.action_mirroring.grading import Grader
-from bodyschema.experiments.action_mirroring.metrics import HowFar, Trial, Vocabulary, profile_series, result
+from bodyschema.experiments.action_mirroring.metrics import Trial, Vocabulary, profile_series
 from bodyschema.experiments.action_mirroring.session import CONTROL_DT, Session
-from bodyschema.experiments.registry import RunContext
+from bodyschema.models.mirror_memory import MirrorMemory
 from bodyschema.perception.action_observer import ActionObserver
 from bodyschema.perception.objects import cue_channels
 from bodyschema.perception.own_body import hand_from_wiggle
 from bodyschema.perception.salience import PokedObject, salient_blob
-from bodyschema.results import RunResult
 
 __all__ = [
     "discover_body",
@@ -39,8 +32,8 @@ __all__ = [
     "build_vocabulary",
     "demonstrate",
     "mirror_trials",
-    "how_far",
-    "run",
+    "execute_mirrored",
+    "self_action",
 ]
 
 LEARN_AFTER_MOVES = 4  # the appearance is learned once the correlation map has seen this many moves
@@ -89,6 +82,12 @@ def discover_body(s: Session, g: Grader) -> dict[str, Any]:
             samples.append((cur.copy(), move.wiggle_frames()))
             ph.advance()
     workspace = s.body_filter.correlation.long_term_body()
+    if not s.appearance.trained:
+        raise ProtocolError(
+            "body discovery",
+            "the correlation map marked no body, so no appearance was learned",
+            BODY_SETTINGS,
+        )
     _hand_locations(s, samples)
     if len(s.reach) < MIN_CONTEXT or len(s.track) < MIN_CONTEXT:
         raise ProtocolError(
@@ -210,11 +209,13 @@ def execute_robot(
     holding: float | None,
     observer: ActionObserver | None,
     log: dict[str, list[Any]] | None = None,
+    grade: bool = True,
 ) -> SynergyController:
     """The robot executes ``code`` on ``target`` (observing itself when ``observer`` is given).
 
     The target is located in the first frame; arm states are decoded through the visuo-motor
-    context; the own hand is predicted by the context and refined on the body mask.
+    context; the own hand is predicted by the context and refined on the body mask.  With
+    ``grade`` the observed hand and body mask are graded (the default metrics' samples).
     """
     ctl = s.robot_controller()
     if holding is not None:
@@ -229,8 +230,9 @@ def execute_robot(
     def on_frame(fr: np.ndarray, t: float) -> None:
         if observer is not None:
             observer.add(fr, t, own_hand=s.track.forward(ctl.coords), joint_speed=s.proprio_speed())
-            g.hand_error(observer.last_effector)
-            if k[0] % 10 == 5 and observer.last_body is not None:
+            if grade:
+                g.hand_error(observer.last_effector)
+            if grade and k[0] % 10 == 5 and observer.last_body is not None:
                 g.body_iou(observer.last_body)
         if log is not None:
             log["t"].append(t)
@@ -256,7 +258,7 @@ def build_vocabulary(s: Session, g: Grader) -> Vocabulary:
             jobs.append(("", random_code(rng, 3, "L")))
     with s.ctx.phase("vocabulary", len(jobs)) as ph:
         for label, code in jobs:
-            _self_action(s, g, label, code, rng, out)
+            self_action(s, g, label, code, rng, out)
             ph.advance()
     if len(s.mirror) == 0:
         raise ProtocolError(
@@ -273,10 +275,24 @@ def build_vocabulary(s: Session, g: Grader) -> Vocabulary:
     return out
 
 
-def _self_action(
-    s: Session, g: Grader, label: str, code: Any, rng: np.random.Generator, out: Vocabulary
+def self_action(
+    s: Session,
+    g: Grader,
+    label: str,
+    code: Any,
+    rng: np.random.Generator,
+    out: Vocabulary,
+    mirror: MirrorMemory | None = None,
+    motion_rng: np.random.Generator | None = None,
+    grade: bool = True,
 ) -> None:
-    """One self-executed action, observed by the robot itself; ``label`` is "" for a babbled code."""
+    """One self-executed action, observed by the robot itself; ``label`` is "" for a babbled code.
+
+    The pair is stored in ``mirror`` (the session's by default); ``motion_rng`` samples the
+    observer's motion points (the session's motion stream by default); ``grade=False`` keeps
+    its hand and body-mask grades out of the default metrics (the babbling study's actions).
+    """
+    mirror = s.mirror if mirror is None else mirror
     target = OBJECTS[int(rng.integers(len(OBJECTS)))]
     start_holding = (
         code[0][0] == "LA"
@@ -286,9 +302,9 @@ def _self_action(
     s.scene(target, rng)
     opening = s.put_in_hand("left", target) if start_holding else None
     judge = g.judge(target, "left", start_holding)
-    obs = s.observer()
+    obs = s.observer(motion_rng)
     log: dict[str, list[Any]] = {"t": [], "touch": []}
-    execute_robot(s, g, code, target, opening, obs, log)
+    execute_robot(s, g, code, target, opening, obs, log, grade)
     o = obs.finish()
     effect = judge.effect()
     if label:
@@ -300,7 +316,7 @@ def _self_action(
         return
     out.effects.append((graded, effect))
     if o.code is not None:
-        s.mirror.store(o.code.ravel(), name, code)
+        mirror.store(o.code.ravel(), name, code)
         out.codes.append((graded, o.code.ravel()))
     if label and label not in out.profiles and o.profile is not None:
         out.profiles[label] = profile_series(o)
@@ -346,15 +362,26 @@ def demonstrate(
     demo_effect = judge.effect()
     rec = s.mirror.recall(None if o.code is None else o.code.ravel())
     robot_effect = "none"
-    if rec is not None:  # the same initial scene, the robot in the demonstrator's initial state
-        body.reset(objects={target: pos} if pos is not None else {})
-        s.settle(0.1)
-        r_open = s.put_in_hand("left", target) if holding else None
-        r_judge = g.judge(target, "left", holding)
-        execute_robot(s, g, rec.code, target, r_open, None)
-        robot_effect = r_judge.effect()
+    if rec is not None:
+        robot_effect = execute_mirrored(s, g, rec.code, target, pos, holding)
     recalled = g.recalled_name(rec.label) if rec is not None else "none"
-    return Trial(action, target, speed, o, recalled, demo_effect, robot_effect)
+    return Trial(action, target, speed, o, recalled, demo_effect, robot_effect, start=pos, holding=holding)
+
+
+def execute_mirrored(
+    s: Session, g: Grader, code: Any, target: str, pos: np.ndarray | None, holding: bool
+) -> str:
+    """The robot executes a recalled ``code`` from a demonstration's initial scene; its graded effect.
+
+    The scene is the demonstration's (``target`` at ``pos``), the robot in the demonstrator's
+    initial state (holding the object for a place).
+    """
+    s.body.reset(objects={target: pos} if pos is not None else {})
+    s.settle(0.1)
+    r_open = s.put_in_hand("left", target) if holding else None
+    r_judge = g.judge(target, "left", holding)
+    execute_robot(s, g, code, target, r_open, None)
+    return r_judge.effect()
 
 
 def mirror_trials(
@@ -368,63 +395,3 @@ def mirror_trials(
                 trials.append(demonstrate(s, g, a, rng, style))
                 ph.advance()
     return trials
-
-
-# ---------------------------------------------------------------------------------- 5. how far
-def _conditions(r: RobustnessConfig, d: DemonstratorConfig) -> list[tuple[str, str, float, str, list[float]]]:
-    """(kind, name, speed, side, hand colour) of each demonstrator of the study."""
-    conds: list[tuple[str, str, float, str, list[float]]] = []
-    for v in r.speeds:
-        conds.append(("speed", f"{v:g}", float(v), d.side, d.rgba))
-    for side in r.sides:
-        conds.append(("side", side, d.speed_scale, side, d.rgba))
-    for k, rgba in enumerate(r.rgbas):
-        name = ["white (robot-like)", "red glove"][k] if k < 2 else str(rgba)
-        conds.append(("appearance", name, d.speed_scale, d.side, list(rgba)))
-    return conds
-
-
-def how_far(s: Session, g: Grader) -> HowFar:
-    """Step 5 (beyond the paper): mirroring demonstrators that are slower/faster, elsewhere, unlike."""
-    r, d = s.cfg.robustness, s.cfg.demonstrator
-    out = HowFar()
-    if r.trials_per_action == 0:
-        return out
-    rng = s.streams["robustness"]
-    for kind, name, speed, side, rgba in _conditions(r, d):
-        if (side, tuple(rgba)) != (s.body.side, tuple(d.rgba)) or kind != "speed":
-            s.replace_body(side, rgba)
-        style = d.model_copy(update={"speed_scale": speed})
-        trials = mirror_trials(s, g, r.trials_per_action, style, rng, f"how far: {kind} {name}")
-        out.kinds.append(kind)
-        out.names.append(name)
-        out.rates.append(float(np.mean([t.success for t in trials])))
-    s.replace_body(d.side, d.rgba)
-    return out
-
-
-# ---------------------------------------------------------------------------------- the run
-def run(cfg: ActionMirroringConfig, seed: int, ctx: RunContext) -> RunResult:
-    """Execute the protocol (steps 1-5) and assemble the run's record."""
-    t0 = time.perf_counter()
-    s = Session(cfg, seed, ctx)
-    g = Grader(s)
-    try:
-        fig9 = discover_body(s, g)
-        discover_objects(s)
-        ident = g.identification_test()
-        if len(s.memory.templates) < len(OBJECTS):
-            missing = sorted(set(OBJECTS) - set(s.memory.templates))
-            raise ProtocolError(
-                "object discovery",
-                f"objects {missing} were never seen moving while poked",
-                ("objects.presentations", "objects.salience.min_area", "objects.salience.min_points"),
-            )
-        vocab = build_vocabulary(s, g)
-        d = cfg.demonstrator
-        trials = mirror_trials(s, g, d.trials_per_action, d, s.streams["demonstrations"], "mirroring")
-        far = how_far(s, g)
-    finally:
-        s.body.close()
-    wall = time.perf_counter() - t0
-    return result(seed, cfg.actions, fig9, ident, vocab, trials, far, g, s, wall)

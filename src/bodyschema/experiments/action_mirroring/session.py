@@ -168,13 +168,13 @@ class Session:
         place = to_pixels(np.array([f.place_x, f.place_y]), self.shape)
         return TargetStateDecoder(self.reach, target_px, place)
 
-    def observer(self) -> ActionObserver:
-        """A fresh observer of one action (object memory, body appearance, motion stream)."""
+    def observer(self, rng: np.random.Generator | None = None) -> ActionObserver:
+        """A fresh observer of one action (object memory, body appearance, motion stream ``rng``)."""
         return ActionObserver(
             self.memory,
             self.appearance,
             self.shape,
-            self.streams["motion"],
+            self.streams["motion"] if rng is None else rng,
             self.parts.motion,
             self.parts.observer,
         )
