@@ -19,6 +19,8 @@ import zlib
 
 import numpy as np
 
+from bodyschema.errors import ConfigError
+
 __all__ = ["RngStreams", "stream"]
 
 
@@ -37,7 +39,7 @@ def stream(seed: int, name: str) -> np.random.Generator:
         A fresh :class:`numpy.random.Generator` (PCG64) at the start of that stream.
     """
     if int(seed) < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed}")
+        raise ConfigError(f"seed must be a non-negative integer, got {seed}")
     ss = np.random.SeedSequence(entropy=int(seed), spawn_key=(_key(name),))
     return np.random.Generator(np.random.PCG64(ss))
 
@@ -54,7 +56,7 @@ class RngStreams:
 
     def __init__(self, seed: int) -> None:
         if int(seed) < 0:
-            raise ValueError(f"seed must be a non-negative integer, got {seed}")
+            raise ConfigError(f"seed must be a non-negative integer, got {seed}")
         self.seed = int(seed)
         self._cache: dict[str, np.random.Generator] = {}
 
