@@ -23,6 +23,8 @@ REQUIRED = {
     "jc_relative_error",
     "hand_reach_success_rate",
     "tool_reach_success_rate",
+    "tip_reach_success_rate",
+    "incorporation_tip_precision",
     "reach_decision_accuracy",
     "decoy_rejection_rate",
     "vision_error_mm",
@@ -60,6 +62,8 @@ def test_quick_run_incorporates_the_stick_by_timing(quick_run: tuple[dict, Path]
     assert 0 < m["incorporation_sim_time_s"] <= 60
     assert m["recall_correlation"] >= 0.8
     assert m["vision_error_mm"] <= 3.0
+    # the hits the robot took as tip hits touched with the stick's last centimetre (MuJoCo's contacts)
+    assert m["incorporating_hit_at_tip"] is True and m["incorporation_tip_precision"] >= 0.95
 
 
 def test_quick_run_learns_jc_and_reaches_with_the_stick(quick_run: tuple[dict, Path]) -> None:
@@ -67,6 +71,7 @@ def test_quick_run_learns_jc_and_reaches_with_the_stick(quick_run: tuple[dict, P
     m = quick_run[0]["metrics"]
     assert m["jc_relative_error"] <= 0.03
     assert m["tool_reach_success_rate"] >= 0.9 and m["reach_decision_accuracy"] >= 0.9
+    assert m["tip_reach_success_rate"] >= 0.9  # with the tip, not the shaft
 
 
 def test_jc_theory_follows_stick_length(quick_run: tuple[dict, Path]) -> None:

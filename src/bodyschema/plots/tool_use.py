@@ -135,8 +135,10 @@ def fig15_tool_reaching(result: RunResult, ax: Axes) -> Axes:
     """Fig. 15: simulated stick paths (rejected ones end early) and the executed reach.
 
     Reads ``series["fig15"]``: the first test target only the stick reaches, every approach the
-    robot simulated for the stick (dashed red where internal simulation rejected it), and the seen
-    tip and hand of the reach it executed.
+    robot simulated for the stick (dashed red where internal simulation rejected it), the seen
+    tip and hand of the reach it executed, the target's rim (the tip marker stops a target radius
+    plus a stick radius from the target's centre when it touches), and MuJoCo's stick contact
+    points, green on the stick's last centimetre (``protocol.tip_contact_tol_m``), red on its shaft.
     """
     s: dict[str, Any] = result.series.get("fig15", {})
     if not s:
@@ -161,7 +163,21 @@ def fig15_tool_reaching(result: RunResult, ax: Axes) -> Axes:
         hd = np.asarray(s["executed_hand"])
         ax.plot(1000 * hd[:, 0], 1000 * hd[:, 1], color="0.5", lw=1.5, label="executed: hand (seen)")
     tg = np.asarray(s["target"])
-    ax.plot(1000 * tg[0], 1000 * tg[1], "o", ms=12, mfc="none", mec="tab:blue", label="target")
+    radius = float(result.config.get("arm", {}).get("target_radius", 0.018))
+    ring = np.linspace(0, 2 * np.pi, 73)
+    ax.plot(
+        1000 * (tg[0] + radius * np.cos(ring)),
+        1000 * (tg[1] + radius * np.sin(ring)),
+        color="tab:blue",
+        lw=1,
+        label="target (its rim)",
+    )
+    contacts = np.asarray(s.get("contacts", np.zeros((0, 2)))).reshape(-1, 2)
+    at_tip = np.asarray(s.get("contact_at_tip", np.zeros(0)), bool)
+    for sel, colour, what in ((at_tip, "tab:green", "tip"), (~at_tip, "tab:red", "shaft")):
+        if sel.any():
+            c = 1000 * contacts[sel]
+            ax.plot(c[:, 0], c[:, 1], "x", color=colour, ms=6, label=f"stick contact on its {what} (MuJoCo)")
     ax.plot(0, 0, "k+", ms=10)
     handles, labels = ax.get_legend_handles_labels()
     uniq = dict(zip(labels, handles, strict=True))

@@ -60,8 +60,8 @@ class _Body:
         if self.k % 3:
             return []
         return [
-            SimpleNamespace(geom="forearm_link", peak_normal_n=0.1),
-            SimpleNamespace(geom="stick", peak_normal_n=1.0),
+            SimpleNamespace(geom="forearm_link", peak_normal_n=0.1, position=np.array([0.05, 0.0])),
+            SimpleNamespace(geom="stick", peak_normal_n=1.0, position=np.array([0.2, 0.004])),
         ]
 
     def joint_angles(self):
@@ -86,6 +86,9 @@ def test_witness_aligns_a_record_with_its_moves():
     assert np.array_equal(truth.t, rec["t"])
     assert truth.positions["hand"][:, 0].tolist() == [5, 6, 7, 8, 9]
     assert truth.contact_geom.tolist() == ["", "stick", "", "", "stick"]
+    # the stick's own contact point is noted where it touched, NaN elsewhere (not the forearm's)
+    assert np.array_equal(np.isfinite(truth.stick_contact[:, 0]), [False, True, False, False, True])
+    assert truth.stick_contact[1].tolist() == [0.2, 0.004]
     stale = run_commands(witness, [np.zeros(2)] * 2, control_dt=0.05)
     run_commands(witness, [np.zeros(2)], control_dt=0.05)
     with pytest.raises(AssertionError):
@@ -104,32 +107,40 @@ def test_vision_errors_skip_unseen_markers():
     assert witness.vision_errors().tolist() == [0.0, 3.0]
 
 
-def _truth(geoms, tip_target_m):
+def _truth(geoms, contact_x=None):
+    """A stick along +x from the hand point (0, 0) to its end (0.22, 0); stick contacts at ``contact_x``."""
     n = len(geoms)
-    tip = np.c_[np.asarray(tip_target_m, float), np.zeros(n)]
+    tip = np.tile([0.22, 0.0], (n, 1))
+    xs = np.full(n, np.nan) if contact_x is None else np.asarray(contact_x, float)
+    on_stick = np.isin(np.asarray(geoms, dtype=str), grading.STICK_GEOMS)
+    contact = np.where(on_stick[:, None], np.c_[xs, np.full(n, 0.004)], np.nan)
     return grading.Truth(
         t=np.arange(n) * 0.05,
         positions={"hand": np.zeros((n, 2)), "stick_tip": tip, "target": np.zeros((n, 2))},
         contact_geom=np.asarray(geoms, dtype=str),
+        stick_contact=contact,
     )
 
 
-def test_tip_hit_needs_a_stick_contact_near_the_tip():
-    """A hit is at the tip only if the stick touched within the window and its tip was within the
-    tolerance of the target's rim; a shaft contact (tip far away) or a link contact is not."""
-    near = [0.1, 0.08, 0.04, 0.03, 0.03]
-    assert grading.tip_hit(_truth(["", "", "stick", "stick", ""], near), onset=3, tol_m=0.02)
-    assert not grading.tip_hit(_truth(["", "", "stick", "stick", ""], [0.1] * 5), onset=3, tol_m=0.02)
-    assert not grading.tip_hit(_truth(["", "", "forearm_link", "", ""], near), onset=3, tol_m=0.02)
-    assert not grading.tip_hit(
-        _truth(["stick", "", "", "", ""], near), onset=4, tol_m=0.02
-    )  # before the window
+def test_tip_hit_needs_a_stick_contact_on_its_last_centimetre():
+    """A hit is at the tip only if MuJoCo's stick contact point, within the window before the onset,
+    lies at most tol behind the stick's end along the stick; a shaft contact 2 cm back, a link contact
+    or a contact before the window is not."""
+    at_end = [np.nan, np.nan, 0.215, 0.222, np.nan]  # 5 mm behind the end, then on the end cap
+    stick = ["", "", "stick", "stick", ""]
+    assert grading.tip_hit(_truth(stick, at_end), onset=3, tol_m=0.01)
+    assert not grading.tip_hit(_truth(stick, [0.20] * 5), onset=3, tol_m=0.01)  # shaft, 2 cm back
+    assert grading.tip_hit(_truth(stick, [0.20] * 5), onset=3, tol_m=0.03)  # a looser tip takes it
+    assert not grading.tip_hit(_truth(["", "", "forearm_link", "", ""], at_end), onset=3, tol_m=0.01)
+    assert not grading.tip_hit(_truth(["stick", "", "", "", ""], [0.22] * 5), onset=4, tol_m=0.01)
+    steps = grading.tip_steps(_truth(stick, [0.1, 0.1, 0.1, 0.215, 0.1]), 0.01)
+    assert steps.tolist() == [False, False, False, True, False]
 
 
 def test_reach_succeeded_grades_by_the_touching_geom():
     """A hand reach succeeds by a fingertip touch, a stick reach by a stick touch, "none" by being right."""
     rec = {"touch_index": 2}
-    fingertip = _truth(["", "", "fingertip"], [0.1] * 3)
+    fingertip = _truth(["", "", "fingertip"])
     assert grading.reach_succeeded("hand", "hand", rec, fingertip)
     assert not grading.reach_succeeded("stick", "stick", rec, fingertip)
     assert not grading.reach_succeeded("hand", "hand", {"touch_index": -1}, fingertip)

@@ -115,6 +115,16 @@ SPEC = registry.register(
                 target=(">=", 0.95),
             ),
             registry.Comparison(
+                "tip_reach_success_rate",
+                "stick reaches that touch with the tip's last cm (MuJoCo contacts)",
+                target=(">=", 0.95),
+            ),
+            registry.Comparison(
+                "incorporation_tip_precision",
+                "hits taken as tool hits that were tip hits (MuJoCo contacts)",
+                target=(">=", 0.95),
+            ),
+            registry.Comparison(
                 "reach_decision_accuracy",
                 "hand / stick / none decision accuracy",
                 paper="judged correctly",

@@ -324,9 +324,11 @@ class ProtocolConfig(Config):
         le=30,
     )
     tip_contact_tol_m: float = param(
-        0.02,
+        0.01,
         unit="m",
-        doc="a stick contact within this of the tip counts as a tip hit (grading only)"
+        doc="a stick contact (MuJoCo's contact point) no more than this behind the stick's end, along the "
+        "stick, is a tip hit: the tip is the last centimetre (issue 12; grading only). Settled from 0.02, "
+        "which was applied as 5 cm from the target's centre and let shaft contacts pass as tip hits"
         "; at most tool.length's largest value",
         gt=0,
         le=0.4,

@@ -36,6 +36,7 @@ __all__ = [
     "Truth",
     "Witness",
     "touched_with",
+    "tip_steps",
     "tip_hit",
     "reach_succeeded",
     "draw_test_targets",
@@ -47,9 +48,8 @@ __all__ = [
 MARKERS = ("hand", "stick_tip", "target")
 """The tracked markers whose true positions are noted."""
 
-TIP_TO_CENTRE_M = 0.03
-"""Largest distance of the stick tip's marker from the target's centre at a tip contact, m (target
-radius 1.8 cm + stick radius 0.4 cm, and the tip marker's 5 mm radius)."""
+STICK_GEOMS = ("stick", "tip_marker")
+"""The geoms of the held stick (its shaft capsule, and the marker disc on its end)."""
 
 
 @dataclass(frozen=True)
@@ -60,11 +60,14 @@ class Truth:
         t: Robot time at the end of each step, shape (T,), s.
         positions: ``{"hand", "stick_tip", "target"}`` -> true positions, shape (T, 2), m.
         contact_geom: The arm geom pressing the target hardest in each step, shape (T,) ('' if none).
+        stick_contact: Where the stick pressed the target hardest in each step (MuJoCo's contact
+            point), shape (T, 2), m; NaN in steps without a stick contact.
     """
 
     t: np.ndarray
     positions: dict[str, np.ndarray]
     contact_geom: np.ndarray
+    stick_contact: np.ndarray
 
 
 class Witness:
@@ -82,6 +85,7 @@ class Witness:
         self._t: list[float] = []
         self._pos: dict[str, list[np.ndarray]] = {n: [] for n in MARKERS}
         self._geom: list[str] = []
+        self._stick: list[np.ndarray] = []
         self._errors: list[np.ndarray] = []
 
     def move(self, command_angles: Any, duration_s: float) -> None:
@@ -93,6 +97,9 @@ class Witness:
             self._pos[n].append(truth[n])
         events = self._body.contact_events
         self._geom.append(max(events, key=lambda e: e.peak_normal_n).geom if events else "")
+        stick = [e for e in events if e.geom in STICK_GEOMS]
+        at = max(stick, key=lambda e: e.peak_normal_n).position if stick else np.full(2, np.nan)
+        self._stick.append(np.asarray(at, dtype=float)[:2])
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._body, name)
@@ -119,6 +126,7 @@ class Witness:
             t=np.asarray(self._t[lo:], dtype=float),
             positions={k: np.asarray(v[lo:], dtype=float).reshape(-1, 2) for k, v in self._pos.items()},
             contact_geom=np.asarray(self._geom[lo:], dtype=str),
+            stick_contact=np.asarray(self._stick[lo:], dtype=float).reshape(-1, 2),
         )
         for name, seen in record["vision"].items():
             e = np.linalg.norm(seen - truth.positions[name], axis=1)
@@ -135,22 +143,39 @@ def touched_with(record: dict[str, Any], truth: Truth, geom: str) -> bool:
     return bool(record["touch_index"] >= 0 and geom in set(truth.contact_geom.tolist()))
 
 
+def tip_steps(truth: Truth, tol_m: float) -> np.ndarray:
+    """The steps in which the stick touched the target with its tip: its last ``tol_m`` (not its shaft).
+
+    A stick contact is at the tip when MuJoCo's contact point lies no more than ``tol_m`` behind the
+    stick's end point, measured along the stick (from the hand point to the tip); the rounded end
+    cap beyond the end point counts as tip.
+
+    Args:
+        truth: A record's truth.
+        tol_m: Length of the stick's end that counts as its tip, m.
+
+    Returns:
+        Boolean, shape (T,).
+    """
+    tip, hand = truth.positions["stick_tip"], truth.positions["hand"]
+    axis = tip - hand
+    axis = axis / np.maximum(np.linalg.norm(axis, axis=1, keepdims=True), 1e-9)
+    behind = np.einsum("ij,ij->i", tip - truth.stick_contact, axis)  # NaN without a stick contact
+    with np.errstate(invalid="ignore"):
+        return np.asarray(behind <= tol_m, dtype=bool)
+
+
 def tip_hit(truth: Truth, onset: int, tol_m: float, window: int = 3) -> bool:
-    """Whether the physical contact behind a felt hit was at the stick's tip (not its shaft).
+    """Whether the physical contact behind a felt hit was at the stick's tip (its last ``tol_m``).
 
     Args:
         truth: The swing's truth.
         onset: Step of the physical contact (the felt onset less any injected delay).
-        tol_m: A stick contact within this of the tip counts as a tip hit, m.
+        tol_m: Length of the stick's end that counts as its tip, m (:func:`tip_steps`).
         window: Steps before the onset searched for the contact.
     """
     lo, hi = max(0, onset - window), min(len(truth.t), onset + 1)
-    geoms = set(truth.contact_geom[lo:hi].tolist())
-    if "stick" not in geoms and "tip_marker" not in geoms:
-        return False
-    tip = truth.positions["stick_tip"][lo:hi]
-    tgt = truth.positions["target"][lo:hi]
-    return bool(np.min(np.linalg.norm(tip - tgt, axis=1)) <= tol_m + TIP_TO_CENTRE_M)
+    return bool(np.any(tip_steps(truth, tol_m)[lo:hi]))
 
 
 def reach_succeeded(choice: str, zone: str, record: dict[str, Any] | None, truth: Truth | None) -> bool:

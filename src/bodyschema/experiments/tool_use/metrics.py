@@ -26,6 +26,7 @@ __all__ = [
     "hand_learning",
     "incorporation",
     "timing_control",
+    "tip_precision",
     "controller",
     "tool_reaching",
     "vision",
@@ -109,6 +110,24 @@ def timing_control(trials: list[DelayTrial], pokes: list[list[str | None]], deco
     return m, {"delay_sweep": {"delay_s": delays, "incorporation_rate": np.array(rates)}}
 
 
+def tip_precision(swing: Swinging, trials: list[DelayTrial]) -> Out:
+    """Of the hits the robot took as stick-tip hits (step 2 and every delay trial), the share MuJoCo's
+    contacts put at the stick's last centimetre; and whether the hit that incorporated the stick was one.
+    """
+    taken = [
+        tip for (_, dec, _), tip in zip(swing.judged, swing.at_tip, strict=True) if dec.source == "stick_tip"
+    ]
+    first = taken[0] if taken else None
+    for trial in trials:
+        taken += [tip for ok, tip in zip(trial.to_tip, trial.at_tip, strict=True) if ok]
+    m = {
+        "incorporation_tip_precision": sum(taken) / len(taken) if taken else None,
+        "incorporating_hit_at_tip": first,
+        "tool_hits_taken": len(taken),
+    }
+    return m, {}
+
+
 def controller(rec: ControllerLearning | None, l2: float, stick: float) -> Out:
     """The learned J_c against the true one, and Fig. 13 (learning error at 2 Hz, first episode's paths)."""
     theory = jc_theory(l2, stick)
@@ -128,6 +147,7 @@ def controller(rec: ControllerLearning | None, l2: float, stick: float) -> Out:
 
 
 def _fig15(trial: TestReach) -> dict[str, Any]:
+    """The planned stick paths, the executed hand and tip paths, and where the stick touched (graded)."""
     plans = trial.decision.plans.get("stick_tip", [])
     executed = trial.record if trial.decision.chosen is not None else None
     return {
@@ -137,6 +157,8 @@ def _fig15(trial: TestReach) -> dict[str, Any]:
         "plan_feasible": np.array([p.feasible for p in plans], bool),
         "executed_tip": executed["vision"]["stick_tip"] if executed is not None else np.zeros((0, 2)),
         "executed_hand": executed["vision"]["hand"] if executed is not None else np.zeros((0, 2)),
+        "contacts": trial.stick_contacts,
+        "contact_at_tip": trial.contact_at_tip,
     }
 
 
@@ -153,6 +175,11 @@ def tool_reaching(trials: list[TestReach], stick_used: bool) -> Out:
         "hand_reach_success_rate": float(ok_a[hand_sel].mean()) if hand_sel.any() else None,
         "tool_reach_success_rate": (
             float(np.mean(ok_a[stick_sel] & (choice_a[stick_sel] == "stick"))) if stick_sel.any() else None
+        ),
+        "tip_reach_success_rate": (
+            float(np.mean([t.choice == "stick" and t.tip_touched for t in trials if t.zone == "stick"]))
+            if stick_sel.any()
+            else None
         ),
         "unreachable_reported_rate": float(np.mean(choice_a[none_sel] == "none")) if none_sel.any() else None,
         "test_targets_unseen": sum(int(not t.seen) for t in trials),
@@ -194,6 +221,7 @@ def assemble(
         hand_learning(hand),
         incorporation(swing, cfg.memory.delay_s),
         timing_control(delays, pokes, cfg.protocol.decoy_min_delay_s),
+        tip_precision(swing, delays),
         controller(learned, cfg.arm.l2, cfg.tool.length),
         tool_reaching(tests, learned is not None),
         vision(vision_errors_m),

@@ -27,6 +27,7 @@ from bodyschema.experiments.tool_use.grading import (
     reach_succeeded,
     stick_pose,
     tip_hit,
+    tip_steps,
     touched_with,
 )
 from bodyschema.experiments.tool_use.metrics import assemble
@@ -217,10 +218,11 @@ def swing_stick(
         rig.arm.hold_stick(True)
         judge = HitJudge(mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, stop_on_tip=True)
         delay_s = cfg.timing.visuotactile_delay_s
-        rec, setup.start_s, _ = rig.swing(target, centre, delay_s, rng, judge, pr.swing_max_s)
-        rig.grade(rec)
+        rec, setup.start_s, lag = rig.swing(target, centre, delay_s, rng, judge, pr.swing_max_s)
+        truth = rig.grade(rec)
         ph.advance()
     setup.times, setup.judged = judge.t, judge.decisions
+    setup.at_tip = [tip_hit(truth, on - lag, pr.tip_contact_tol_m) for on, _, _ in judge.decisions]
     return setup
 
 
@@ -418,7 +420,13 @@ def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effect
         )
         truth = rig.grade(rec)
     ok = reach_succeeded(choice, zone, rec, truth)
-    return TestReach(target, zone, visible, dec, choice, rec, ok)
+    out = TestReach(target, zone, visible, dec, choice, rec, ok)
+    if truth is not None and choice == "stick":
+        at_tip = tip_steps(truth, pr.tip_contact_tol_m)
+        touching = np.all(np.isfinite(truth.stick_contact), axis=1)
+        out.tip_touched = bool(rec is not None and rec["touch_index"] >= 0 and at_tip.any())
+        out.stick_contacts, out.contact_at_tip = truth.stick_contact[touching], at_tip[touching]
+    return out
 
 
 def reach_hand_or_stick(

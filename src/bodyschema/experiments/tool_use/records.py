@@ -47,6 +47,7 @@ class Swinging:
     start_s: float
     times: list[float]
     judged: list[Judged]
+    at_tip: list[bool] = field(default_factory=list)  # graded: each judged hit's contact was at the tip
 
     @property
     def incorporated(self) -> bool:
@@ -83,4 +84,7 @@ class TestReach:
     decision: Decision
     choice: str  # "hand", "stick" or "none"
     record: dict[str, Any] | None
-    success: bool  # graded
+    success: bool  # graded: the chosen effector touched the target (any part of the stick)
+    tip_touched: bool = False  # graded: the stick's last centimetre touched the target
+    stick_contacts: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # graded, (N, 2) m
+    contact_at_tip: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))  # graded, (N,)
