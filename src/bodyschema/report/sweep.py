@@ -90,7 +90,7 @@ def _header(record: SweepRecord) -> list[str]:
     return lines
 
 
-def _overview(record: SweepRecord) -> tuple[list[str], list[list[str]]]:
+def _overview(record: SweepRecord) -> tuple[list[str], list[list[str | Cell]]]:
     """Header and rows of the overview: one row per parameter value, the main quantities as
     ``mean [95% CI]`` with the paper's value in the column header."""
     rows = summary_rows(record)
@@ -106,13 +106,14 @@ def _overview(record: SweepRecord) -> tuple[list[str], list[list[str]]]:
         label = metric_label(record.experiment, m)
         head.append(label + (f" (paper: {fmt(paper)})" if paper is not None else ""))
     body: list[list[str | Cell]] = []
-    seen: dict[str, list[str | Cell]] = {}
+    seen: set[str] = set()
     for r in rows:
         if r.cell.label in seen:
             continue
         members = [x for x in rows if x.cell.label == r.cell.label]
         done = sum(x.status == "ok" for x in members)
-        line = [value_text(v) for _, v in r.cell.params] + [f"{done}/{len(members)}"]
+        line: list[str | Cell] = [value_text(v) for _, v in r.cell.params]
+        line.append(f"{done}/{len(members)}")
         for m in metrics:
             st = stats.get((r.cell.label, m))
             if st is None:
@@ -121,7 +122,7 @@ def _overview(record: SweepRecord) -> tuple[list[str], list[list[str]]]:
                 line.append(fmt(st.mean))
             else:
                 line.append(f"{fmt(st.mean)} [{fmt(st.low)}, {fmt(st.high)}]")
-        seen[r.cell.label] = line
+        seen.add(r.cell.label)
         body.append(line)
     return head, body
 
@@ -142,7 +143,7 @@ def _md(record: SweepRecord, root: Path) -> str:
         lines += [line, ""]
     if record.keys:
         head, body = _overview(record)
-        lines += [Table(head, list(body)).markdown(), ""]
+        lines += [Table(head, body).markdown(), ""]
     for key, _ in record.vary:
         fig = figure_path(record.root, record.experiment, key)
         if fig.is_file():
@@ -172,7 +173,7 @@ def _html(record: SweepRecord) -> str:
     out += [f"<p>{e(line)}</p>" for line in _header(record)]
     if record.keys:
         head, body = _overview(record)
-        out.append(Table(head, list(body)).html())
+        out.append(Table(head, body).html())
     for key, _ in record.vary:
         fig = figure_path(record.root, record.experiment, key)
         if fig.is_file():
