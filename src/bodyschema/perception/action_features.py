@@ -32,6 +32,7 @@ __all__ = [
     "to_pixels",
     "side_points",
     "near_side",
+    "approach_points",
     "FeatureProfile",
     "features",
     "vision_code",
@@ -83,6 +84,42 @@ def near_side(mask: np.ndarray, band: int = 4) -> str | None:
     return side if counts[side] > 0 else None
 
 
+def approach_points(
+    x_e: np.ndarray, x_t: np.ndarray, start: int, radius: float = 1.0, min_distance: float = 0.2
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Near and far points from the direction the effector approached the target from.
+
+    The paper adapts the near and far sides "with respect to the direction of approach of the
+    effector".  The approach direction is the unit vector from the target, where it was when the
+    action started (sample ``start``), to the effector's mean position over its first three seen
+    samples (where it came from); the near point lies at ``radius`` from the image centre along
+    that direction, the far point opposite, so a target at the centre is at ``radius`` from both.
+
+    Args:
+        x_e: Effector track (n, 2), normalised, NaN where not seen.
+        x_t: Target track (n, 2), normalised (NaN where not found).
+        start: Sample at which the action starts.
+        radius: Distance of the points from the centre.
+        min_distance: The effector must first be seen at least this far from the target, or the
+            direction is undefined (None is returned).
+
+    Returns:
+        ``(x_n, x_f)``, each (2,), or None when no direction can be read.
+    """
+    xe, xt = np.asarray(x_e, float).reshape(-1, 2), np.asarray(x_t, float).reshape(-1, 2)
+    if not 0 <= start < len(xt) or not np.all(np.isfinite(xt[start])):
+        return None
+    seen = np.nonzero(np.all(np.isfinite(xe[: start + 1]), axis=1))[0][:3]
+    if len(seen) == 0:
+        return None
+    d = xe[seen].mean(axis=0) - xt[start]
+    norm = float(np.linalg.norm(d))
+    if norm < min_distance:
+        return None
+    u = d / norm
+    return u * radius, -u * radius
+
+
 @dataclass
 class FeatureProfile:
     """Feature time series of one observed action.
@@ -111,7 +148,12 @@ class FeatureProfile:
 
 
 def features(
-    t: np.ndarray, x_t: np.ndarray, x_e: np.ndarray, side: str, side_radius: float = 1.0
+    t: np.ndarray,
+    x_t: np.ndarray,
+    x_e: np.ndarray,
+    side: str,
+    side_radius: float = 1.0,
+    points: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> FeatureProfile:
     """Eqs. (7)-(11) from normalised target and effector tracks.
 
@@ -119,14 +161,16 @@ def features(
         t: Times (n,) [s].
         x_t: Target positions (n, 2), normalised.
         x_e: Effector positions (n, 2), normalised.
-        side: Near side of the acting agent.
+        side: Near side of the acting agent (its name is recorded).
         side_radius: Distance of the near/far points from the centre.
+        points: The near and far points (normalised), when they come from the approach
+            (:func:`approach_points`) instead of the side's border midpoint.
     """
     t = np.asarray(t, float)
     xt, xe = np.asarray(x_t, float).reshape(-1, 2), np.asarray(x_e, float).reshape(-1, 2)
     if not (len(t) == len(xt) == len(xe)) or len(t) < 2:
         raise InputError(f"tracks of lengths {len(t)}, {len(xt)}, {len(xe)}: expected equal lengths >= 2")
-    xn, xf = side_points(side, side_radius)
+    xn, xf = side_points(side, side_radius) if points is None else points
     dt = np.gradient(t)
     dt[dt <= 0] = 1e-9
     return FeatureProfile(

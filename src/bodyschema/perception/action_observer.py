@@ -29,6 +29,7 @@ from bodyschema.config import Config, param
 from bodyschema.errors import InputError
 from bodyschema.perception.action_features import (
     FeatureProfile,
+    approach_points,
     features,
     near_side,
     normalise,
@@ -39,7 +40,7 @@ from bodyschema.perception.body_filter import BodyAppearance, components, hand_p
 from bodyschema.perception.motion import MotionConfig, MotionImage, segment_motion
 from bodyschema.perception.objects import ObjectMemory, cue_channels
 
-__all__ = ["ObserverConfig", "Observation", "ActionObserver"]
+__all__ = ["ObserverConfig", "Observation", "ActionObserver", "fill_target_track"]
 
 
 class ObserverConfig(Config):
@@ -88,6 +89,14 @@ class ObserverConfig(Config):
         "longest clip the protocol records (20 s)",
         gt=0,
         le=10.0,
+    )
+    sides: Literal["border", "approach"] = param(
+        "border",
+        doc="where the near and far points come from: 'border', the midpoint of the border the agent "
+        "is at (the robot: own_side; the other: where its arm enters) and its opposite; 'approach', "
+        "the direction the effector approached the target from (the paper: 'dynamically adapted with "
+        "respect to the direction of approach of the effector'), falling back to 'border' when the "
+        "effector was never seen away from the target",
     )
     own_side: Literal["left", "right", "top", "bottom"] = param(
         "bottom", doc="the image border the robot's own body is at (its body is below the view)"
@@ -142,6 +151,7 @@ class Observation:
         target_px: Target track (n, 2) [px] (NaN where not found).
         effector_px: Effector track (n, 2) [px] (NaN where not seen).
         window: ``(start, stop)`` sample indices of the action.
+        left_view: The target left the view during the clip (see :func:`fill_target_track`).
     """
 
     code: np.ndarray | None
@@ -152,6 +162,7 @@ class Observation:
     target_px: np.ndarray
     effector_px: np.ndarray
     window: tuple[int, int] | None
+    left_view: bool = False
 
     def target_moved(self, min_px: float = 6.0) -> bool:
         """Whether the target moved in the image during the action (a seen effect).
@@ -297,8 +308,9 @@ class ActionObserver:
         if len(t) < 3:
             empty.reason = "too few frames"
             return empty
-        # targets not found in a frame keep their last location (occlusion by the hand)
-        xt_f = _fill_forward(xt)
+        # targets not found keep their last location (occlusion by the hand), unless they left the view
+        xt_f, left = fill_target_track(xt, self.shape)
+        empty.left_view = left
         xe_f = _fill_forward(xe)
         valid = np.all(np.isfinite(xt_f), axis=1) & np.all(np.isfinite(xe_f), axis=1)
         if not valid.any():
@@ -321,9 +333,50 @@ class ActionObserver:
             empty.reason = "nothing moved near the target"
             return empty
         a, b = win
-        prof = features(t[a:b], nt[a:b], ne[a:b], side, p.side_radius)
+        points = None
+        if p.sides == "approach":
+            seen = np.where(np.all(np.isfinite(xe), axis=1)[:, None], normalise(xe, self.shape), np.nan)
+            points = approach_points(seen, nt, a, p.side_radius)
+        prof = features(t[a:b], nt[a:b], ne[a:b], side, p.side_radius, points)
         code = vision_code(prof, p.fraction, p.effector_threshold, p.side_threshold)
-        return Observation(code, prof, "", side, t, xt, xe, win)
+        return Observation(code, prof, "", side, t, xt, xe, win, left)
+
+
+def fill_target_track(xt: np.ndarray, shape: tuple[int, int], band: float = 6.0) -> tuple[np.ndarray, bool]:
+    """The target's track with its gaps filled, and whether it left the view.
+
+    A target not found in a frame is taken to be occluded (by the hand) and keeps its last seen
+    location, unless it was last seen within ``band`` pixels of the image border and never found
+    again: then it left the view, and from then on it is placed on the border where it left (the
+    nearest border point to its last location), so the distances to the near and far points
+    follow it out instead of freezing it inside the image.
+
+    Args:
+        xt: Target track (n, 2) [px], NaN where not found.
+        shape: Image (H, W).
+        band: Distance from the border [px] within which a vanishing target left the view.
+
+    Returns:
+        ``(filled (n, 2), left_view)``.
+    """
+    x = np.asarray(xt, float).reshape(-1, 2)
+    out = _fill_forward(x)
+    found = np.nonzero(np.all(np.isfinite(x), axis=1))[0]
+    if len(found) == 0 or found[-1] == len(x) - 1:
+        return out, False
+    h, w = shape
+    px, py = x[found[-1]]
+    gaps = {"left": px, "right": (w - 1) - px, "top": py, "bottom": (h - 1) - py}
+    edge = min(gaps, key=gaps.__getitem__)
+    if gaps[edge] > band:
+        return out, False
+    at = np.array([px, py])
+    if edge in ("left", "right"):
+        at[0] = 0.0 if edge == "left" else w - 1.0
+    else:
+        at[1] = 0.0 if edge == "top" else h - 1.0
+    out[found[-1] + 1 :] = at
+    return out, True
 
 
 def _fill_forward(x: np.ndarray) -> np.ndarray:

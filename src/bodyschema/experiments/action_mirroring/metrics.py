@@ -248,6 +248,7 @@ def result(
         "recognition_rate": summary["recognition_rate"],
         "demonstration_effect_rate": summary["demo_effect_rate"],
         "not_recognised": summary["not_recognised"],
+        "targets_left_view": int(sum(t.observation.left_view for t in trials)),
         "body_mask_iou": _mean(iou),
         "body_mask_iou_by_condition": how_far.iou_by_condition(),
         "hand_tracking_error_px": _mean(err),
