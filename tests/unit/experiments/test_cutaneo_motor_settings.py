@@ -22,7 +22,6 @@ def _cfg(**sections: dict) -> CutaneoMotorConfig:
         {"movement": {"angle_min_deg": 3.0, "angle_max_deg": 2.0}},
         {"movement": {"z_min_mm": 0.4, "z_max_mm": 0.3}},
         {"movement": {"force_low_n": 5.0}},
-        {"training": {"eval_every": 5000}},
         {"curvature": {"r_min_mm": 20.0, "r_max_mm": 21.0}},
         {"servo": {"start_force_min_n": 19.0, "start_force_max_n": 18.0}},
         {"finger": {"force_limit_n": 10.0}},

@@ -85,20 +85,15 @@ class TrainingConfig(Config):
         "on this machine)",
     )
     eval_every: int = param(
-        100, ge=1, le=100000, doc="movements between learning-curve points (at most iterations)"
+        100,
+        ge=1,
+        le=100000,
+        doc="movements between learning-curve points (at most 100 000; the end of the run is always one)",
     )
     n_test: int = param(
         300, ge=10, le=10000, doc="fixed test movements of the learning curve (Fig. 11); at most 10 000"
     )
     n_eval: int = param(1000, ge=10, le=100000, doc="fresh movements of Table I (at most 100 000)")
-
-    @model_validator(mode="after")
-    def _check_curve(self) -> TrainingConfig:
-        if self.eval_every > self.iterations:
-            raise ValueError(
-                f"eval_every={self.eval_every} exceeds iterations={self.iterations} (no learning-curve point)"
-            )
-        return self
 
 
 class CurvatureConfig(Config):
