@@ -8,8 +8,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from bodyschema.behaviour import effectors
+from bodyschema.behaviour.workspace import zones
 from bodyschema.cli import main
 from bodyschema.embodiments import planar_arm
+from bodyschema.embodiments.planar_arm import PlanarArm
+from bodyschema.experiments.tool_use import protocol
+from bodyschema.experiments.tool_use.config import ToolUseConfig
+from bodyschema.experiments.tool_use.grading import Witness, jc_theory
+from bodyschema.experiments.tool_use.rig import Rig
 from bodyschema.models import kinematics
 from bodyschema.results import load_run
 from bodyschema.runs import execute
@@ -158,3 +165,19 @@ def test_a_setting_that_keeps_the_hand_from_touching_names_the_step_and_settings
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err
     assert "hand learning: no bare-hand reach touched the target" in err and "protocol.hand_target_rho" in err
+
+
+@pytest.mark.parametrize(("rho", "zone"), [(0.19, "hand"), (0.21, "stick"), (0.31, "stick"), (0.335, "none")])
+def test_a_rendered_target_1cm_from_a_zone_boundary_is_decided_right(rho: float, zone: str) -> None:
+    """Targets 1 cm inside and outside the hand's reach (0.20 m) and the stick's (0.32 m), seen by the
+    camera and decided by internal simulation (the true J_c for the stick), get their true zone."""
+    cfg = ToolUseConfig()
+    arm_cfg = cfg.arm.replace(stick_length=cfg.tool.length)
+    with PlanarArm(arm_cfg) as body:
+        arm = Witness(body)
+        z = zones(arm_cfg.l1, arm_cfg.l2, cfg.tool.length, elbow_max_deg=arm_cfg.elbow_limits_deg[1])
+        rig = Rig(arm, protocol.calibrate(arm), cfg, z)
+        stick = effectors.tool_effector(arm_cfg.l1, arm_cfg.l2, jc_theory(arm_cfg.l2, cfg.tool.length))
+        target = rho * np.array([np.cos(np.radians(100)), np.sin(np.radians(100))])
+        trial = protocol._test_reach(rig, target, zone, stick)
+    assert trial.seen and trial.choice == zone

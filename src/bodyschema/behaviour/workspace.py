@@ -27,7 +27,16 @@ from numpy.typing import ArrayLike
 from bodyschema.behaviour.paths import start_posture
 from bodyschema.errors import ConfigError
 
-__all__ = ["Zones", "zones", "zone_of", "reach_zone", "sample_targets", "ZONE_NAMES"]
+__all__ = [
+    "Zones",
+    "zones",
+    "zone_of",
+    "reach_zone",
+    "sample_targets",
+    "sample_uniform",
+    "boundary_distance",
+    "ZONE_NAMES",
+]
 
 ZONE_NAMES = ("hand", "stick", "none")
 _CYCLE = ("hand", "stick", "stick", "none")
@@ -182,3 +191,74 @@ def sample_targets(
     if not names:
         raise ConfigError("no unambiguous test target could be drawn in any zone; check the arm and stick")
     return np.array(xy).reshape(-1, 2), names
+
+
+def sample_uniform(
+    n: int,
+    lo: ArrayLike,
+    hi: ArrayLike,
+    rng: np.random.Generator,
+    keep: Callable[[np.ndarray], bool] | None = None,
+    max_tries: int = 100_000,
+) -> np.ndarray:
+    """``n`` points drawn uniformly over the rectangle ``[lo, hi]``, each kept only if ``keep`` accepts it.
+
+    No margin from any zone boundary: the test asks the hard decisions too (issue 12).
+
+    Args:
+        n: Number of points (>= 1).
+        lo: Lower corner, shape (2,), m.
+        hi: Upper corner, shape (2,), m.
+        rng: Draws the points.
+        keep: Whether a point may be used (e.g. it does not overlap the robot), or ``None``.
+        max_tries: Draws in all before giving up.
+
+    Returns:
+        Points, shape (n, 2), m.
+
+    Raises:
+        ConfigError: If fewer than ``n`` acceptable points were found in ``max_tries`` draws.
+    """
+    lo_a, hi_a = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    out: list[np.ndarray] = []
+    for _ in range(max_tries):
+        if len(out) >= n:
+            break
+        p = rng.uniform(lo_a, hi_a)
+        if keep is None or keep(p):
+            out.append(p)
+    if len(out) < n:
+        raise ConfigError(f"only {len(out)} of {n} test targets fit the table area; widen it")
+    return np.array(out).reshape(-1, 2)
+
+
+def boundary_distance(
+    xy: ArrayLike,
+    zone: Callable[[np.ndarray], str],
+    max_m: float = 0.05,
+    step_m: float = 0.001,
+    n_dirs: int = 24,
+) -> float:
+    """Distance from ``xy`` to the nearest point whose zone differs (a zone boundary), to ``step_m``.
+
+    Searched numerically on rings of growing radius (``n_dirs`` points each), so it holds for any
+    zone function: radial reach limits, joint limits, a bent tool's reach.
+
+    Args:
+        xy: The point, shape (2,), m.
+        zone: The zone of a point (e.g. :func:`reach_zone` with the arm's geometry).
+        max_m: Largest distance searched, m (returned if no boundary is nearer).
+        step_m: Radial step of the search, m.
+        n_dirs: Directions on each ring.
+
+    Returns:
+        The distance, m, in ``[step_m, max_m]``.
+    """
+    p = np.asarray(xy, dtype=float)
+    here = zone(p)
+    ang = np.linspace(0.0, 2 * np.pi, n_dirs, endpoint=False)
+    ring = np.c_[np.cos(ang), np.sin(ang)]
+    for r in np.arange(step_m, max_m + 0.5 * step_m, step_m):
+        if any(zone(q) != here for q in p + r * ring):
+            return float(r)
+    return float(max_m)

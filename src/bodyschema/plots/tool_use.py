@@ -11,6 +11,8 @@ One function per figure, ``(result, ax or fig) -> ax or fig``:
 * :func:`fig15_tool_reaching` -- Fig. 15: the simulated stick reaches (rejected ones end early) and
   the executed one.
 * :func:`timing_control` -- incorporation rate against the injected visuo-tactile delay.
+* :func:`decisions_by_margin` -- the hand / stick / none decisions over the table, and their accuracy
+  against the distance to the nearest zone boundary.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ __all__ = [
     "fig13_jacobian",
     "fig15_tool_reaching",
     "timing_control",
+    "decisions_by_margin",
     "draw_all",
 ]
 
@@ -217,6 +220,56 @@ def timing_control(result: RunResult, ax: Axes) -> Axes:
     return ax
 
 
+ZONE_COLOURS = {"hand": "tab:blue", "stick": "tab:orange", "none": "0.6"}
+
+
+def decisions_by_margin(result: RunResult, fig: Figure) -> Figure:
+    """The hand / stick / none decision over the whole table, and its accuracy against the boundary distance.
+
+    Reads ``series["test"]`` (targets, true zone, choice, distance to the nearest zone boundary) and
+    ``metrics["decision_accuracy_by_margin"]`` / ``["decision_count_by_margin"]``.  Left: each test
+    target coloured by its true zone, a red ring where the robot decided wrongly.  Right: accuracy
+    per bin of distance to the nearest boundary, with the number of targets in each bin.
+    """
+    test: dict[str, Any] = result.series.get("test", {})
+    ax_map, ax_bar = fig.subplots(1, 2)
+    if not len(test) or not len(np.asarray(test.get("targets", []))):
+        ax_map.text(0.5, 0.5, "no test targets", ha="center", transform=ax_map.transAxes)
+        return fig
+    xy = 1000 * np.asarray(test["targets"]).reshape(-1, 2)
+    truth, choice = np.asarray(test["truth"]).astype(str), np.asarray(test["choice"]).astype(str)
+    for zone, colour in ZONE_COLOURS.items():
+        sel = truth == zone
+        if sel.any():
+            ax_map.plot(xy[sel, 0], xy[sel, 1], "o", color=colour, ms=5, label=f"true zone: {zone}")
+    wrong = truth != choice
+    if wrong.any():
+        ax_map.plot(
+            xy[wrong, 0], xy[wrong, 1], "o", ms=11, mfc="none", mec="tab:red", label="decided wrongly"
+        )
+    ax_map.plot(0, 0, "k+", ms=10)
+    ax_map.set_aspect("equal")
+    ax_map.set_xlabel("x [mm]")
+    ax_map.set_ylabel("y [mm]")
+    ax_map.legend(fontsize=7)
+    ax_map.set_title("test targets over the table", fontsize=9)
+    acc = result.metrics.get("decision_accuracy_by_margin") or {}
+    count = result.metrics.get("decision_count_by_margin") or {}
+    labels = list(acc)
+    vals = [np.nan if acc[k] is None else float(acc[k]) for k in labels]
+    ax_bar.bar(range(len(labels)), vals, color="0.4")
+    for i, k in enumerate(labels):
+        ax_bar.text(i, 0.5, f"n={count.get(k, 0)}", ha="center", fontsize=8, color="w")
+    ax_bar.set_xticks(range(len(labels)), labels, fontsize=8)
+    ax_bar.set_ylim(0, 1.05)
+    ax_bar.axhline(0.98, color="tab:green", lw=1, ls="--", label="target beyond 1 cm: 0.98")
+    ax_bar.set_xlabel("distance of the target to the nearest zone boundary")
+    ax_bar.set_ylabel("decision accuracy")
+    ax_bar.legend(fontsize=7, loc="lower right")
+    ax_bar.set_title("decision accuracy by margin", fontsize=9)
+    return fig
+
+
 def draw_all(result: RunResult, folder: Path) -> list[Path]:
     """Every figure of the experiment as PNGs in ``folder``; returns their paths."""
     out = []
@@ -234,4 +287,6 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
     fig, ax = new_figure(size=(6, 4))
     timing_control(result, ax[0, 0])
     out.append(save_figure(fig, folder / "timing_control.png"))
+    fig = plt.figure(figsize=(10, 4.5), constrained_layout=True)
+    out.append(save_figure(decisions_by_margin(result, fig), folder / "decisions_by_margin.png"))
     return out

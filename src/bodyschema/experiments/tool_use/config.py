@@ -20,7 +20,7 @@ key           what                                                          defi
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -240,9 +240,18 @@ class ProtocolConfig(Config):
         "; at most 72 directions (every 5 deg), each within +-360 deg",
         max_length=72,
     )
+    test_targets: Literal["uniform", "zones"] = param(
+        "uniform",
+        doc="how the experimenter places the test targets: 'uniform' over the table the camera sees "
+        "(test_view_lo/hi), near the zone boundaries too, off the arm's rest posture; 'zones': cycling "
+        "hand, stick, stick, none with 2 cm margins from every boundary (the protocol before issue 12, "
+        "which never asked the hard decisions)",
+    )
     n_test_targets: int = param(
-        24,
-        doc="test targets for hand-or-stick reaching (Fig. 15); at most 2000 (~5 s of robot time each)",
+        48,
+        doc="test targets for hand-or-stick reaching (Fig. 15). 48 (was 24 with the zone-cycling targets): "
+        "drawn uniformly, about one in five lies within 1 cm of a zone boundary, and the accuracy by "
+        "margin needs a few there in every run; at most 2000 (~5 s of robot time each)",
         ge=1,
         le=2000,
     )

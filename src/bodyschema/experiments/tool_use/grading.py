@@ -28,8 +28,15 @@ from typing import Any
 import numpy as np
 
 from bodyschema.behaviour.calibration import calibration_grid
-from bodyschema.behaviour.workspace import Zones, reach_zone, sample_targets
-from bodyschema.experiments.tool_use.config import ProtocolConfig
+from bodyschema.behaviour.paths import arm_clearance
+from bodyschema.behaviour.workspace import (
+    Zones,
+    boundary_distance,
+    reach_zone,
+    sample_targets,
+    sample_uniform,
+)
+from bodyschema.experiments.tool_use.config import ToolUseConfig
 from bodyschema.models import kinematics
 
 __all__ = [
@@ -193,28 +200,46 @@ def reach_succeeded(choice: str, zone: str, record: dict[str, Any] | None, truth
 
 
 def draw_test_targets(
-    z: Zones,
-    protocol: ProtocolConfig,
-    l1: float,
-    l2: float,
-    stick: float,
-    limits: np.ndarray,
-    rng: np.random.Generator,
-) -> tuple[np.ndarray, list[str]]:
-    """The experimenter's test targets and their true zones (hand, stick, none), inside the camera's view.
+    z: Zones, cfg: ToolUseConfig, limits: np.ndarray, rng: np.random.Generator
+) -> tuple[np.ndarray, list[str], np.ndarray]:
+    """The experimenter's test targets, each one's true zone and its distance to the nearest zone boundary.
+
+    ``protocol.test_targets="uniform"``: uniform over the table the camera sees
+    (``protocol.test_view_lo``/``hi``), near the boundaries too, where the target does not overlap
+    the robot at rest (:func:`_clear_of_rest_pose`).  ``"zones"``: cycling through the zones hand,
+    stick, stick, none with 2 cm margins (:func:`~bodyschema.behaviour.workspace.sample_targets`,
+    the protocol before issue 12).
 
     Returns:
-        Target centres, shape (N, 2), m, and each one's zone
-        (:func:`~bodyschema.behaviour.workspace.sample_targets` with :func:`reach_zone` as truth).
+        Target centres, shape (N, 2), m; each one's zone (:func:`reach_zone`, the kinematic truth);
+        each one's distance to the nearest point of another zone, shape (N,), m (searched to 5 cm).
     """
-    lo_xy, hi_xy = np.array(protocol.test_view_lo), np.array(protocol.test_view_hi)
+    pr, arm = cfg.protocol, cfg.arm
+    l1, l2, stick = arm.l1, arm.l2, cfg.tool.length
+    lo_xy, hi_xy = np.array(pr.test_view_lo), np.array(pr.test_view_hi)
 
     def _truth(xy: np.ndarray) -> str:
         if np.any(xy < lo_xy) or np.any(xy > hi_xy):
             return "out of view"
         return reach_zone(xy, l1, l2, stick, limits)
 
-    return sample_targets(z, protocol.n_test_targets, rng, truth=_truth)
+    if pr.test_targets == "zones":
+        targets, names = sample_targets(z, pr.n_test_targets, rng, truth=_truth)
+    else:
+        targets = sample_uniform(
+            pr.n_test_targets, lo_xy, hi_xy, rng, keep=lambda p: _clear_of_rest_pose(p, cfg)
+        )
+        names = [_truth(p) for p in targets]
+    margins = np.array([boundary_distance(p, _truth) for p in targets], dtype=float)
+    return targets, names, margins
+
+
+def _clear_of_rest_pose(xy: np.ndarray, cfg: ToolUseConfig, gap_m: float = 0.015) -> bool:
+    """Whether a target at ``xy`` stays ``gap_m`` (a link's half-width and some air) off the arm and the
+    stick in the rest posture, where every test reach starts."""
+    theta = np.radians(cfg.arm.initial_angles_deg)
+    clearance = arm_clearance(theta, cfg.arm.l1, cfg.arm.l2 + cfg.tool.length, xy)
+    return bool(clearance > cfg.arm.target_radius + gap_m)
 
 
 def stick_pose(arm: Any) -> tuple[np.ndarray, np.ndarray]:

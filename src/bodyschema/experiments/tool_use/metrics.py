@@ -29,6 +29,7 @@ __all__ = [
     "tip_precision",
     "controller",
     "tool_reaching",
+    "decisions_by_margin",
     "vision",
     "assemble",
 ]
@@ -162,6 +163,38 @@ def _fig15(trial: TestReach) -> dict[str, Any]:
     }
 
 
+MARGIN_BINS_M = (0.0, 0.005, 0.01, 0.02, np.inf)
+"""Edges of the bins of distance to the nearest zone boundary for ``decision_accuracy_by_margin``, m."""
+
+
+def _margin_label(lo: float, hi: float) -> str:
+    return f">={100 * lo:g}cm" if not np.isfinite(hi) else f"{100 * lo:g}-{100 * hi:g}cm"
+
+
+def decisions_by_margin(trials: list[TestReach]) -> Out:
+    """Decision accuracy against the target's distance to the nearest zone boundary (graded).
+
+    Returns:
+        ``decision_accuracy_by_margin``: ``{bin: accuracy or None}``; ``decision_count_by_margin``:
+        ``{bin: targets}``; ``decision_accuracy_beyond_1cm``: over targets >= 1 cm from a boundary.
+    """
+    margin = np.array([t.margin_m for t in trials], dtype=float)
+    right = np.array([t.zone == t.choice for t in trials], dtype=bool)
+    acc: dict[str, float | None] = {}
+    count: dict[str, int] = {}
+    for lo, hi in zip(MARGIN_BINS_M[:-1], MARGIN_BINS_M[1:], strict=True):
+        sel = (margin >= lo) & (margin < hi)
+        acc[_margin_label(lo, hi)] = float(right[sel].mean()) if sel.any() else None
+        count[_margin_label(lo, hi)] = int(sel.sum())
+    far = margin >= 0.01
+    m = {
+        "decision_accuracy_by_margin": acc,
+        "decision_count_by_margin": count,
+        "decision_accuracy_beyond_1cm": float(right[far].mean()) if far.any() else None,
+    }
+    return m, {}
+
+
 def tool_reaching(trials: list[TestReach], stick_used: bool) -> Out:
     """Decision accuracy and success rates of the hand-or-stick test (Fig. 15: its first stick target)."""
     truth_a = np.array([t.zone for t in trials])
@@ -192,6 +225,7 @@ def tool_reaching(trials: list[TestReach], stick_used: bool) -> Out:
             "truth": truth_a,
             "choice": choice_a,
             "success": ok_a,
+            "margin_m": np.array([t.margin_m for t in trials], dtype=float),
         },
     }
     return m, series
@@ -224,6 +258,7 @@ def assemble(
         tip_precision(swing, delays),
         controller(learned, cfg.arm.l2, cfg.tool.length),
         tool_reaching(tests, learned is not None),
+        decisions_by_margin(tests),
         vision(vision_errors_m),
     ]
     metrics: dict[str, Any] = {}

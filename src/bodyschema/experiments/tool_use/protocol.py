@@ -436,7 +436,8 @@ def reach_hand_or_stick(
 
     "The robot was able to judge whether the target was reachable by the hand or if the stick had to
     be employed. Here, it could successfully opt to use the tool and execute one of the possible
-    paths" (sec. 5, Fig. 15). The targets cycle through the zones hand, stick, stick, none.
+    paths" (sec. 5, Fig. 15). The targets lie uniformly over the table the camera sees, near the
+    zone boundaries too (``protocol.test_targets``).
 
     Args:
         rig: The robot.
@@ -446,12 +447,13 @@ def reach_hand_or_stick(
     """
     cfg = rig.cfg
     l1, l2 = cfg.arm.l1, cfg.arm.l2
-    targets, zone = draw_test_targets(rig.zones, cfg.protocol, l1, l2, cfg.tool.length, rig.limits, rng)
+    targets, zone, margins = draw_test_targets(rig.zones, cfg, rig.limits, rng)
     stick = effectors.tool_effector(l1, l2, jc) if jc is not None else None
     trials = []
     with ctx.phase("4 reaching: hand or stick", total=len(targets)) as ph:
-        for target, z in zip(targets, zone, strict=True):
+        for target, z, margin in zip(targets, zone, margins, strict=True):
             trials.append(_test_reach(rig, target, z, stick))
+            trials[-1].margin_m = float(margin)
             ph.advance()
     return trials
 

@@ -88,3 +88,4 @@ class TestReach:
     tip_touched: bool = False  # graded: the stick's last centimetre touched the target
     stick_contacts: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # graded, (N, 2) m
     contact_at_tip: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))  # graded, (N,)
+    margin_m: float = float("nan")  # graded: distance to the nearest zone boundary, m
