@@ -32,7 +32,15 @@ from bodyschema.embodiments.planar_arm import PlanarArmConfig
 from bodyschema.models.jacobian_learner import JacobianLearnerConfig
 from bodyschema.models.visuotactile_memory import MemoryConfig
 
-__all__ = ["NAME", "HAND_SETTINGS", "ToolConfig", "TimingConfig", "ProtocolConfig", "ToolUseConfig"]
+__all__ = [
+    "NAME",
+    "HAND_SETTINGS",
+    "SWING_SETTINGS",
+    "ToolConfig",
+    "TimingConfig",
+    "ProtocolConfig",
+    "ToolUseConfig",
+]
 
 NAME = "tool-use"
 """The experiment's registered name."""
@@ -66,6 +74,13 @@ HAND_SETTINGS = (
     "arm.friction",
 )
 """Settings that decide whether a bare-hand reach touches the target and closes a switch."""
+SWING_SETTINGS = (
+    "protocol.swing_target_rho",
+    "protocol.swing_target_deg",
+    "protocol.swing_offset_rad",
+    "tool.length",
+)
+"""Settings that decide where the swing target lies and whether the stick can reach it."""
 
 
 class ToolConfig(Config):

@@ -45,6 +45,7 @@ __all__ = [
     "touched_with",
     "tip_steps",
     "tip_hit",
+    "stick_contacts",
     "reach_succeeded",
     "draw_test_targets",
     "stick_pose",
@@ -183,6 +184,24 @@ def tip_hit(truth: Truth, onset: int, tol_m: float, window: int = 3) -> bool:
     """
     lo, hi = max(0, onset - window), min(len(truth.t), onset + 1)
     return bool(np.any(tip_steps(truth, tol_m)[lo:hi]))
+
+
+def stick_contacts(record: dict[str, Any], truth: Truth, tol_m: float) -> tuple[bool, np.ndarray, np.ndarray]:
+    """A stick reach's contacts: whether its switches closed with the tip touching, and where it touched.
+
+    Args:
+        record: The executed reach's record.
+        truth: Its truth.
+        tol_m: Length of the stick's end that counts as its tip, m (:func:`tip_steps`).
+
+    Returns:
+        Whether the switches closed and the tip touched the target; the stick's contact points,
+        shape (N, 2), m; whether each was at the tip, shape (N,).
+    """
+    at_tip = tip_steps(truth, tol_m)
+    touching = np.all(np.isfinite(truth.stick_contact), axis=1)
+    tip_touched = bool(record["touch_index"] >= 0 and at_tip.any())
+    return tip_touched, truth.stick_contact[touching], at_tip[touching]
 
 
 def reach_succeeded(choice: str, zone: str, record: dict[str, Any] | None, truth: Truth | None) -> bool:

@@ -20,14 +20,14 @@ from bodyschema.config import apply_overrides
 from bodyschema.embodiments.planar_arm import PlanarArm
 from bodyschema.errors import ProtocolError
 from bodyschema.experiments import registry
-from bodyschema.experiments.tool_use.config import HAND_SETTINGS, NAME, ToolUseConfig
+from bodyschema.experiments.tool_use.config import HAND_SETTINGS, NAME, SWING_SETTINGS, ToolUseConfig
 from bodyschema.experiments.tool_use.grading import (
     Witness,
     draw_test_targets,
     reach_succeeded,
+    stick_contacts,
     stick_pose,
     tip_hit,
-    tip_steps,
     touched_with,
 )
 from bodyschema.experiments.tool_use.metrics import assemble
@@ -159,11 +159,7 @@ def learn_bare_hand(
                 if reach is not None:
                     out.reaches.append(reach)
     if not any(r.stored for r in out.reaches):
-        raise ProtocolError(
-            "hand learning",
-            "no bare-hand reach touched the target, so the memory learned nothing",
-            HAND_SETTINGS,
-        )
+        raise ProtocolError("hand learning", "no bare-hand reach touched the target", HAND_SETTINGS)
     return out
 
 
@@ -206,12 +202,7 @@ def swing_stick(
         raise ProtocolError(
             "stick swinging",
             f"the swing target at {rho:.3f} m is out of the stick's reach",
-            (
-                "protocol.swing_target_rho",
-                "protocol.swing_target_deg",
-                "protocol.swing_offset_rad",
-                "tool.length",
-            ),
+            SWING_SETTINGS,
         )
     setup = Swinging(target=target, centre=centre, start_s=0.0, times=[], judged=[])
     with ctx.phase("2 stick swinging", total=1) as ph:
@@ -421,11 +412,10 @@ def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effect
         truth = rig.grade(rec)
     ok = reach_succeeded(choice, zone, rec, truth)
     out = TestReach(target, zone, visible, dec, choice, rec, ok)
-    if truth is not None and choice == "stick":
-        at_tip = tip_steps(truth, pr.tip_contact_tol_m)
-        touching = np.all(np.isfinite(truth.stick_contact), axis=1)
-        out.tip_touched = bool(rec is not None and rec["touch_index"] >= 0 and at_tip.any())
-        out.stick_contacts, out.contact_at_tip = truth.stick_contact[touching], at_tip[touching]
+    if rec is not None and truth is not None and choice == "stick":
+        out.tip_touched, out.stick_contacts, out.contact_at_tip = stick_contacts(
+            rec, truth, pr.tip_contact_tol_m
+        )
     return out
 
 
