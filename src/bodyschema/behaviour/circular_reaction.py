@@ -37,7 +37,13 @@ class CircularReactionConfig(Config):
     """Random feature-enhancement micro-movements and where their walks start (paper silent on sizes)."""
 
     angle_min_deg: float = param(
-        0.5, unit="deg", gt=0, le=5.0, doc="smallest rotation along theta/alpha (at most angle_max_deg)"
+        0.0,
+        unit="deg",
+        ge=0,
+        le=5.0,
+        doc="smallest rotation along theta/alpha (at most angle_max_deg); 0: amplitudes are drawn from "
+        "zero, so Table I covers changes below the sensor's resolution, where the paper's errors and "
+        "undetermined answers live (its Fig. 13); 0.5 keeps every change two map units from zero",
     )
     angle_max_deg: float = param(
         2.0,
@@ -48,7 +54,13 @@ class CircularReactionConfig(Config):
         "as much as the smallest z step lifts it; at most 5 deg, beyond which a micro-movement is "
         "an exploratory one (the contact leaves the 10 mm cones' patch)",
     )
-    z_min_mm: float = param(0.05, unit="mm", gt=0, le=1.0, doc="smallest shift along z (at most z_max_mm)")
+    z_min_mm: float = param(
+        0.0,
+        unit="mm",
+        ge=0,
+        le=1.0,
+        doc="smallest shift along z (at most z_max_mm); 0: from zero, like angle_min_deg",
+    )
     z_max_mm: float = param(
         0.3,
         unit="mm",

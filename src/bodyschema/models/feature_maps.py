@@ -36,6 +36,8 @@ __all__ = [
     "CoordinationConfig",
     "DOFS",
     "direction_scores",
+    "direction_scores_where",
+    "uncertain_over_wrong",
 ]
 
 DOFS: tuple[str, ...] = ("alpha", "theta", "z")  # output units, fed by F^x, F^y, F^p
@@ -131,6 +133,75 @@ def direction_scores(estimate: np.ndarray, teacher: np.ndarray) -> dict[str, np.
         "uncertain": np.mean(d == 0, axis=0),
         "wrong": np.mean((d != 0) & (d != s), axis=0),
     }
+
+
+def direction_scores_where(
+    estimate: np.ndarray, teacher: np.ndarray, mask: np.ndarray
+) -> dict[str, np.ndarray]:
+    """Table I's tally per degree of freedom over the movements ``mask`` selects in that column.
+
+    Args:
+        estimate: Estimated directions, +1, -1 or 0, shape (B, 3).
+        teacher: True signs, shape (B, 3).
+        mask: Which movements count for each degree of freedom, bool, shape (B, 3).
+
+    Returns:
+        ``{"correct", "uncertain", "wrong", "count"}`` each of shape (3,); a column with no movement
+        selected has NaN rates and count 0.
+    """
+    d = np.asarray(estimate, dtype=float)
+    s = np.asarray(teacher, dtype=float)
+    m = np.asarray(mask, dtype=bool)
+    n = m.sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = {
+            "correct": np.sum((d == s) & m, axis=0) / n,
+            "uncertain": np.sum((d == 0) & m, axis=0) / n,
+            "wrong": np.sum((d != 0) & (d != s) & m, axis=0) / n,
+        }
+    out["count"] = n.astype(float)
+    return out
+
+
+def uncertain_over_wrong(
+    estimate: np.ndarray, teacher: np.ndarray, magnitude: np.ndarray, fraction: float = 0.2
+) -> dict[str, np.ndarray]:
+    """The paper's claim in numbers: on the smallest changes, undetermined answers against wrong ones.
+
+    Per degree of freedom, the movements whose change ``magnitude`` is in the smallest ``fraction``
+    (the smallest fifth by default) are tallied; the ratio is (uncertain + 1/2) / (wrong + 1/2), the
+    Haldane-corrected ratio of the counts, finite when there is no wrong answer and above 1 exactly
+    when the undetermined answers outnumber the wrong ones.
+
+    Args:
+        estimate: Estimated directions, shape (B, 3).
+        teacher: True signs, shape (B, 3).
+        magnitude: Size of each change per degree of freedom, shape (B, 3); NaN never counts.
+        fraction: Share of the smallest changes, in (0, 1].
+
+    Returns:
+        ``{"ratio", "uncertain", "wrong", "count"}`` each of shape (3,) (counts as floats).
+
+    Raises:
+        InputError: For a fraction outside (0, 1].
+    """
+    if not 0 < fraction <= 1:
+        raise InputError(f"fraction={fraction}: expected 0 < fraction <= 1")
+    d = np.asarray(estimate, dtype=float)
+    s = np.asarray(teacher, dtype=float)
+    mag = np.asarray(magnitude, dtype=float)
+    ratio, unc, wrong, count = (np.zeros(d.shape[1]) for _ in range(4))
+    for k in range(d.shape[1]):
+        ok = np.isfinite(mag[:, k])
+        if not np.any(ok):
+            ratio[k] = np.nan
+            continue
+        small = ok & (mag[:, k] <= np.quantile(mag[ok, k], fraction))
+        unc[k] = np.sum(small & (d[:, k] == 0))
+        wrong[k] = np.sum(small & (d[:, k] != 0) & (d[:, k] != s[:, k]))
+        count[k] = np.sum(small)
+        ratio[k] = (unc[k] + 0.5) / (wrong[k] + 0.5)
+    return {"ratio": ratio, "uncertain": unc, "wrong": wrong, "count": count}
 
 
 @dataclass

@@ -103,28 +103,43 @@ def table1(result: RunResult, ax: Any) -> Any:
 
 
 def errors_vs_change(result: RunResult, fig: Any) -> Any:
-    """Fig. 13: correct, undetermined and wrong answers against the size of the feature change."""
+    """Fig. 13: correct, undetermined and wrong answers against the size of the feature change, from 0.
+
+    Reads ``table1``: ``estimate``, ``teacher`` and the change's size without the sensor's noise
+    (``noise_free_change``, with ``noise_floor``; the sensed ``change`` for older runs).  Each panel
+    shows the fraction of each answer per bin of the change's size (bins of equal counts, from zero)
+    and, dashed, twice the noise floor (the resolvable limit).
+    """
     t = _s(result, "table1")
-    ch, est, te = np.asarray(t["change"]), np.asarray(t["estimate"]), np.asarray(t["teacher"])
+    est, te = np.asarray(t["estimate"]), np.asarray(t["teacher"])
+    ch = np.asarray(t["noise_free_change"] if "noise_free_change" in t else t["change"])
+    floor = np.asarray(t["noise_floor"]) if "noise_floor" in t else None
     axes = fig.subplots(1, 3)
     names = (("alpha", 0, "|x^c| (mm)", 1e3), ("theta", 1, "|y^c| (mm)", 1e3), ("z", 2, "|p|", 1.0))
     for ax, (dof, col, lab, scale) in zip(axes, names, strict=True):
         mag = np.abs(ch[:, col]) * scale
-        bins = np.linspace(0, np.percentile(mag, 99) + 1e-9, 16)
+        ok = np.isfinite(mag)
+        edges = np.unique(np.quantile(mag[ok], np.linspace(0, 1, 13)))
+        edges[0] = 0.0
+        idx = np.clip(np.searchsorted(edges, mag[ok], side="right") - 1, 0, len(edges) - 2)
+        mid = 0.5 * (edges[:-1] + edges[1:])
         groups = {
-            "correct": est[:, col] == te[:, col],
-            "undetermined": est[:, col] == 0,
-            "wrong": (est[:, col] != 0) & (est[:, col] != te[:, col]),
+            "correct": est[ok, col] == te[ok, col],
+            "undetermined": est[ok, col] == 0,
+            "wrong": (est[ok, col] != 0) & (est[ok, col] != te[ok, col]),
         }
         for (name, sel), color in zip(groups.items(), ("tab:green", "tab:gray", "tab:red"), strict=True):
-            if np.any(sel):
-                ax.hist(mag[sel], bins=bins, alpha=0.6, color=color, label=f"{name} ({sel.sum()})")
-        ax.set_yscale("log")
+            rate = [np.mean(sel[idx == k]) if np.any(idx == k) else np.nan for k in range(len(mid))]
+            ax.plot(mid, rate, "o-", color=color, ms=3, label=f"{name} ({int(sel.sum())})")
+        if floor is not None:
+            ax.axvline(2 * floor[col] * scale, color="k", ls="--", lw=0.8, label="2 x noise floor")
+        ax.set_xlim(left=0)
+        ax.set_ylim(-0.02, 1.02)
         ax.set_xlabel(lab)
         ax.set_title(f"{dof}")
         ax.legend(fontsize=7)
-    axes[0].set_ylabel("movements")
-    fig.suptitle("errors and undetermined answers against the feature change (Fig. 13)")
+    axes[0].set_ylabel("fraction of movements in the bin")
+    fig.suptitle("answers against the size of the feature change, from zero (Fig. 13)")
     return fig
 
 

@@ -385,6 +385,20 @@ class TactileArray:
         """One 50 Hz frame, shape (16, 16), in [0, 1] of full scale (see the module docstring)."""
         return self.frames(penetration, 1, prefilter=prefilter)[0]
 
+    def expected_frame(self, penetration: np.ndarray) -> np.ndarray:
+        """The frame the array would read without noise and quantisation, shape (16, 16).
+
+        The same gains, dead sites, saturation and pre-filter as :meth:`frame`; the mean of many
+        frames of a still press tends to it (up to the converter's rounding).  For grading a change
+        against what the sensor could have resolved; no noise is drawn and no frame is counted.
+        """
+        p = self.site_pressure(penetration)
+        r = np.where(p >= self.p_min, 1.0 - np.exp(-p / self.p_sat), 0.0) * self.gain
+        r = np.clip(np.where(self.dead, 0.0, r), 0.0, 1.0)
+        if self.config.prefilter_sigma > 0:
+            r = self._prefilter @ r @ self._prefilter.T
+        return r
+
     def still_pattern(self, penetration: np.ndarray, n: int) -> np.ndarray:
         """The mean of ``n`` frames of a still press, shape (16, 16) (noise / sqrt(n))."""
         return self.frames(penetration, n).mean(axis=0)

@@ -156,3 +156,14 @@ def test_another_array_keeps_the_calibration_but_not_the_gains() -> None:
     assert not np.array_equal(other.gain, arr.gain)
     with pytest.raises(ConfigError, match="noise_std"):
         arr.another(np.random.default_rng(9), noise_std=0.9)
+
+
+def test_expected_frame_is_the_mean_of_noisy_frames_and_reads_nothing() -> None:
+    """The noise-free frame (for grading a change's size) is what many noisy frames average to."""
+    arr = array(noise_std=0.02)
+    pen = paraboloid_field(6e-4, 0.02, 0.05)
+    expected = arr.expected_frame(pen)
+    assert arr.frames_read == 0
+    mean = arr.frames(pen, 400).mean(axis=0)
+    assert np.max(np.abs(mean - expected)) < 0.01
+    assert np.max(np.abs(arr.frame(pen) - expected)) > 0.01

@@ -50,6 +50,9 @@ Equations -> where they are implemented::
     eq. (6) error-correction learning with S(delta q)        models.feature_maps.MotorMap.learn,
                                                              CutaneoMotorCoordination.learn
     Table I tally (correct / uncertain / wrong)              models.feature_maps.direction_scores
+    Table I over resolvable changes (noise-free size at      models.feature_maps.direction_scores_where;
+            least 2 noise floors); the smallest fifth's       uncertain_over_wrong; the sizes from
+            uncertain / wrong (Fig. 13, issue 11)            grading.noise_free_changes, noise_floor
     Fig. 15 rotation per shift against 1/R                   models.active_curvature
     elastic-foundation pressure of the array (Fig. 8)        sensors.tactile_array.TactileArray
     the pad's elastic-foundation contact                     embodiments.fingertip_pad.PadConfig, Fingertip
@@ -119,15 +122,53 @@ SPEC = register(
             ),
         ),
         comparisons=(
-            Comparison("direction_correct.z", "Table I correct, z", paper=0.82, target=(">=", 0.95)),
-            Comparison("direction_correct.theta", "Table I correct, theta", paper=0.94, target=(">=", 0.95)),
-            Comparison("direction_correct.alpha", "Table I correct, alpha", paper=0.96, target=(">=", 0.95)),
+            Comparison("direction_correct.z", "Table I correct, z", paper=0.82, target=(">=", 0.82)),
+            Comparison("direction_correct.theta", "Table I correct, theta", paper=0.94, target=(">=", 0.94)),
+            Comparison("direction_correct.alpha", "Table I correct, alpha", paper=0.96, target=(">=", 0.96)),
             Comparison("direction_uncertain.z", "Table I uncertain, z", paper=0.10),
             Comparison("direction_uncertain.theta", "Table I uncertain, theta", paper=0.056),
             Comparison("direction_uncertain.alpha", "Table I uncertain, alpha", paper=0.036),
-            Comparison("direction_wrong.z", "Table I wrong, z", paper=0.08, target=("<=", 0.01)),
-            Comparison("direction_wrong.theta", "Table I wrong, theta", paper=0.004, target=("<=", 0.01)),
-            Comparison("direction_wrong.alpha", "Table I wrong, alpha", paper=0.004, target=("<=", 0.01)),
+            Comparison("direction_wrong.z", "Table I wrong, z", paper=0.08, target=("<=", 0.08)),
+            Comparison("direction_wrong.theta", "Table I wrong, theta", paper=0.004, target=("<=", 0.004)),
+            Comparison("direction_wrong.alpha", "Table I wrong, alpha", paper=0.004, target=("<=", 0.004)),
+            Comparison(
+                "direction_correct_resolvable.z", "correct, resolvable changes, z", target=(">=", 0.95)
+            ),
+            Comparison(
+                "direction_correct_resolvable.theta",
+                "correct, resolvable changes, theta",
+                target=(">=", 0.95),
+            ),
+            Comparison(
+                "direction_correct_resolvable.alpha",
+                "correct, resolvable changes, alpha",
+                target=(">=", 0.95),
+            ),
+            Comparison("direction_wrong_resolvable.z", "wrong, resolvable changes, z", target=("<=", 0.01)),
+            Comparison(
+                "direction_wrong_resolvable.theta", "wrong, resolvable changes, theta", target=("<=", 0.01)
+            ),
+            Comparison(
+                "direction_wrong_resolvable.alpha", "wrong, resolvable changes, alpha", target=("<=", 0.01)
+            ),
+            Comparison(
+                "uncertain_over_wrong_small.z",
+                "smallest fifth: uncertain / wrong, z",
+                paper="> 1",
+                target=(">", 1.0),
+            ),
+            Comparison(
+                "uncertain_over_wrong_small.theta",
+                "smallest fifth: uncertain / wrong, theta",
+                paper="> 1",
+                target=(">", 1.0),
+            ),
+            Comparison(
+                "uncertain_over_wrong_small.alpha",
+                "smallest fifth: uncertain / wrong, alpha",
+                paper="> 1",
+                target=(">", 1.0),
+            ),
             Comparison(
                 "curvature_accuracy",
                 "curvature classification (held out)",

@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 
 from bodyschema.models.curvature_classifier import class_edges, radius_class
+from bodyschema.perception.tactile_features import ArrayFeatures, feature_change
+from bodyschema.sensors.tactile_array import TactileArray
 
 __all__ = [
     "accuracy",
@@ -29,6 +31,8 @@ __all__ = [
     "estimate_error_mm",
     "robustness_accuracies",
     "calibration_error",
+    "noise_free_changes",
+    "noise_floor",
 ]
 
 
@@ -80,3 +84,40 @@ def robustness_accuracies(rows: list[tuple[Any, ...]], labels: np.ndarray) -> li
 def calibration_error(modulus: float, pad_modulus: float) -> float:
     """Relative error of the array's calibrated modulus against the pad's true one."""
     return float(abs(modulus - pad_modulus) / pad_modulus)
+
+
+def noise_free_changes(
+    array: TactileArray, features: ArrayFeatures, before: np.ndarray, after: np.ndarray
+) -> np.ndarray:
+    """The feature change of each recorded movement as the array would sense it without noise.
+
+    The size of a change "in the sensor" (Fig. 13's abscissa, and what "resolvable" is measured
+    against): the same array's expected frames (gains, dead sites, saturation, pre-filter; no
+    noise, no converter rounding) of the penetration fields before and after, through eq. (1)-(2).
+
+    Args:
+        array: The intact array the movements were sensed with.
+        features: The robot's eq. (1) on that array.
+        before: Penetration fields before each movement, shape (B, nv, nu), m.
+        after: Penetration fields after, same shape.
+
+    Returns:
+        Changes (dx m, dy m, dp) in DOFS order (alpha, theta, z), shape (B, 3); NaN where a
+        noise-free frame has no contact.
+    """
+    out = np.full((len(before), 3), np.nan)
+    for n, (fb, fa) in enumerate(zip(before, after, strict=True)):
+        c = feature_change(features(array.expected_frame(fb)), features(array.expected_frame(fa)))
+        if c is not None:
+            out[n] = c.as_array()
+    return out
+
+
+def noise_floor(measured: np.ndarray, noise_free: np.ndarray) -> np.ndarray:
+    """Standard deviation of the sensed feature changes about their noise-free values, shape (3,).
+
+    The sensor's noise floor for each pathway's feature (dx m, dy m, dp): what the noise alone adds
+    to a change, over the recorded movements (NaN rows ignored).
+    """
+    diff = np.asarray(measured, dtype=float) - np.asarray(noise_free, dtype=float)
+    return np.nanstd(diff, axis=0)

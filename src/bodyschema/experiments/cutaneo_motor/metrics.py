@@ -14,11 +14,19 @@ import numpy as np
 from bodyschema.experiments.cutaneo_motor import grading
 from bodyschema.experiments.cutaneo_motor.config import CutaneoMotorConfig
 from bodyschema.experiments.cutaneo_motor.protocol import Records
-from bodyschema.models.feature_maps import DOFS, direction_scores
+from bodyschema.models.feature_maps import (
+    DOFS,
+    direction_scores,
+    direction_scores_where,
+    uncertain_over_wrong,
+)
 from bodyschema.results import RunResult
 from bodyschema.sensors.tactile_array import FRAME_RATE_HZ
 
 __all__ = ["result", "by_dof", "ROBUSTNESS_COLUMNS"]
+
+# a change is resolvable when its noise-free size is at least this many noise floors (issue 11)
+RESOLVABLE_FLOORS = 2.0
 
 ROBUSTNESS_COLUMNS = (
     "kind",
@@ -75,7 +83,32 @@ def _table1(rec: Records, metrics: dict[str, Any], series: dict[str, Any]) -> np
     metrics["direction_uncertain"] = by_dof(sc["uncertain"])
     metrics["direction_wrong"] = by_dof(sc["wrong"])
     series["table1"] = dict(t1)
+    if rec.table1_fields is not None and rec.sensor_intact is not None and rec.features is not None:
+        _resolvable(rec, metrics, series["table1"])
     return sc["correct"]
+
+
+def _resolvable(rec: Records, metrics: dict[str, Any], table1: dict[str, Any]) -> None:
+    """Table I over the changes the sensor can resolve, and the smallest fifth's uncertain/wrong ratio.
+
+    A change is resolvable for a degree of freedom when its noise-free size is at least twice the
+    sensor's noise floor of that pathway's feature (``grading.noise_free_changes``, ``noise_floor``).
+    """
+    t1 = rec.table1
+    assert rec.table1_fields is not None and rec.sensor_intact is not None and rec.features is not None
+    ideal = grading.noise_free_changes(rec.sensor_intact, rec.features, *rec.table1_fields)
+    floor = grading.noise_floor(t1["change"], ideal)
+    mag = np.abs(ideal)
+    with np.errstate(invalid="ignore"):
+        resolvable = mag >= RESOLVABLE_FLOORS * floor
+    rs = direction_scores_where(t1["estimate"], t1["teacher"], resolvable)
+    metrics["direction_correct_resolvable"] = by_dof(rs["correct"])
+    metrics["direction_uncertain_resolvable"] = by_dof(rs["uncertain"])
+    metrics["direction_wrong_resolvable"] = by_dof(rs["wrong"])
+    metrics["resolvable_fraction"] = by_dof(rs["count"] / len(mag))
+    small = uncertain_over_wrong(t1["estimate"], t1["teacher"], mag)
+    metrics["uncertain_over_wrong_small"] = by_dof(small["ratio"])
+    table1.update(noise_free_change=ideal, noise_floor=floor, resolvable=resolvable)
 
 
 def _curvature(

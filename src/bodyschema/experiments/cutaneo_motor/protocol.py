@@ -13,6 +13,7 @@ robustness step (paper step 6) runs on the intact sensor, before the damage of s
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -41,7 +42,7 @@ from bodyschema.experiments.registry import RunContext
 from bodyschema.models.active_curvature import InverseRadiusFit
 from bodyschema.models.curvature_classifier import CurvatureClassifier, class_edges, class_prototypes
 from bodyschema.models.feature_maps import CutaneoMotorCoordination, direction_scores
-from bodyschema.perception.tactile_features import feature_change
+from bodyschema.perception.tactile_features import ArrayFeatures, feature_change
 from bodyschema.rng import RngStreams
 from bodyschema.sensors.tactile_array import TactileArray, fit_modulus
 
@@ -98,6 +99,9 @@ class Records:
     robustness: dict[str, Any] = field(default_factory=dict)
     adaptation: dict[str, Any] = field(default_factory=dict)
     force_log: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    table1_fields: tuple[np.ndarray, np.ndarray] | None = None
+    sensor_intact: TactileArray | None = None
+    features: ArrayFeatures | None = None
     modulus: float = float("nan")
     frames: int = 0
     robot_time: float = 0.0
@@ -153,7 +157,7 @@ def learn_by_circular_reaction(setup: Setup, ctx: RunContext, records: Records) 
     records.series["learning_curve"] = curve
     records.series["weights_after"] = coord.weights()
     with ctx.phase("table I", tr.n_eval) as ph:
-        ev = _movements(setup, s["eval"], tr.n_eval, ph.advance)
+        ev = _movements(setup, s["eval"], tr.n_eval, ph.advance, keep_fields=True)
     records.table1 = {
         "change": ev["change"],
         "teacher": ev["teacher"],
@@ -161,6 +165,10 @@ def learn_by_circular_reaction(setup: Setup, ctx: RunContext, records: Records) 
         "estimate": coord.directions(ev["change"]),
         "outputs": coord.outputs(ev["change"]),
     }
+    # for grading only: the raw fields of each movement and the intact array (before any damage),
+    # so that grading.py can say how large each change was without the sensor's noise
+    records.table1_fields = (ev["field_before"], ev["field_after"])
+    records.sensor_intact = copy.deepcopy(setup.array)
     return coord
 
 
@@ -398,6 +406,7 @@ def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
         records.force_log = np.array(setup.toucher.rig.force_log)
     finally:
         setup.finger.close()
+    records.features = setup.toucher.features
     records.modulus = float(setup.array.modulus)
     records.frames = int(setup.array.frames_read)
     records.robot_time = setup.toucher.rig.robot_time
