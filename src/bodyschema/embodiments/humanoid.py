@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 
+import cv2
 import numpy as np
 
 from bodyschema._mujoco import load_model, mujoco
@@ -61,9 +62,10 @@ from bodyschema.embodiments.humanoid_scene import (
     TABLE_Z,
     WORKSPACE,
     ArmGeometry,
+    SceneConfig,
     scene_xml,
 )
-from bodyschema.errors import UnknownNameError
+from bodyschema.errors import ConfigError, UnknownNameError
 from bodyschema.sensors.camera import Camera
 
 __all__ = [
@@ -77,7 +79,33 @@ __all__ = [
     "HOME_POINTS",
     "WORKSPACE",
     "HUMAN_HAND_RGBA",
+    "SceneConfig",
+    "image_pipeline",
 ]
+
+
+def image_pipeline(
+    frame: np.ndarray, gain: float, blur: float, noise_std: float, rng: np.random.Generator | None
+) -> np.ndarray:
+    """A rendered frame as a camera delivers it: gain, Gaussian blur, Gaussian noise, 8-bit clipping.
+
+    Args:
+        frame: Rendered RGB (H, W, 3) uint8.
+        gain: Multiplies the intensities.
+        blur: Standard deviation of the blur [px] (0: none).
+        noise_std: Standard deviation of the noise [grey levels] (0: none; needs ``rng``).
+        rng: Generator of the noise.
+
+    Returns:
+        RGB (H, W, 3) uint8.
+    """
+    img = frame.astype(np.float32) * np.float32(gain)
+    if blur > 0:
+        img = cv2.GaussianBlur(img, (0, 0), sigmaX=float(blur))
+    if noise_std > 0:
+        assert rng is not None
+        img += rng.normal(0.0, noise_std, size=img.shape).astype(np.float32)
+    return np.clip(np.rint(img), 0, 255).astype(np.uint8)
 
 
 class HeadCameraConfig(Config):
@@ -103,6 +131,27 @@ class HeadCameraConfig(Config):
         gt=0.01,
         le=0.5,
     )
+    gain: float = param(
+        1.0,
+        doc="the image pipeline's gain on the rendered intensities (a camera's auto-exposure); 1 keeps "
+        "the rendering, at most 3 (the image is then mostly saturated)",
+        ge=0.25,
+        le=3.0,
+    )
+    blur: float = param(
+        0.0,
+        unit="px",
+        doc="standard deviation of the optics' Gaussian blur (0: none); at most 3 px at 160 px wide",
+        ge=0.0,
+        le=3.0,
+    )
+    noise_std: float = param(
+        0.0,
+        doc="standard deviation of the sensor's Gaussian noise per pixel and channel [grey levels] "
+        "(0: none); at most 40 (beyond, no edge survives)",
+        ge=0.0,
+        le=40.0,
+    )
 
 
 class Humanoid(MujocoBody):
@@ -114,6 +163,8 @@ class Humanoid(MujocoBody):
             round the table towards the robot's left or right).
         human_rgba: The demonstrator's hand colour (RGB or RGBA in [0, 1]).
         sleeve_rgba: The demonstrator's sleeve (upper arm, forearm) colour.
+        scene: Lighting, table and distractor (:class:`SceneConfig`; the flat default by default).
+        rng: Generator of the camera's sensor noise (needed when ``camera.noise_std > 0``).
 
     Raises:
         ConfigError: For an unknown side or a bad colour.
@@ -128,11 +179,16 @@ class Humanoid(MujocoBody):
         side: str = "opposite",
         human_rgba: tuple[float, ...] | list[float] = HUMAN_HAND_RGBA,
         sleeve_rgba: tuple[float, ...] | list[float] = SLEEVE_RGBA,
+        scene: SceneConfig | None = None,
+        rng: np.random.Generator | None = None,
     ) -> None:
         cam = camera if camera is not None else HeadCameraConfig()
         self.width, self.height, self.side = int(cam.width), int(cam.height), side
+        self.cam_cfg, self.noise_rng = cam, rng
+        if cam.noise_std > 0 and rng is None:
+            raise ConfigError("camera.noise_std > 0 needs a noise generator: pass rng= to the Humanoid")
         xml, self._human_base, self.human_yaw = scene_xml(
-            self.width, self.height, cam.fovy, side, human_rgba, sleeve_rgba
+            self.width, self.height, cam.fovy, side, human_rgba, sleeve_rgba, scene or SceneConfig()
         )
         self.model = load_model(xml)
         self.data = mujoco.MjData(self.model)
@@ -384,8 +440,16 @@ class Humanoid(MujocoBody):
 
     # ------------------------------------------------------------------ camera
     def camera_frame(self) -> np.ndarray:
-        """The head camera's RGB image, shape (H, W, 3), uint8, top row first."""
-        return self.camera.frame(self.data)
+        """The head camera's RGB image, shape (H, W, 3), uint8, top row first.
+
+        The rendering goes through the camera's image pipeline (:func:`image_pipeline`): gain,
+        optical blur and sensor noise, as configured (none by default).
+        """
+        frame = self.camera.frame(self.data)
+        c = self.cam_cfg
+        if c.gain == 1.0 and c.blur == 0.0 and c.noise_std == 0.0:
+            return frame
+        return image_pipeline(frame, c.gain, c.blur, c.noise_std, self.noise_rng)
 
     def segmentation(self) -> np.ndarray:
         """Ground-truth label image (0 scene, 1 robot, 2 human, 3+k object k), shape (H, W), int32.

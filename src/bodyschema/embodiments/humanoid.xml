@@ -8,11 +8,11 @@
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="5"/>
   <visual>
-    <quality shadowsize="0" offsamples="0"/>
+    <quality shadowsize="{shadowsize}" offsamples="0"/>
     <global offwidth="{offwidth}" offheight="{offheight}"/>
-    <headlight ambient="0.5 0.5 0.5" diffuse="0.4 0.4 0.4" specular="0 0 0"/>
+    <headlight ambient="{head_ambient}" diffuse="{head_diffuse}" specular="0 0 0"/>
   </visual>
-
+{assets}
   <default>
     <default class="link">
       <geom type="capsule" rgba="0.88 0.88 0.9 1" contype="1" conaffinity="1" friction="1 0.005 0.0001"/>
@@ -32,11 +32,11 @@
   </default>
 
   <worldbody>
-    <light name="key" pos="0.1 0.0 1.4" dir="0 0 -1" diffuse="0.3 0.3 0.3" specular="0 0 0" castshadow="false"/>
-    <geom name="floor" type="plane" pos="0 0 -0.75" size="3 3 0.1" rgba="0.25 0.25 0.27 1"/>
+    <light name="key" pos="0.1 0.0 1.4" dir="0 0 -1" diffuse="{key_diffuse}" specular="0 0 0" castshadow="false"/>
+{lights}    <geom name="floor" type="plane" pos="0 0 -0.75" size="3 3 0.1" rgba="0.25 0.25 0.27 1"/>
     <geom name="table" type="box" pos="0 0 -0.02" size="0.45 0.5 0.02" rgba="0.47 0.33 0.22 1"
-          friction="0.6 0.005 0.0001"/>
-
+          friction="0.6 0.005 0.0001"{table_material}/>
+{distractor}
     <!-- the robot: torso, head with camera, two arms -->
     <body name="robot" pos="-0.40 0 0">
       <geom name="torso" type="box" pos="-0.09 0 0.2" size="0.07 0.12 0.3" rgba="0.88 0.88 0.9 1"/>

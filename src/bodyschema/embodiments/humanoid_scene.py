@@ -14,9 +14,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 
+from bodyschema.config import Config, param
 from bodyschema.errors import ConfigError
 
 __all__ = [
@@ -38,7 +40,29 @@ __all__ = [
     "HUMAN_LATERAL",
     "scene_xml",
     "rgba_text",
+    "SceneConfig",
+    "DISTRACTOR_POS",
 ]
+
+DISTRACTOR_POS = np.array([0.12, 0.2])  # the white mug's place on the table, world (x, y) [m]
+ROBOT_RGBA = (0.88, 0.88, 0.9, 1.0)  # the robot's white
+
+
+class SceneConfig(Config):
+    """How the scene looks: the flat cartoon of the first experiments, or a lit scene.
+
+    ``lighting="lit"`` adds a directional light (a window's sun) that casts shadows (a 512 shadow
+    map, enough for 160x120 and 320x240 images, see DESIGN.md), dims the headlight, and gives the
+    table a wood-grain texture.  ``distractor`` puts a white mug of the robot's own colour on the
+    table, in view but outside the arm's babbled workspace, so the own body cannot be found by its
+    colour alone.
+    """
+
+    lighting: Literal["flat", "lit"] = param(
+        "flat", doc="'flat': even light, no shadows, plain table; 'lit': directional light with shadows"
+    )
+    distractor: bool = param(False, doc="a static white mug, the robot's colour, on the table in view")
+
 
 _XML = Path(__file__).with_name("humanoid.xml")
 
@@ -201,6 +225,7 @@ def scene_xml(
     side: str,
     human_rgba: tuple[float, ...] | list[float],
     sleeve_rgba: tuple[float, ...] | list[float],
+    scene: SceneConfig | None = None,
 ) -> tuple[str, np.ndarray, float]:
     """The scene's MJCF for a head camera of ``width`` x ``height`` px and the demonstrator at ``side``.
 
@@ -211,6 +236,7 @@ def scene_xml(
         side: Where the demonstrator stands: a key of :data:`SIDES`.
         human_rgba: The demonstrator's hand colour (RGB or RGBA in [0, 1]).
         sleeve_rgba: The demonstrator's sleeve colour.
+        scene: Lighting and distractor (the flat scene without a distractor by default).
 
     Returns:
         ``(xml, human_shoulder (3,) [m], human_yaw [rad])``.
@@ -254,5 +280,47 @@ def scene_xml(
         objects=objects,
         actuators="\n    ".join(_actuators(a) for a in ARMS),
         sensors="\n    ".join(_sensors(a) for a in ARMS),
+        **_look(scene or SceneConfig()),
     )
     return xml, hpos, human_yaw
+
+
+def _look(scene: SceneConfig) -> dict[str, str]:
+    """The template's lighting, table and distractor fields for ``scene``."""
+    flat = scene.lighting == "flat"
+    mug = ""
+    if scene.distractor:
+        x, y = DISTRACTOR_POS
+        mug = (
+            f'    <geom name="distractor" type="cylinder" pos="{x} {y} 0.045" size="0.03 0.045" '
+            f'rgba="{rgba_text(ROBOT_RGBA)}"/>\n'
+        )
+    if flat:
+        return {
+            "shadowsize": "0",
+            "head_ambient": "0.5 0.5 0.5",
+            "head_diffuse": "0.4 0.4 0.4",
+            "key_diffuse": "0.3 0.3 0.3",
+            "assets": "",
+            "lights": "",
+            "table_material": "",
+            "distractor": mug,
+        }
+    return {
+        "shadowsize": "512",
+        "head_ambient": "0.35 0.35 0.35",
+        "head_diffuse": "0.15 0.15 0.15",
+        "key_diffuse": "0.15 0.15 0.15",
+        "assets": (
+            '  <asset>\n    <texture name="wood" type="2d" builtin="flat" rgb1="0.5 0.35 0.23" '
+            'rgb2="0.36 0.25 0.15" mark="random" random="0.3" width="256" height="256"/>\n'
+            '    <material name="table_mat" texture="wood" texrepeat="3 3" reflectance="0.05"/>\n'
+            "  </asset>\n"
+        ),
+        "lights": (
+            '    <light name="sun" directional="true" pos="0.8 0.6 1.6" dir="-0.45 -0.35 -1" '
+            'diffuse="0.85 0.82 0.76" specular="0.1 0.1 0.1" castshadow="true"/>\n'
+        ),
+        "table_material": ' material="table_mat"',
+        "distractor": mug,
+    }

@@ -36,7 +36,7 @@ from bodyschema.perception.action_features import (
     observation_window,
     vision_code,
 )
-from bodyschema.perception.body_filter import BodyAppearance, components, hand_point
+from bodyschema.perception.body_filter import BodySegmenter, components, hand_point
 from bodyschema.perception.motion import MotionConfig, MotionImage, segment_motion
 from bodyschema.perception.objects import ObjectMemory, cue_channels
 
@@ -191,7 +191,7 @@ class ActionObserver:
     """
 
     memory: ObjectMemory
-    appearance: BodyAppearance
+    appearance: BodySegmenter
     shape: tuple[int, int]
     rng: np.random.Generator
     motion: MotionConfig = field(default_factory=MotionConfig)

@@ -17,6 +17,8 @@ that of the whole scene), which finds the body in any frame *without the motion 
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import cv2
 import numpy as np
 from pydantic import model_validator
@@ -28,6 +30,7 @@ __all__ = [
     "BodyFilterConfig",
     "CorrelationMap",
     "BodyAppearance",
+    "BodySegmenter",
     "hand_point",
     "geodesic_distance",
     "mask_iou",
@@ -265,6 +268,15 @@ class BodyAppearance:
         keep = np.zeros(n, bool)
         keep[1:] = stats[1:, cv2.CC_STAT_AREA] >= self.params.min_area
         return keep[lab]
+
+
+class BodySegmenter(Protocol):
+    """Anything that finds the own body in a frame: :class:`BodyAppearance` or a filtered one."""
+
+    @property
+    def trained(self) -> bool: ...
+
+    def segment(self, frame: np.ndarray) -> np.ndarray: ...
 
 
 def components(mask: np.ndarray) -> list[np.ndarray]:

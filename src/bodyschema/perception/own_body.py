@@ -26,7 +26,7 @@ from bodyschema.errors import InputError
 from bodyschema.perception.body_filter import BodyAppearance, BodyFilterConfig, CorrelationMap
 from bodyschema.perception.motion import MotionConfig, MotionImage, segment_motion
 
-__all__ = ["BodyFilter", "hand_from_wiggle"]
+__all__ = ["BodyFilter", "CorrelatedBody", "hand_from_wiggle"]
 
 
 class BodyFilter:
@@ -105,6 +105,37 @@ class BodyFilter:
     def own_mask(self, frame: np.ndarray, min_correlation: float = 0.5) -> np.ndarray:
         """The body by appearance in ``frame``, only the parts that moved with the joints, (H, W) bool."""
         return self.correlation.own_components(self.appearance.segment(frame), min_correlation)
+
+
+class CorrelatedBody:
+    """The own body found by what moved with the joints (eq. 6), not by its colour alone.
+
+    The appearance proposes body-coloured components; only those whose pixels' long-term
+    visuo-proprioceptive correlation is the body's are kept
+    (:meth:`~bodyschema.perception.body_filter.CorrelationMap.own_components`).  A still object of
+    the body's colour was never seen moving and is dropped; a hand of the body's colour that moved
+    while the joints were still is marked against the body and is dropped too.  The price: a part
+    of the body that never moved (an arm that did not babble) is not found either.
+
+    Args:
+        appearance: The stored appearance of the body.
+        correlation: The visuo-proprioceptive correlation map.
+        min_correlation: Long-term correlation a component must reach.
+    """
+
+    def __init__(
+        self, appearance: BodyAppearance, correlation: CorrelationMap, min_correlation: float = 0.5
+    ) -> None:
+        self.appearance, self.correlation, self.min_correlation = appearance, correlation, min_correlation
+
+    @property
+    def trained(self) -> bool:
+        """Whether the appearance has learned any body pixel."""
+        return self.appearance.trained
+
+    def segment(self, frame: np.ndarray) -> np.ndarray:
+        """The body in ``frame``: appearance components that moved with the joints, (H, W) bool."""
+        return self.correlation.own_components(self.appearance.segment(frame), self.min_correlation)
 
 
 def hand_from_wiggle(

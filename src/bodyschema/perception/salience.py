@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 
 from bodyschema.config import Config, param
-from bodyschema.perception.body_filter import BodyAppearance, components
+from bodyschema.perception.body_filter import BodySegmenter, components
 from bodyschema.perception.motion import MotionConfig, segment_motion
 from bodyschema.perception.objects import CueChannels, CueConfig, cue_channels
 
@@ -109,7 +109,7 @@ class PokedObject:
         self,
         centre: np.ndarray,
         frame: np.ndarray,
-        appearance: BodyAppearance,
+        appearance: BodySegmenter,
         cues: CueConfig,
         motion: MotionConfig,
         params: SalienceConfig,

@@ -106,3 +106,41 @@ def test_env_rejects_a_bad_camera_size():
     """Humanoid-v0 with an image size outside the head camera's range is a ConfigError naming the key."""
     with pytest.raises(ConfigError, match="width"):
         HumanoidEnv(width=10)
+
+
+def test_image_pipeline_gain_blur_and_noise():
+    from bodyschema.embodiments.humanoid import image_pipeline
+
+    frame = np.zeros((40, 40, 3), np.uint8)
+    frame[:, 20:] = 100
+    same = image_pipeline(frame, 1.0, 0.0, 0.0, None)
+    assert np.array_equal(same, frame)
+    bright = image_pipeline(frame, 2.0, 0.0, 0.0, None)
+    assert bright[0, 30, 0] == 200 and image_pipeline(frame, 3.0, 0.0, 0.0, None)[0, 30, 0] == 255
+    blurred = image_pipeline(frame, 1.0, 1.0, 0.0, None)
+    assert 0 < blurred[5, 19, 0] < 100 and blurred[5, 0, 0] == 0  # the edge spreads, the far field stays
+    noisy = image_pipeline(frame, 1.0, 0.0, 5.0, np.random.default_rng(0))
+    diff = noisy[:, 25:].astype(float) - 100
+    assert 4.0 < diff.std() < 6.0 and abs(diff.mean()) < 0.5
+
+
+def test_lit_scene_casts_shadows_and_a_white_mug_is_scene_not_robot():
+    from bodyschema.embodiments.humanoid import SceneConfig
+
+    with Humanoid(HeadCameraConfig(), scene=SceneConfig(lighting="lit", distractor=True)) as lit:
+        lit.reset()
+        seg = lit.segmentation()
+        mug = lit.model.geom("distractor").id
+        frame = lit.camera_frame()
+        assert lit.model.vis.quality.shadowsize == 512 and lit.model.light("sun").castshadow
+        assert (lit.camera.segmentation(lit.data)[..., 0] == mug).any()  # the mug is in view
+        assert not (seg[lit.camera.segmentation(lit.data)[..., 0] == mug] == 1).any()  # and not the robot
+    with Humanoid(HeadCameraConfig()) as flat:
+        flat.reset()
+        assert flat.model.vis.quality.shadowsize == 0
+        assert frame.std() > 0
+
+
+def test_noise_needs_a_generator():
+    with pytest.raises(ConfigError, match="noise"):
+        Humanoid(HeadCameraConfig(noise_std=3.0))

@@ -62,10 +62,13 @@ def test_a_place_point_inside_a_wide_image_is_accepted():
 
 
 def test_estimate_grows_with_the_settings_that_drive_it():
-    quick, full = estimate(build_config(SPEC.name, (), True)), estimate(ActionMirroringConfig())
-    # measured: quick 237 s, full 2080 s of robot time; the estimate is upper-ish, not wild
+    off = "babbling.actions=0"
+    quick = estimate(apply_overrides(build_config(SPEC.name, (), True), [off]))
+    full = estimate(_cfg(off))
+    # measured without the babbling study: quick 237 s, full 2080 s of robot time; upper-ish, not wild
     assert 237 <= quick.robot_time_s <= 1.5 * 237
     assert 2080 <= full.robot_time_s <= 1.5 * 2080
+    assert estimate(ActionMirroringConfig()).robot_time_s > full.robot_time_s + 30 * 7.0
     more = estimate(_cfg("demonstrator.trials_per_action=40"))
     assert more.robot_time_s > full.robot_time_s + 20 * 3 * 10
     big = estimate(_cfg("camera.width=640", "camera.height=480"))

@@ -8,6 +8,7 @@ one default):
 section          component config (module)                               protocol's own fields
 ===============  ======================================================  ===========================
 ``camera``       ``HeadCameraConfig`` (embodiments.humanoid)              --
+``scene``        ``SceneConfig`` (embodiments.humanoid_scene)             --
 ``body``         ``BodyFilterConfig`` (perception.body_filter), eq. (6)   babbling schedule
 ``motion``       ``MotionConfig`` (perception.motion), eqs. (1)-(5)       --
 ``objects``      ``CueConfig`` (perception.objects) + ``salience``        presentations, queries
@@ -31,7 +32,7 @@ from pydantic import Field, field_validator, model_validator
 from bodyschema.behaviour.demonstrator import DemonstratorStyle
 from bodyschema.behaviour.synergies import ACTION_CODES, SynergyTiming
 from bodyschema.config import Config, param
-from bodyschema.embodiments.humanoid import HUMAN_HAND_RGBA, HeadCameraConfig
+from bodyschema.embodiments.humanoid import HUMAN_HAND_RGBA, HeadCameraConfig, SceneConfig
 from bodyschema.perception.action_observer import ObserverConfig
 from bodyschema.perception.body_filter import BodyFilterConfig
 from bodyschema.perception.motion import MotionConfig
@@ -59,6 +60,13 @@ REFERENCE_WIDTH = 320  # image width [px] for which the pixel sizes of the confi
 
 class BodyConfig(BodyFilterConfig):
     """Body discovery by visuo-proprioceptive correlation (eq. 6): the filter and the babbling."""
+
+    mask: Literal["appearance", "correlated"] = param(
+        "appearance",
+        doc="how the own body is found after discovery: 'appearance', by the stored colour appearance "
+        "(anything of the body's colour); 'correlated', only the appearance's components that moved "
+        "with the joints (eq. 6), so a still white object or a white glove is not taken for the body",
+    )
 
     babbling_moves: int = param(
         100,
@@ -227,6 +235,7 @@ class ActionMirroringConfig(Config):
         list(ACTIONS), doc="actions demonstrated (Table II): a subset of hold, place, take", max_length=3
     )
     camera: HeadCameraConfig = Field(default_factory=HeadCameraConfig)
+    scene: SceneConfig = Field(default_factory=SceneConfig)
     body: BodyConfig = Field(default_factory=BodyConfig)
     motion: MotionConfig = Field(default_factory=MotionConfig)
     objects: ObjectsConfig = Field(default_factory=ObjectsConfig)

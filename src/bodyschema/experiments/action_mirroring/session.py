@@ -21,8 +21,9 @@ from bodyschema.models.mirror_memory import MirrorMemory
 from bodyschema.models.visuomotor_context import VisuomotorContext
 from bodyschema.perception.action_features import to_pixels
 from bodyschema.perception.action_observer import ActionObserver
+from bodyschema.perception.body_filter import BodySegmenter
 from bodyschema.perception.objects import ObjectMemory
-from bodyschema.perception.own_body import BodyFilter
+from bodyschema.perception.own_body import BodyFilter, CorrelatedBody
 from bodyschema.rng import RngStreams
 
 __all__ = ["Session", "CONTROL_DT", "ROBOT_ARM_METRIC"]
@@ -68,7 +69,9 @@ class Session:
         self.body_filter = BodyFilter(
             self.shape, self.parts.motion, self.parts.body_filter, self.streams["motion"]
         )
-        self.appearance = self.body_filter.appearance
+        self.appearance: BodySegmenter = self.body_filter.appearance
+        if cfg.body.mask == "correlated":
+            self.appearance = CorrelatedBody(self.body_filter.appearance, self.body_filter.correlation)
         self.memory = ObjectMemory(self.parts.cues)
         self.reach = VisuomotorContext(k=REACH_NEIGHBOURS)
         self.track = VisuomotorContext(k=TRACK_NEIGHBOURS)
@@ -77,7 +80,13 @@ class Session:
 
     def make_body(self, side: str, rgba: Sequence[float]) -> Humanoid:
         """A fresh humanoid with the demonstrator at ``side`` with hand colour ``rgba``."""
-        return Humanoid(self.cfg.camera, side=side, human_rgba=tuple(rgba))
+        return Humanoid(
+            self.cfg.camera,
+            side=side,
+            human_rgba=tuple(rgba),
+            scene=self.cfg.scene,
+            rng=self.streams["camera-noise"],
+        )
 
     def replace_body(self, side: str, rgba: Sequence[float]) -> None:
         """Close the body and make a new one (another demonstrator)."""
