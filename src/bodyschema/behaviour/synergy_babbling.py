@@ -22,6 +22,7 @@ from bodyschema.behaviour.profiles import min_jerk
 
 __all__ = [
     "SynergyBabbling",
+    "CompanionBabbling",
     "BabblingMove",
     "YAW_RANGE",
     "REACH_RANGE",
@@ -90,6 +91,43 @@ class BabblingMove:
     def wiggle_frames(self) -> tuple[np.ndarray, np.ndarray] | None:
         """The frames before and after the fingers closed, or None if the pause was too short."""
         return (self.frames[0], self.frames[1]) if len(self.frames) == 2 else None
+
+
+class CompanionBabbling:
+    """The other arm's babbling, in step with the first arm's moves.
+
+    It heads for a random posture round its own rest posture while the first arm moves (the same
+    minimum-jerk profile over the same move time) and rests in the first arm's pauses, so the
+    correlation map sees it move when the joints move, and the first arm's finger wiggle stays the
+    only motion of a pause.
+
+    Args:
+        rng: Generator of its goals.
+        home: Synergy coordinates of its rest posture (3,).
+        spread: Largest offset of a goal from ``home`` in (yaw [rad], reach [m], height [m]).
+    """
+
+    def __init__(
+        self,
+        rng: np.random.Generator,
+        home: np.ndarray,
+        spread: tuple[float, float, float] = (0.3, 0.06, 0.05),
+    ) -> None:
+        self.rng = rng
+        self.home = np.asarray(home, float).copy()
+        self.spread = np.asarray(spread, float)
+        self.start = self.home.copy()
+        self.goal = self.home.copy()
+
+    def next_move(self) -> None:
+        """Start a new move from where the last one ended."""
+        self.start = self.goal.copy()
+        self.goal = self.home + self.rng.uniform(-1.0, 1.0, size=3) * self.spread
+
+    def coords(self, move: BabblingMove, t: float) -> np.ndarray:
+        """Its synergy coordinates (3,) at ``t`` [s] into the first arm's ``move``."""
+        s = min(1.0, t / move.move_time)
+        return self.start + min_jerk(s) * (self.goal - self.start)
 
 
 class SynergyBabbling:

@@ -72,3 +72,23 @@ def test_same_seed_same_moves():
     gc = [c.next_move(i, HOME).goal for i in range(6)]
     np.testing.assert_array_equal(ga, gb)
     assert not np.array_equal(ga, gc)
+
+
+def test_companion_moves_in_step_and_rests_in_the_pauses():
+    """The second arm moves only during the first arm's move and stays near its own rest posture."""
+    from bodyschema.behaviour.synergy_babbling import CompanionBabbling, SynergyBabbling
+
+    rng = np.random.default_rng(4)
+    home_r = np.array([0.3, 0.2, 0.12])
+    first = SynergyBabbling(rng, np.array([-0.3, 0.25, 0.1]), 0.03, 0.05, 0.6, 1.6)
+    other = CompanionBabbling(np.random.default_rng(5), home_r)
+    cur = first.home.copy()
+    for i in range(20):
+        move = first.next_move(i, cur)
+        other.next_move()
+        at_start, at_end = other.coords(move, 0.0), other.coords(move, move.move_time)
+        assert np.allclose(at_start, other.start) and np.allclose(at_end, other.goal)
+        assert np.allclose(other.coords(move, move.total), at_end)  # still through the pause
+        assert np.all(np.abs(other.goal - home_r) <= other.spread + 1e-12)
+        cur = move.goal
+    assert not np.allclose(other.start, other.goal)

@@ -61,6 +61,12 @@ REFERENCE_WIDTH = 320  # image width [px] for which the pixel sizes of the confi
 class BodyConfig(BodyFilterConfig):
     """Body discovery by visuo-proprioceptive correlation (eq. 6): the filter and the babbling."""
 
+    arms: Literal["left", "both"] = param(
+        "left",
+        doc="the arms that babble during body discovery: 'left' (the arm that acts; the right arm "
+        "rests in view and is found by its colour only); 'both': the right arm babbles in step "
+        "round its rest posture, so the correlation map (eq. 6) can find it too",
+    )
     mask: Literal["appearance", "correlated"] = param(
         "appearance",
         doc="how the own body is found after discovery: 'appearance', by the stored colour appearance "

@@ -13,7 +13,7 @@ import numpy as np
 
 from bodyschema.behaviour.demonstrator import DemonstratorStyle, IndependentMover, demonstrator_controller
 from bodyschema.behaviour.synergies import SynergyController, action_code, code_text, random_code
-from bodyschema.behaviour.synergy_babbling import BabblingMove, SynergyBabbling
+from bodyschema.behaviour.synergy_babbling import BabblingMove, CompanionBabbling, SynergyBabbling
 from bodyschema.embodiments.humanoid import OBJECTS, WORKSPACE
 from bodyschema.errors import ProtocolError
 from bodyschema.experiments.action_mirroring.grading import Grader
@@ -68,6 +68,11 @@ def discover_body(s: Session, g: Grader) -> dict[str, Any]:
         rng, cur, t.grasp_height, t.open_width, cfg.body.move_time, cfg.body.pause_time
     )
     mover = IndependentMover(body.home_point("human"), s.streams["independent-mover"])
+    other = None
+    if cfg.body.arms == "both":  # the right arm babbles in step (its own stream: the left's draws stay)
+        other = CompanionBabbling(
+            s.streams["babbling-right"], body.synergy_coords("right", body.home_point("right"))
+        )
     n = cfg.body.babbling_moves
     n_train = max(2, int(round(cfg.body.train_fraction * n)))
     samples: list[tuple[np.ndarray, tuple[np.ndarray, np.ndarray] | None]] = []
@@ -77,7 +82,7 @@ def discover_body(s: Session, g: Grader) -> dict[str, Any]:
         for i in range(n):
             move = babbling.next_move(i, cur)
             snapshot = i == n_train - 1 and "reference" not in fig
-            cur, clock, snap = _babble_move(s, move, mover, clock, i >= LEARN_AFTER_MOVES, snapshot)
+            cur, clock, snap = _babble_move(s, move, mover, clock, i >= LEARN_AFTER_MOVES, snapshot, other)
             fig.update(snap or {})
             samples.append((cur.copy(), move.wiggle_frames()))
             ph.advance()
@@ -107,9 +112,17 @@ def discover_body(s: Session, g: Grader) -> dict[str, Any]:
 
 
 def _babble_move(
-    s: Session, move: BabblingMove, mover: IndependentMover, clock: float, learn: bool, snapshot: bool
+    s: Session,
+    move: BabblingMove,
+    mover: IndependentMover,
+    clock: float,
+    learn: bool,
+    snapshot: bool,
+    other: CompanionBabbling | None = None,
 ) -> tuple[np.ndarray, float, dict[str, Any] | None]:
     """One babbled move and its pause, tick by tick; the body filter sees every frame.
+
+    With ``other``, the right arm babbles in step and ``|dq/dt|`` is taken over both arms.
 
     Returns:
         The arm's final synergy coordinates, the clock [s], and Fig. 9's snapshot if asked for.
@@ -118,6 +131,8 @@ def _babble_move(
     steps = int(round(CONTROL_DT / body.timestep))
     t, tick, cur = 0.0, 0, move.start
     snap: dict[str, Any] | None = None
+    if other is not None:
+        other.next_move()
     while t < move.total - 1e-9:
         t += CONTROL_DT
         clock += CONTROL_DT
@@ -125,6 +140,8 @@ def _babble_move(
         cur = move.coords(t)
         body.set_arm_target("left", body.posture("left", *cur))
         body.set_arm_target("human", body.posture_at("human", mover.update(clock)))
+        if other is not None:
+            body.set_arm_target("right", body.posture("right", *other.coords(move, t)))
         body.step(steps)
         if tick % s.frame_every:
             continue
@@ -132,7 +149,10 @@ def _babble_move(
         fingers = move.fingers(t, frame)
         if fingers is not None:
             body.set_fingers("left", fingers)
-        speed = float(np.linalg.norm(body.joint_velocities("left")))
+        joints = [body.joint_velocities("left")]
+        if other is not None:
+            joints.append(body.joint_velocities("right"))
+        speed = float(np.linalg.norm(np.concatenate(joints)))
         seen = s.body_filter.observe(frame, speed, correlate=move.arm_only(t), learn=learn)
         if seen and snapshot and snap is None and t > move.move_time * 0.8:
             snap = {"reference": frame, **s.body_filter.snapshot()}
