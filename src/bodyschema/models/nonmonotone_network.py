@@ -17,13 +17,25 @@ What the paper says:
 
 What the paper leaves garbled, and what we do:
     * Eq. (7)'s indices and learning coefficient are garbled (``r_i y_i`` has no presynaptic index
-      ``j``; ``x_i`` is undefined).  As printed (a plain Hebbian ``alpha r_i y_j``) it does not store
-      a sequence.  We use the error-correcting form of Morita's nonmonotone memory::
+      ``j``; ``x_i`` is undefined).  We use the error-correcting form of Morita's nonmonotone memory
+      by default::
 
           tau' dw_ij/dt = -w_ij + alpha (r_i - u_i) y_j
 
-      with ``alpha = 2`` (:attr:`NNNConfig.alpha`); ``alpha'`` of Table 1 is kept as a documented,
-      unused field.  ``w_ii = 0``.
+      with ``alpha = 2`` (:attr:`NNNConfig.alpha`); the printed rule with its indices made whole,
+      ``tau' dw_ij/dt = -w_ij + alpha r_i y_j``, is ``NNNConfig.rule = "hebbian"``.  ``alpha'`` of
+      Table 1 is kept as a documented, unused field.  ``w_ii = 0``.
+    * What each rule stores, measured with both trained the same way (Table 1, ``alpha = 2``, 10
+      epochs, the tests' sequence: 20 neurons a Gaussian bump of d moving down, 20 a ramp of p; the
+      d half recalled from the p half, read as ``sgn(u)``; an all-silent guess scores 0.58):
+      sequence length 25 / 50 / 100 / 200 / 400 steps: error-correcting 0.97 / 0.99 / 0.99 / 0.92
+      / 0.94, printed Hebbian 0.98 / 0.99 / 0.94 / 0.58 / 0.66; with 20 % of the cue bits flipped
+      (100 steps): 0.92 against 0.74.  So the printed rule does store a short sequence (an earlier
+      version of this docstring said it does not, from a test that trained nothing); its capacity
+      ends between 100 and 200 steps, where the error-correcting rule still recalls.  Several
+      episodes cued by the same p ramp cannot be told apart by either rule (two 100-step sequences
+      with one p cue: 0.46-0.73 for both): the cue p[t] carries no trace of which episode it came
+      from, which is why the bare-hand memory's d profiles must be alike to be recalled together.
     * ``f`` with ``kappa = -1`` is nonmonotone: it equals ``tanh(c x / 2) tanh(c' (h - |x|) / 2)``,
       follows ``sgn(x)`` for ``|x| < h`` and turns back towards ``-sgn(x)`` for ``|x| > h``
       (:func:`nonmonotone`).  A learned state sits at ``|u| ~ 1 > h``, so a recalled pattern is read
@@ -49,6 +61,8 @@ What the paper leaves garbled, and what we do:
 """
 
 from __future__ import annotations
+
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -116,6 +130,12 @@ class NNNConfig(Config):
         "; at most 100",
         gt=0,
         le=100,
+    )
+    rule: Literal["error_correcting", "hebbian"] = param(
+        "error_correcting",
+        doc="learning rule: 'error_correcting' tau' dw_ij/dt = -w_ij + α (r_i - u_i) y_j (Morita's); "
+        "'hebbian' tau' dw_ij/dt = -w_ij + α r_i y_j (eq. 7 as printed, with the indices made whole); "
+        "both trained the same way (see the module docstring for what each stores)",
     )
     c: float = param(
         50.0,
@@ -275,7 +295,8 @@ class NonmonotoneNetwork:
         decay = np.exp(-cfg.hold_time * len(r) / cfg.tau_w)
         for _ in range(int(epochs if epochs is not None else cfg.epochs)):
             u = self.relax(cfg.lam * r, r, cfg.relax_steps)
-            drive = cfg.alpha * (r - u).T @ self.f(u) / len(r)
+            error = r - u if cfg.rule == "error_correcting" else r  # "hebbian": eq. (7) as printed
+            drive = cfg.alpha * error.T @ self.f(u) / len(r)
             self.weights = self.weights * decay + drive * (1.0 - decay)
             np.fill_diagonal(self.weights, 0.0)
         return u

@@ -24,8 +24,9 @@ consistent when all of these hold (:class:`RationalizationConfig` holds the thre
    true one;
 3. contact: the observed distance at the touch onset is no more than the recalled contact
    distance plus ``level_tol_m`` (a touch while the point is far from the target is rejected);
-4. optionally (``phi_tol_deg`` set), the recalled approach direction within ``phi_tol_deg`` of the
-   candidate's mean direction over the window.
+4. direction (``phi_tol_deg``, None switches it off): the GNN's recalled approach direction within
+   ``phi_tol_deg`` of the candidate's mean direction over the window: "the visual patterns d[t] and
+   phi[t] are extracted from the NNN through the GNN" and both must agree with what was seen.
 
 The tolerances were set on synthetic streams (tests): at zero delay the best lag came out within
 -0.1..+0.2 s for approach profiles from concave to convex, and at 0.5 s delay within -0.6..-0.3 s,
@@ -101,10 +102,14 @@ class RationalizationConfig(Config):
         le=0.5,
     )
     phi_tol_deg: float | None = param(
-        None,
+        90.0,
         unit="deg",
-        doc="if set, recalled vs observed approach direction must agree within this (None: not used, the "
-        "switch pattern of a stick hit need not match the hand's)"
+        doc="recalled (GNN) vs observed approach direction must agree within this (None: not used). The "
+        "GNN recalls a direction from which switch closed; the bare hand learned two directions per "
+        "switch (60/90 and 240/270 deg), so the recall says on which side of the palm the target came: "
+        "90 deg is 'the same half-plane'. Measured (quick, seeds 0-2): true stick-tip hits 39-80 deg off "
+        "the recall, hits with the switches crossed 100-140 deg. Settled from None (issue 12: the GNN "
+        "took part in no decision)"
         "; at most 180 deg (any direction agrees)",
         gt=0,
         le=180,
@@ -174,6 +179,11 @@ class CandidateScore:
     consistent: bool
     reason: str
 
+    @property
+    def direction_only(self) -> bool:
+        """Rejected by the approach direction alone: every distance test (1-3) passed, test 4 failed."""
+        return self.reason.startswith("approach direction")
+
 
 @dataclass(frozen=True)
 class Decision:
@@ -194,6 +204,12 @@ class Decision:
     consistent: bool
     details: dict[str, CandidateScore] = field(default_factory=dict)
     recalled: RecalledPattern | None = None
+
+    def rejected_by_direction(self, name: str) -> bool:
+        """Whether ``name`` would have been accepted on the distance profile d alone and the GNN's
+        recalled direction rejected it (so the touch was not attributed to it)."""
+        det = self.details.get(name)
+        return det is not None and det.direction_only and self.source != name
 
 
 def recall_correlation(d_hat: ArrayLike, d_obs: ArrayLike) -> float:

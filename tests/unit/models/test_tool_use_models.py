@@ -204,13 +204,38 @@ def test_nnn_recalls_from_corrupted_cue(design_net):
     assert np.mean(np.sign(u[:, :20]) == r[:, :20]) >= 0.85
 
 
-def test_nnn_printed_hebbian_rule_fails_where_error_correcting_stores():
+def test_an_untrained_nnn_recalls_nothing():
     """Without learning (W = 0) the d half is not recalled: the agreement comes from the stored weights."""
     r = _design_sequence()
     net = NonmonotoneNetwork(40)
     u = net.recall(r, np.arange(40) >= 20)
     active = r[:, :20] > 0
     assert np.mean(np.sign(u[:, :20])[active] > 0) < 0.05
+
+
+def _trained_agreement(rule, n_steps, corrupt=0.0):
+    r = _design_sequence(n_steps)
+    net = NonmonotoneNetwork(40, NNNConfig(rule=rule))
+    net.learn(r)
+    cue = r.copy()
+    if corrupt:
+        flip = np.random.default_rng(0).random(cue[:, 20:].shape) < corrupt
+        cue[:, 20:][flip] *= -1
+    u = net.recall(cue, np.arange(40) >= 20)
+    return float(np.mean(np.sign(u[:, :20]) == r[:, :20]))
+
+
+def test_printed_hebbian_and_error_correcting_rules_compared_trained_the_same_way():
+    """Both rules trained identically (Table 1, alpha = 2, 10 epochs) on DESIGN.md's sequence; the
+    all-silent guess scores 0.58.  The printed Hebbian rule stores the 100-step sequence (~0.94) but
+    not a 200-step one (~0.58, chance) and degrades with a 20% corrupted cue (~0.74); the
+    error-correcting rule holds 200 and 400 steps (>= 0.92) and the corrupted cue (~0.92)."""
+    assert _trained_agreement("hebbian", 100) >= 0.90
+    assert _trained_agreement("error_correcting", 100) >= 0.97
+    assert _trained_agreement("hebbian", 200) <= 0.70
+    assert _trained_agreement("error_correcting", 200) >= 0.90
+    assert _trained_agreement("hebbian", 100, corrupt=0.2) <= 0.80
+    assert _trained_agreement("error_correcting", 100, corrupt=0.2) >= 0.88
 
 
 # --------------------------------------------------------------------------------------------------
@@ -410,3 +435,28 @@ def test_batch_jc_is_exact_without_noise():
     jc = K.theoretical_jc(0.1, 0.12)
     dth = rng.normal(size=(30, 2))
     np.testing.assert_allclose(batch_jc(dth @ jc.T, dth), jc, atol=1e-12)
+
+
+def test_gnn_rejects_a_hit_whose_approach_direction_disagrees(memory):
+    """The GNN in the loop: switch A was learned with approaches from 60 and 90 deg.  A stick hit whose
+    distance profile and timing are right is accepted from 90 deg and rejected from 270 deg (the other
+    side of the palm) by the recalled direction alone; without the direction test d alone accepts it."""
+    mem, _ = memory
+    rng = np.random.default_rng(2)
+    t, d_tip = approach(5.0, 2.2, 0.3, 0.02, rng=rng)
+    touch = touch_at(t, 2.2, (1, 0), duration=0.2)
+    right = mem.rationalize(t, touch, {"stick_tip": (d_tip, np.full(len(t), np.deg2rad(90.0)))})
+    assert right.source == "stick_tip" and not right.rejected_by_direction("stick_tip")
+    wrong = mem.rationalize(t, touch, {"stick_tip": (d_tip, np.full(len(t), np.deg2rad(270.0)))})
+    assert wrong.source is None and wrong.rejected_by_direction("stick_tip"), wrong.details
+    assert wrong.details["stick_tip"].phi_error_deg > 90
+    blind = VisuotactileMemory(
+        mem.config.model_copy(
+            update={"rationalization": mem.config.rationalization.model_copy(update={"phi_tol_deg": None})}
+        )
+    )
+    for ep in memory[1]:
+        blind.learn_episode(*ep)
+    assert blind.rationalize(t, touch, {"stick_tip": (d_tip, np.full(len(t), np.deg2rad(270.0)))}).source == (
+        "stick_tip"
+    )

@@ -61,3 +61,13 @@ def test_zero_delay_is_transparent_and_bad_delays_are_refused():
     for bad in (-0.1, float("nan")):
         with pytest.raises(ConfigError):
             TouchDelay(_FakeBody(), bad, 0.05)
+
+
+def test_crossed_wires_swap_the_switches_and_keep_the_timing():
+    """With the wires crossed, switch A's closure is reported on B, at the same (delayed) time."""
+    body = TouchDelay(_FakeBody(), 0.05, 0.05, crossed=True)
+    seen = []
+    for _ in range(6):
+        body.move(np.zeros(2), 0.05)
+        seen.append(body.palm_switches().tolist())
+    assert seen.index([False, True]) == 3 and [True, False] not in seen

@@ -19,8 +19,11 @@ Paper step -> function -> section
    stick-tip pattern incorporates the stick: ``protocol.swing_stick``, each hit judged online by
    ``behaviour.hit_judge.HitJudge`` (sec. 5, second experiment; Fig. 12).
 2b. Timing control (ours, for the paper's "timing is crucial"): the swing with touch delayed 0-2 s
-    behind vision, and touches no tracked point caused; all must be rejected:
-    ``protocol.delay_touch``, ``protocol.poke_decoys`` (sec. 5, second experiment).
+    behind vision, touches no tracked point caused, and hits with the palm's switch wires crossed
+    (right timing, wrong side: only the GNN's recalled direction rejects them); all must be
+    rejected: ``controls.delay_touch``, ``controls.poke_decoys``, ``controls.cross_wires`` (sec. 5,
+    second experiment: "the visual patterns d[t] and phi[t] are extracted from the NNN through the
+    GNN").
 3. Controller learning: joint babbling, 50 episodes of 25 s, the perceptron learns J_c^-1 from a
    sample every 500 ms: ``protocol.learn_controller`` (sec. 4.3 and 5, third experiment;
    Figs. 13-14).
@@ -40,9 +43,11 @@ Equation -> where it is implemented
 * (1)-(2) GNN activation and "augmented Hebbian" learning: ``models.gating_network``.
 * (3) integrated touch p[t]: ``models.visuotactile_memory.integrate_touch``.
 * (4)-(6) NNN dynamics and the nonmonotone output f, Table 1: ``models.nonmonotone_network``.
-* (7) NNN learning (an error-correcting form; DESIGN.md's traps): ``models.nonmonotone_network``.
+* (7) NNN learning (an error-correcting form by default, the printed Hebbian rule as
+  ``memory.nnn.rule=hebbian``; both measured in its docstring): ``models.nonmonotone_network``.
 * Recall of vision from touch, and rationalization ("the recalled patterns were time-correlated
-  with the visual patterns"): ``models.visuotactile_memory``, ``models.rationalization``.
+  with the visual patterns"; the recalled d[t] and the GNN's recalled phi both checked):
+  ``models.visuotactile_memory``, ``models.rationalization``.
 * (8)-(9) planar kinematics, J_h: ``models.kinematics``; the controller's fast copy
   ``behaviour.effectors.hand_effector``.
 * (10)-(12) J_s = J_h J_c: ``models.kinematics.tool_jacobian``, ``behaviour.effectors.tool_effector``.

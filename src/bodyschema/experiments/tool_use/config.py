@@ -339,6 +339,13 @@ class ProtocolConfig(Config):
         ge=0,
         le=100,
     )
+    crossed_hits: int = param(
+        2,
+        doc="hits judged in a swing with the palm's switch wires crossed (right timing, wrong side: only "
+        "the GNN's recalled direction can reject them; 0: no such control); at most 100",
+        ge=0,
+        le=100,
+    )
     window_before_s: float = param(
         3.0,
         unit="s",

@@ -58,7 +58,7 @@ def robot_time_s(cfg: ToolUseConfig) -> dict[str, float]:
         "calibration": 49 * 2 * dt,
         "hand": pr.hand_targets * len(pr.approach_deg) * hand_reach,
         "swing": swing + pr.swing_max_s,
-        "delays": len(pr.delay_sweep_s) * (swing + pr.delay_swing_max_s),
+        "delays": (len(pr.delay_sweep_s) + int(pr.crossed_hits > 0)) * (swing + pr.delay_swing_max_s),
         "pokes": pr.poke_decoys * poke,
         "controller": pr.jacobian_episodes * (pr.move_s + cfg.babbling.duration_s),
         "tests": pr.n_test_targets * test,

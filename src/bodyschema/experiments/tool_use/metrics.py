@@ -15,6 +15,7 @@ from bodyschema.experiments.tool_use.config import ToolUseConfig
 from bodyschema.experiments.tool_use.grading import jc_theory
 from bodyschema.experiments.tool_use.records import (
     ControllerLearning,
+    CrossedTrial,
     DelayTrial,
     HandLearning,
     Swinging,
@@ -27,6 +28,7 @@ __all__ = [
     "incorporation",
     "timing_control",
     "tip_precision",
+    "direction",
     "controller",
     "tool_reaching",
     "decisions_by_margin",
@@ -109,6 +111,24 @@ def timing_control(trials: list[DelayTrial], pokes: list[list[str | None]], deco
         "decoy_rejection_rate": rejected / decoys if decoys else None,
     }
     return m, {"delay_sweep": {"delay_s": delays, "incorporation_rate": np.array(rates)}}
+
+
+def direction(swing: Swinging, trials: list[DelayTrial], crossed: CrossedTrial) -> Out:
+    """The GNN in the loop: hits the recalled approach direction alone rejected, and the crossed-wire hits.
+
+    ``direction_rejections`` counts the judged hits of the whole run (step 2, every delay, the crossed
+    wires) whose stick-tip candidate passed every distance test and failed the direction test.
+    """
+    n = sum(int(dec.rejected_by_direction("stick_tip")) for _, dec, _ in swing.judged)
+    n += sum(sum(int(b) for b in t.by_direction) for t in trials) + sum(int(b) for b in crossed.by_direction)
+    judged = len(crossed.to_tip)
+    m = {
+        "direction_rejections": n,
+        "crossed_hits_judged": judged,
+        "crossed_hits_rejected_rate": sum(int(not ok) for ok in crossed.to_tip) / judged if judged else None,
+        "crossed_hits_rejected_by_direction": sum(int(b) for b in crossed.by_direction),
+    }
+    return m, {}
 
 
 def tip_precision(swing: Swinging, trials: list[DelayTrial]) -> Out:
@@ -246,6 +266,7 @@ def assemble(
     swing: Swinging,
     delays: list[DelayTrial],
     pokes: list[list[str | None]],
+    crossed: CrossedTrial,
     learned: ControllerLearning | None,
     tests: list[TestReach],
     vision_errors_m: np.ndarray,
@@ -256,6 +277,7 @@ def assemble(
         incorporation(swing, cfg.memory.delay_s),
         timing_control(delays, pokes, cfg.protocol.decoy_min_delay_s),
         tip_precision(swing, delays),
+        direction(swing, delays, crossed),
         controller(learned, cfg.arm.l2, cfg.tool.length),
         tool_reaching(tests, learned is not None),
         decisions_by_margin(tests),

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.behaviour import babbling, effectors, paths, poking, reaching
+from bodyschema.behaviour import babbling, effectors, paths, reaching
 from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
 from bodyschema.behaviour.hit_judge import HitJudge
 from bodyschema.behaviour.recording import concat_records, run_commands
@@ -21,19 +21,18 @@ from bodyschema.embodiments.planar_arm import PlanarArm
 from bodyschema.errors import ProtocolError
 from bodyschema.experiments import registry
 from bodyschema.experiments.tool_use.config import HAND_SETTINGS, NAME, SWING_SETTINGS, ToolUseConfig
+from bodyschema.experiments.tool_use.controls import cross_wires, delay_touch, poke_decoys
 from bodyschema.experiments.tool_use.grading import (
     Witness,
     draw_test_targets,
     reach_succeeded,
     stick_contacts,
-    stick_pose,
     tip_hit,
     touched_with,
 )
 from bodyschema.experiments.tool_use.metrics import assemble
 from bodyschema.experiments.tool_use.records import (
     ControllerLearning,
-    DelayTrial,
     HandLearning,
     HandReach,
     Swinging,
@@ -217,99 +216,6 @@ def swing_stick(
     return setup
 
 
-# ----------------------------------------------------- 2b: timing control (ours; "timing is crucial")
-def delay_touch(
-    rig: Rig, mem: VisuotactileMemory, setup: Swinging, streams: RngStreams, ctx: registry.RunContext
-) -> list[DelayTrial]:
-    """Repeat the swing with touch delayed behind vision by each ``protocol.delay_sweep_s``.
-
-    Hits delayed by ``protocol.decoy_min_delay_s`` or more, and hits on the stick's shaft, are
-    decoys the memory must reject (:mod:`.metrics` counts them); whether a hit was at the tip is
-    graded from the simulator's contacts at the physical onset (the felt onset less the delay).
-
-    Args:
-        rig: The robot.
-        mem: The memory learned in step 1.
-        setup: Step 2's swing set-up (the same target and centre).
-        streams: The run's streams (a fresh ``delay-<k>`` stream for each delay).
-        ctx: The run context.
-
-    Returns:
-        One trial per delay.
-    """
-    cfg, pr = rig.cfg, rig.cfg.protocol
-    delays = np.asarray(pr.delay_sweep_s, dtype=float)
-    trials = []
-    with ctx.phase("5 timing control (delays)", total=len(delays)) as ph:
-        for k, delay in enumerate(delays):
-            judge = HitJudge(
-                mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, max_judged=pr.hits_per_delay
-            )
-            rng = streams.fresh(f"delay-{k}")
-            rec, _, lag = rig.swing(
-                setup.target, setup.centre, float(delay), rng, judge, pr.delay_swing_max_s
-            )
-            truth = rig.grade(rec)
-            trials.append(
-                DelayTrial(
-                    delay_s=float(delay),
-                    to_tip=[dec.source == "stick_tip" for _, dec, _ in judge.decisions],
-                    at_tip=[tip_hit(truth, on - lag, pr.tip_contact_tol_m) for on, _, _ in judge.decisions],
-                )
-            )
-            ph.advance()
-    return trials
-
-
-def poke_decoys(
-    rig: Rig,
-    mem: VisuotactileMemory,
-    setup: Swinging,
-    rng: np.random.Generator,
-    ctx: registry.RunContext,
-) -> list[list[str | None]]:
-    """The experimenter pushes the target into the still stick's shaft: touch no tracked point caused.
-
-    The switches close, but neither the hand nor the tip approached anything, so the memory must
-    not attribute the touch to the stick's tip.
-
-    Args:
-        rig: The robot.
-        mem: The memory learned in step 1.
-        setup: Step 2's swing set-up (the arm holds still at its centre).
-        rng: Draws where and from which side each push comes.
-        ctx: The run context.
-
-    Returns:
-        For each poke, the sources the memory gave the touches it felt (none must be the tip).
-    """
-    cfg, pr = rig.cfg, rig.cfg.protocol
-    contact = cfg.arm.target_radius + cfg.arm.stick_radius
-    sources = []
-    with ctx.phase("5 timing control (pokes)", total=pr.poke_decoys) as ph:
-        for _ in range(pr.poke_decoys):
-            rig.arm.hide_target()
-            rig.place(setup.centre)
-            tip, hand = stick_pose(rig.arm)  # the experimenter sees where the stick is
-            path = poking.poke_path(
-                tip, hand, rng, cfg.poke, stick_length=cfg.tool.length, contact_m=contact, control_dt=rig.dt
-            )
-            judge = HitJudge(mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, max_judged=1)
-            rec = poking.push_target(
-                rig.arm,
-                path,
-                tracker=rig.tracker,
-                control_dt=rig.dt,
-                hold_after_s=cfg.memory.delay_s + cfg.poke.settle_s,
-                on_step=judge,
-                frame_sink=rig.sink,
-            )
-            rig.grade(rec)
-            sources.append([dec.source for _, dec, _ in judge.decisions])
-            ph.advance()
-    return sources
-
-
 # ------------------------------------------------ 3: controller learning (sec. 4.3, 5; Figs. 13-14)
 def learn_controller(rig: Rig, rng: np.random.Generator, ctx: registry.RunContext) -> ControllerLearning:
     """Joint babbling with the stick in free space; the perceptron learns J_c^-1 every 500 ms (eqs. 13-16).
@@ -478,12 +384,13 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         with timed(timings, "timing_control"):
             delays = delay_touch(rig, mem, swing, streams, ctx)
             pokes = poke_decoys(rig, mem, swing, streams["pokes"], ctx)
+            crossed = cross_wires(rig, mem, swing, streams["crossed"], ctx)
         with timed(timings, "controller_learning"):
             controller = learn_controller(rig, streams["babbling"], ctx) if swing.incorporated else None
         with timed(timings, "tool_reaching"):
             tests = reach_hand_or_stick(rig, controller.jc if controller else None, streams["targets"], ctx)
         sim_time = arm.time  # the arm is never reset: its clock is the run's robot time
-    m, series = assemble(cfg, hand, swing, delays, pokes, controller, tests, arm.vision_errors())
+    m, series = assemble(cfg, hand, swing, delays, pokes, crossed, controller, tests, arm.vision_errors())
     return RunResult(
         experiment=NAME,
         seed=seed,

@@ -14,7 +14,15 @@ import numpy as np
 from bodyschema.behaviour.hit_judge import Judged
 from bodyschema.behaviour.reaching import Decision
 
-__all__ = ["HandReach", "HandLearning", "Swinging", "DelayTrial", "ControllerLearning", "TestReach"]
+__all__ = [
+    "HandReach",
+    "HandLearning",
+    "Swinging",
+    "DelayTrial",
+    "CrossedTrial",
+    "ControllerLearning",
+    "TestReach",
+]
 
 
 @dataclass
@@ -62,6 +70,16 @@ class DelayTrial:
     delay_s: float
     to_tip: list[bool]
     at_tip: list[bool]  # graded: the physical contact was at the stick's tip
+    by_direction: list[bool] = field(default_factory=list)  # the GNN's direction alone rejected it
+
+
+@dataclass
+class CrossedTrial:
+    """The swing with the switch wires crossed: each judged hit's decision, and whether the GNN's
+    recalled direction alone rejected it (the distance tests accepted it)."""
+
+    to_tip: list[bool]
+    by_direction: list[bool]
 
 
 @dataclass

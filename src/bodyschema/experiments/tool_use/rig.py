@@ -86,6 +86,7 @@ class Rig:
         rng: np.random.Generator,
         judge: HitJudge,
         max_s: float,
+        crossed: bool = False,
     ) -> tuple[dict[str, Any], float, int]:
         """Put the arm at the swing centre and the target in its path, then swing with touch ``delay_s`` late.
 
@@ -96,6 +97,7 @@ class Rig:
             rng: Draws the swings.
             judge: Judges each hit as it comes, and says when to stop.
             max_s: Longest swing, s of robot time.
+            crossed: Cross the switch wires (:class:`~bodyschema.sensors.delay.TouchDelay`).
 
         Returns:
             The swing's record, the robot time it started, and the delay in control periods.
@@ -104,7 +106,7 @@ class Rig:
         self.place(centre)
         self.arm.set_target(target)
         start_s = float(self.arm.time)
-        body = TouchDelay(self.arm, delay_s, self.dt)
+        body = TouchDelay(self.arm, delay_s, self.dt, crossed=crossed)
         rec = babbling.swing_until_hits(
             body,
             self.tracker,
