@@ -47,7 +47,12 @@ def test_quick_run_writes_every_metric(quick_run: tuple[dict, Path]) -> None:
     assert m["curvature_estimate_error_mm"] >= 0
     # the elastic-foundation contact: the array's pressure integral follows the F/T sensor, and the
     # calibration against that sensor finds the pad's own modulus
+    # (a regression check of the contact's loop, true by construction: not a headline)
     assert 0.0 <= m["force_consistency_error"] < 0.02 and m["force_consistency_error_p90"] < 0.05
+    # the check that can fail: the force from the 256 sites, calibrated on one cone, against the
+    # F/T sensor on every later touch; after the damage it fails, as it should
+    assert m["force_estimate_error"] < 0.05 and m["force_estimate_error_p90"] < 0.2
+    assert m["force_estimate_error_damaged"] > 0.15
     assert m["calibration_modulus_error"] < 0.02
     assert "readaptation_iterations" in m
     assert doc["sim_time_s"] > 0 and doc["wall_time_s"] > 0

@@ -400,7 +400,7 @@ def restore_force_and_centre(
     """
     moves = 0
     for rnd in range(config.rounds):
-        toucher.finger.press(force)
+        toucher.rig.press(force)
         now = toucher.sense()
         if rnd == config.rounds - 1:
             break

@@ -16,6 +16,7 @@ import numpy as np
 from bodyschema.embodiments.fingertip import Fingertip
 from bodyschema.embodiments.touch_rig import TouchReading, TouchRig
 from bodyschema.perception.tactile_features import ArrayFeatures, PatternFeatures
+from bodyschema.perception.tactile_force import ArrayForceEstimator
 
 __all__ = ["Touch", "Toucher"]
 
@@ -48,11 +49,23 @@ class Toucher:
             :func:`~bodyschema.perception.tactile_features.pattern_features`).
 
     The noise floor subtracted before the features is the array's (``rig.array.config.floor``).
+
+    Attributes:
+        force_estimator: The normal force from the 256 site readings
+            (:class:`~bodyschema.perception.tactile_force.ArrayForceEstimator`, the array's nominal
+            saturation and floor); calibrated by the protocol.
+        force_checks: ``(force_ft, raw)`` of every touch felt with the F/T sensor above 0.5 N: the
+            wrist sensor's reading and the frame's uncalibrated array force, for the force check.
     """
 
     def __init__(self, rig: TouchRig, area_weighted: bool = True) -> None:
         self.rig = rig
-        self.features = ArrayFeatures(rig.array.layout, rig.array.config.floor, area_weighted)
+        cfg = rig.array.config
+        self.features = ArrayFeatures(rig.array.layout, cfg.floor, area_weighted)
+        self.force_estimator = ArrayForceEstimator(
+            rig.array.layout.cell_areas(), cfg.saturation_kpa * 1e3, cfg.floor
+        )
+        self.force_checks: list[tuple[float, float]] = []
 
     @property
     def finger(self) -> Fingertip:
@@ -65,7 +78,9 @@ class Toucher:
         return self.rig.max_force
 
     def feel(self, reading: TouchReading) -> Touch:
-        """A reading with its features."""
+        """A reading with its features (and its force check logged)."""
+        if reading.force_ft > 0.5:
+            self.force_checks.append((reading.force_ft, self.force_estimator.raw(reading.pattern)))
         return Touch(
             reading.pattern,
             self.features(reading.pattern),

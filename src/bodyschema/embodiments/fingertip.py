@@ -54,6 +54,7 @@ The embodiment knows nothing of learning: it moves when commanded and returns re
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from string import Template
@@ -396,29 +397,45 @@ class Fingertip(MujocoBody):
         # the top generatrix rises along +x by beta; a point on it at x has height z + r(x)
         return np.array([x, c.y, c.z + radius + clearance, 0.0, 0.0, -beta])
 
-    def press(self, force: float, tol: float = 0.05, max_iter: int = 12) -> float:
+    def press(
+        self,
+        force: float,
+        tol: float = 0.05,
+        max_iter: int = 12,
+        read_force: Callable[[], float] | None = None,
+        touch_n: float = 0.05,
+    ) -> float:
         """Lower the wrist along z until the normal force is ``force`` N (within ``tol`` N).
 
         Starts from the current set-point, which must be above or on the surface.  The z servo is
         a position servo, so this is an outer force loop with secant steps on the z set-point.
 
+        Args:
+            force: Target normal force, N.
+            tol: Accepted force error, N.
+            max_iter: Largest number of force steps.
+            read_force: The force the loop acts on, N (a wrist sensor's reading); by default the
+                physics' :meth:`normal_force`.
+            touch_n: Force that counts as touching while descending, N (above the sensor's noise).
+
         Returns:
-            The achieved normal force, N.
+            The achieved normal force as ``read_force`` reports it, N.
 
         Raises:
             InputError: If ``force`` is not positive.
         """
         if not force > 0:
             raise InputError(f"press force {force} N: expected a positive force")
+        normal = self.normal_force if read_force is None else read_force
         cmd = self.command()
         stiff = 1.5e4  # N/m, first guess of the series stiffness of servo and pad
-        f = self.normal_force()
-        if f < 0.05:  # descend in 0.5 mm steps until touching
+        f = normal()
+        if f < touch_n:  # descend in 0.5 mm steps until touching
             for _ in range(40):
                 cmd[2] -= 0.0005
                 self.move(cmd)
-                f = self.normal_force()
-                if f >= 0.05:
+                f = normal()
+                if f >= touch_n:
                     break
             else:
                 raise InputError("press: no contact within 20 mm below the start pose")
@@ -429,7 +446,7 @@ class Fingertip(MujocoBody):
             dz = float(np.clip(err / stiff, -0.0008, 0.0008))
             cmd[2] -= dz
             self.move(cmd)
-            f_new = self.normal_force()
+            f_new = normal()
             if abs(f_new - f) > 1e-3 and abs(dz) > 1e-7:
                 stiff = float(np.clip((f_new - f) / dz, 2e3, 1e5))
             f = f_new

@@ -12,7 +12,7 @@ Readings (:class:`TouchReading`)::
 
     field     shape     meaning
     pattern   (16, 16)  the array's frame, full-scale units (the mean of ``frames`` frames)
-    force_ft  ()        wrist F/T sensor's normal force, N
+    force_ft  ()        wrist F/T sensor's normal force, N (its reading: noise, resolution, drift)
     force_ef  ()        the array's elastic-foundation pressure integral, N
     encoders  (6,)      wrist joint positions, m and rad
 
@@ -29,12 +29,15 @@ import numpy as np
 
 from bodyschema.embodiments.fingertip import Fingertip
 from bodyschema.errors import InputError
+from bodyschema.sensors.ft_sensor import ForceTorqueConfig, ForceTorqueSensor
 from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray
 
 __all__ = ["TouchReading", "TouchRig", "MICRO_MOVEMENT_JOINTS"]
 
 # the wrist joints a micro-movement (d_alpha, d_theta, d_z) moves, in that order (pose indices)
 MICRO_MOVEMENT_JOINTS: tuple[int, int, int] = (5, 4, 2)
+# the wrist sensor of a rig built without one: the physics' force, unchanged
+_PERFECT_FT = ForceTorqueConfig(noise_std_n=0.0, resolution_n=0.0, bias_drift_n_per_sqrt_s=0.0)
 
 
 @dataclass
@@ -53,13 +56,17 @@ class TouchRig:
     Args:
         finger: The body.
         array: The array, on ``finger``'s pad grid (it is attached to the finger).
+        ft: The wrist force/torque sensor the rig reads and presses by (attached to the finger);
+            ``None``: a perfect one (the physics' force).
 
     Attributes:
         max_force: Safety threshold of the wrist F/T sensor, N (``finger.config.force_limit_n``).
-        force_log: ``(force_ft, force_ef)`` of every frame that pressed more than 0.5 N.
+        force_log: ``(normal force, force_ef)`` of every frame that pressed more than 0.5 N: the
+            physics' force (not the F/T reading) beside the pressure integral, a regression check of
+            the pad's elastic-foundation contact loop.
     """
 
-    def __init__(self, finger: Fingertip, array: TactileArray) -> None:
+    def __init__(self, finger: Fingertip, array: TactileArray, ft: ForceTorqueSensor | None = None) -> None:
         if array.grid_u.shape != finger.grid_u.shape or array.grid_v.shape != finger.grid_v.shape:
             raise InputError(
                 f"the array's grid ({len(array.grid_v)} x {len(array.grid_u)}) is not the pad's "
@@ -67,6 +74,9 @@ class TouchRig:
             )
         self.finger = finger
         self.array = finger.attach(array)
+        self.ft = finger.attach(
+            ft if ft is not None else ForceTorqueSensor(_PERFECT_FT, np.random.default_rng(0))
+        )
         self.max_force = float(finger.config.force_limit_n)
         self.force_log: list[tuple[float, float]] = []
         self.time_offset = 0.0
@@ -91,10 +101,11 @@ class TouchRig:
             self.finger.move(self.finger.command(), duration_s=1.0 / FRAME_RATE_HZ)
             pen = self.finger.penetration_field()
             patterns.append(self.array.frame(pen))
-            f_ft = self.finger.normal_force()
+            f_ft = self.force()
             f_ef = self.array.total_force(pen)
-            if f_ft > 0.5:
-                self.force_log.append((f_ft, f_ef))
+            f_true = self.finger.normal_force()
+            if f_true > 0.5:  # the contact loop's own check: the physics' force, not the sensor's
+                self.force_log.append((f_true, f_ef))
         return TouchReading(np.mean(patterns, axis=0), f_ft, f_ef, self.finger.encoders())
 
     def start(self, radius: float, theta: float, alpha: float, force: float, frames: int = 1) -> TouchReading:
@@ -119,8 +130,22 @@ class TouchRig:
         pose[5] += alpha
         self.time_offset += self.finger.time
         self.finger.reset(pose)
-        self.finger.press(force)
+        self.ft.tare(self.robot_time)  # lifted clear of the cone: nothing touches the finger
+        self.press(force)
         return self.sense(frames)
+
+    def press(self, force: float) -> float:
+        """Lower the wrist until the F/T sensor reads ``force`` (N), within what its noise allows.
+
+        Returns:
+            The last reading, N.
+        """
+        tol = self.ft.tolerance
+        return self.finger.press(force, tol=max(0.05, tol), read_force=self.force, touch_n=max(0.05, 2 * tol))
+
+    def force(self) -> float:
+        """The wrist F/T sensor's reading of the normal force now, N (noise, resolution, drift)."""
+        return self.ft.read(self.finger.normal_force(), self.robot_time)
 
     def micro_move(self, delta: np.ndarray) -> TouchReading:
         """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and sense one frame."""

@@ -7,9 +7,9 @@ import math
 import pytest
 
 from bodyschema.errors import ConfigError, InputError, ProtocolError
-from bodyschema.experiments.cutaneo_motor import protocol
 from bodyschema.experiments.cutaneo_motor.budget import estimate
 from bodyschema.experiments.cutaneo_motor.config import CutaneoMotorConfig
+from bodyschema.experiments.cutaneo_motor.failures import step_failures
 
 
 def _cfg(**sections: dict) -> CutaneoMotorConfig:
@@ -62,7 +62,7 @@ def test_estimate_grows_with_the_work_and_bounds_the_measured_runs() -> None:
 
 def test_a_step_failing_on_a_setting_names_the_step_and_its_settings() -> None:
     with pytest.raises(ProtocolError) as err:
-        with protocol._step("calibration"):
+        with step_failures("calibration"):
             raise InputError("no press had contact (all overlap volumes are zero)")
     line = str(err.value)
     assert line.startswith("calibration: no press had contact")
@@ -71,5 +71,5 @@ def test_a_step_failing_on_a_setting_names_the_step_and_its_settings() -> None:
 
 def test_a_config_error_inside_a_step_stays_a_config_error() -> None:
     with pytest.raises(ConfigError):
-        with protocol._step("re-adaptation"):
+        with step_failures("re-adaptation"):
             raise ConfigError("gain_drift=-2: expected a drift above -1 (-100 %)")

@@ -20,6 +20,7 @@ from bodyschema.models.feature_maps import (
     direction_scores_where,
     uncertain_over_wrong,
 )
+from bodyschema.perception.tactile_force import relative_errors
 from bodyschema.results import RunResult
 from bodyschema.sensors.tactile_array import FRAME_RATE_HZ
 
@@ -193,7 +194,15 @@ def _adaptation(
 
 
 def _force(rec: Records, metrics: dict[str, Any], series: dict[str, Any]) -> None:
-    """The elastic-foundation pressure integral against the F/T sensor over every frame."""
+    """Two force checks against the F/T sensor's readings.
+
+    ``force_consistency_error``: the elastic-foundation pressure integral over every frame, a
+    regression check of the contact's feedback loop (true by construction: the contact stiffness is
+    set from that integral).  ``force_estimate_error``: the force estimated from the 256 site
+    readings after the whole sensor model, calibrated on one cone, over every later touch of the
+    intact sensor; this one can fail (median and 90th percentile of the relative error), and after
+    the damage of step 5 it does (``force_estimate_error_damaged``: the gain drift and dead sites).
+    """
     fl = rec.force_log
     rel = np.abs(fl[:, 1] - fl[:, 0]) / fl[:, 0]
     metrics["force_consistency_error"] = float(np.median(rel))
@@ -201,3 +210,17 @@ def _force(rec: Records, metrics: dict[str, Any], series: dict[str, Any]) -> Non
     metrics["force_consistency_error_max"] = float(np.max(rel))
     step = max(1, len(fl) // 2000)
     series["force"] = {"force_ft": fl[::step, 0], "force_ef": fl[::step, 1]}
+    fc = rec.force_checks
+    if len(fc) and np.isfinite(rec.force_scale):
+        cut = len(fc) if rec.force_checks_intact is None else rec.force_checks_intact
+        err = relative_errors(rec.force_scale * fc[:, 1], fc[:, 0])
+        metrics["force_estimate_error"] = float(np.median(err[:cut]))
+        metrics["force_estimate_error_p90"] = float(np.percentile(err[:cut], 90))
+        if cut < len(fc):  # after the damage: the check sees the gain drift and the dead sites
+            metrics["force_estimate_error_damaged"] = float(np.median(err[cut:]))
+        step_c = max(1, len(fc) // 2000)
+        series["force"].update(
+            check_ft=fc[::step_c, 0],
+            check_array=rec.force_scale * fc[::step_c, 1],
+            check_damaged=np.arange(len(fc))[::step_c] >= cut,
+        )

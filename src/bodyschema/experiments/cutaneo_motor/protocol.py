@@ -15,8 +15,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,18 +31,19 @@ from bodyschema.behaviour.tactile_servo import (
 from bodyschema.behaviour.touch import Touch, Toucher
 from bodyschema.embodiments.fingertip import Fingertip
 from bodyschema.embodiments.touch_rig import TouchRig
-from bodyschema.errors import ConfigError, InputError, ProtocolError, SensorError
 from bodyschema.experiments.cutaneo_motor.config import (
     CALIBRATION_FORCES_N,
     CALIBRATION_RADII,
     CutaneoMotorConfig,
 )
+from bodyschema.experiments.cutaneo_motor.failures import step_failures
 from bodyschema.experiments.registry import RunContext
 from bodyschema.models.active_curvature import InverseRadiusFit
 from bodyschema.models.curvature_classifier import CurvatureClassifier, class_edges, class_prototypes
 from bodyschema.models.feature_maps import CutaneoMotorCoordination, direction_scores
 from bodyschema.perception.tactile_features import ArrayFeatures, feature_change
 from bodyschema.rng import RngStreams
+from bodyschema.sensors.ft_sensor import ForceTorqueSensor
 from bodyschema.sensors.tactile_array import TactileArray, fit_modulus
 
 __all__ = [
@@ -99,6 +99,9 @@ class Records:
     robustness: dict[str, Any] = field(default_factory=dict)
     adaptation: dict[str, Any] = field(default_factory=dict)
     force_log: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    force_checks: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    force_scale: float = float("nan")
+    force_checks_intact: int | None = None
     table1_fields: tuple[np.ndarray, np.ndarray] | None = None
     sensor_intact: TactileArray | None = None
     features: ArrayFeatures | None = None
@@ -112,7 +115,8 @@ def build_setup(cfg: CutaneoMotorConfig, seed: int) -> Setup:
     streams = RngStreams(seed)
     finger = Fingertip(cfg.finger)
     array = TactileArray(finger.grid_u, finger.grid_v, cfg.sensor, streams["sensor"])
-    return Setup(cfg, streams, finger, array, Toucher(TouchRig(finger, array)))
+    ft = ForceTorqueSensor(cfg.ft, streams["ft"])
+    return Setup(cfg, streams, finger, array, Toucher(TouchRig(finger, array, ft)))
 
 
 def calibrate_array(setup: Setup, ctx: RunContext) -> dict[str, np.ndarray]:
@@ -130,7 +134,17 @@ def calibrate_array(setup: Setup, ctx: RunContext) -> dict[str, np.ndarray]:
         cal["modulus"] = np.array(fit_modulus(cal["integral"], cal["force_ft"]))
         if setup.cfg.sensor.calibrate:
             setup.array.calibrate(float(cal["modulus"]))
+        # the array's own force estimate, calibrated on ONE cone (the middle radius) only, read out
+        # through the calibrated array; every later touch checks it against the F/T sensor
+        r_one = float(radii[len(radii) // 2])
+        one = [setup.toucher.start(r_one, 0.0, 0.0, float(f)) for f in CALIBRATION_FORCES_N]
+        setup.toucher.force_estimator.calibrate(
+            np.array([t.pattern for t in one]), np.array([t.force_ft for t in one])
+        )
+        cal["force_scale"] = np.array(setup.toucher.force_estimator.scale)
+        cal["force_radius"] = np.array(r_one)
         setup.toucher.rig.force_log.clear()  # the consistency check covers the calibrated frames
+        setup.toucher.force_checks.clear()  # the force check covers every later touch
         ph.advance()
     return cal
 
@@ -329,6 +343,7 @@ def damage_and_readapt(
 ) -> None:
     """Step 5: dead sites, a mounting rotated by 180 degrees, a gain drift; circular reaction adapts."""
     ad, tr = setup.cfg.adaptation, setup.cfg.training
+    records.force_checks_intact = len(setup.toucher.force_checks)  # force checks before the damage
     setup.array.damage(
         dead_fraction=max(ad.dead_fraction, setup.cfg.sensor.dead_taxel_fraction),
         mount_rotation_deg=ad.mount_rotation_deg,
@@ -351,33 +366,6 @@ def damage_and_readapt(
     records.adaptation = {**curve, "weights_end": coord.weights()}
 
 
-# the settings that feed each step, named when the step fails (ProtocolError)
-_FEEDS: dict[str, tuple[str, ...]] = {
-    "calibration": ("finger.pad.modulus", "finger.kp_lin", "curvature.r_min_mm", "curvature.r_max_mm"),
-    "circular reaction": ("movement.start_force_min_n", "movement.force_low_n", "movement.z_max_mm"),
-    "curvature classification": ("curvature.train_per_class", "classifier.l2", "classifier.hidden"),
-    "tactile servoing": ("servo.start_force_min_n", "servo.max_moves", "servo.distance_threshold"),
-    "linking": ("servo.start_force_min_n", "servo.max_moves", "servo.distance_threshold"),
-    "curvature estimation": ("estimation.step_deg", "estimation.target_shift_mm", "estimation.max_steps"),
-    "robustness": ("robustness.noise_levels", "robustness.dead_levels", "robustness.n_movements"),
-    "re-adaptation": ("adaptation.dead_fraction", "adaptation.mount_rotation_deg", "adaptation.gain_drift"),
-}
-# what a step raises when a setting leaves it nothing to work with (not a bug: the settings' doing)
-_SETTING_FAILURES = (InputError, SensorError, np.linalg.LinAlgError, ValueError)
-
-
-@contextmanager
-def _step(name: str) -> Iterator[None]:
-    """Turn a step's failure caused by the settings into a one-line ProtocolError naming them."""
-    try:
-        yield
-    except ConfigError:
-        raise
-    except _SETTING_FAILURES as exc:
-        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise ProtocolError(name, reason, _FEEDS[name]) from exc
-
-
 def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
     """Run every step in order on one setup (closed at the end, also on error).
 
@@ -387,23 +375,25 @@ def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
     setup = build_setup(cfg, seed)
     records = Records()
     try:
-        with _step("calibration"):
+        with step_failures("calibration"):
             records.series["calibration"] = calibrate_array(setup, ctx)
-        with _step("circular reaction"):
+        with step_failures("circular reaction"):
             coord = learn_by_circular_reaction(setup, ctx, records)
-        with _step("curvature classification"):
+        with step_failures("curvature classification"):
             clf = classify_curvature(setup, ctx, records)
-        with _step("tactile servoing"):
+        with step_failures("tactile servoing"):
             servo_to_prototypes(setup, ctx, records, coord, clf)
-        with _step("linking"):
+        with step_failures("linking"):
             link_poses(setup, ctx, records, coord)
-        with _step("curvature estimation"):
+        with step_failures("curvature estimation"):
             estimate_curvature(setup, ctx, records, coord)
-        with _step("robustness"):
+        with step_failures("robustness"):
             resense_degraded(setup, ctx, records, coord, clf)
-        with _step("re-adaptation"):
+        with step_failures("re-adaptation"):
             damage_and_readapt(setup, ctx, records, coord)
         records.force_log = np.array(setup.toucher.rig.force_log)
+        records.force_checks = np.array(setup.toucher.force_checks).reshape(-1, 2)
+        records.force_scale = float(setup.toucher.force_estimator.scale)
     finally:
         setup.finger.close()
     records.features = setup.toucher.features
