@@ -173,3 +173,11 @@ def _probe(argv: list[str]) -> None:
         assert len(lines) == 1 and lines[0].startswith("bodyschema: error:"), done.stderr
     else:
         assert done.returncode == 0, done.stderr[-2000:]
+
+
+def test_the_probe_fails_on_a_traceback_and_on_two_lines() -> None:
+    with pytest.raises(AssertionError):
+        _probe([sys.executable, "-c", "raise RuntimeError('a bug')"])
+    with pytest.raises(AssertionError):
+        _probe([sys.executable, "-c", "import sys; print('a\\nb', file=sys.stderr); sys.exit(2)"])
+    _probe([sys.executable, "-c", "import sys; print('bodyschema: error: x', file=sys.stderr); sys.exit(2)"])
