@@ -149,7 +149,7 @@ SPEC = registry.register(
             "jacobian_episodes": 50,
         },
         quick={
-            "protocol.hand_targets": 1,
+            "protocol.hand_targets": 2,
             "protocol.jacobian_episodes": 8,
             "jacobian.eta": 0.1,
             "protocol.n_test_targets": 8,

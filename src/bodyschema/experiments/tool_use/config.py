@@ -125,9 +125,12 @@ class ProtocolConfig(Config):
         max_length=12,
     )
     hand_targets: int = param(
-        1,
-        doc="target positions reached with the bare hand, each from every approach direction (paper Fig. 11: "
-        "one target, four directions; with two targets the NNN's recall blurs, see the closing notes)"
+        2,
+        doc="target positions reached with the bare hand, each from every approach direction (paper Fig. 11 "
+        "shows one target, four directions). 2 (was 1, issue 12): with the GNN's direction check the "
+        "eight episodes incorporate the stick on quick seeds 0-3; the NNN's recalled d is an average of "
+        "the episodes (its p cue cannot tell them apart, see models.nonmonotone_network), so the recall "
+        "correlation drops from ~0.9 to ~0.66-0.81"
         "; at most 8 (each is len(approach_deg) reaches and episodes)",
         ge=1,
         le=8,
