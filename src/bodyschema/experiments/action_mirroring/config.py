@@ -7,8 +7,8 @@ one default):
 ===============  ======================================================  ===========================
 section          component config (module)                               protocol's own fields
 ===============  ======================================================  ===========================
-``camera``       ``HeadCameraConfig`` (embodiments.humanoid)              --
-``scene``        ``SceneConfig`` (embodiments.humanoid_scene)             --
+``camera``       ``HeadCameraConfig`` (embodiments.humanoid)              image pipeline on
+``scene``        ``SceneConfig`` (embodiments.humanoid_scene)             lit, a white mug
 ``body``         ``BodyFilterConfig`` (perception.body_filter), eq. (6)   babbling schedule
 ``motion``       ``MotionConfig`` (perception.motion), eqs. (1)-(5)       --
 ``objects``      ``CueConfig`` (perception.objects) + ``salience``        presentations, queries
@@ -48,6 +48,8 @@ __all__ = [
     "DemonstratorConfig",
     "RobustnessConfig",
     "BabblingConfig",
+    "CameraConfig",
+    "LitSceneConfig",
     "CameraScaled",
     "at_camera_scale",
     "REFERENCE_WIDTH",
@@ -55,23 +57,61 @@ __all__ = [
 
 ACTIONS = tuple(ACTION_CODES)
 _Unit = Annotated[float, Field(ge=0.0, le=1.0)]  # a colour channel
+
 REFERENCE_WIDTH = 320  # image width [px] for which the pixel sizes of the configs are stated
+
+
+class CameraConfig(HeadCameraConfig):
+    """The head camera as the experiment uses it: frames through a real camera's image pipeline.
+
+    The embodiment's own defaults are the plain rendering (no gain, blur or noise, for the
+    Gymnasium environment and the tests); the experiment's scene is not a cartoon (issue 10): a
+    webcam in a lit room, gain 1.1, a 0.6 px blur, noise of 4 grey levels.
+    """
+
+    gain: float = param(
+        1.1, doc="the image pipeline's gain (HeadCameraConfig.gain); at most 3", ge=0.25, le=3.0
+    )
+    blur: float = param(
+        0.6, unit="px", doc="the optics' Gaussian blur (HeadCameraConfig.blur); at most 3 px", ge=0.0, le=3.0
+    )
+    noise_std: float = param(
+        4.0,
+        doc="the sensor's noise [grey levels] (HeadCameraConfig.noise_std); at most 40",
+        ge=0.0,
+        le=40.0,
+    )
+
+
+class LitSceneConfig(SceneConfig):
+    """The experiment's scene: lit, with shadows, and a white mug of the robot's colour in view.
+
+    The embodiment's own default is the flat scene; ``scene.lighting=flat scene.distractor=false``
+    gives the earlier protocol's cartoon back.
+    """
+
+    lighting: Literal["flat", "lit"] = param(
+        "lit", doc="'lit': a directional light with shadows, a wood-grain table; 'flat': the cartoon"
+    )
+    distractor: bool = param(True, doc="a static white mug, the robot's colour, on the table in view")
 
 
 class BodyConfig(BodyFilterConfig):
     """Body discovery by visuo-proprioceptive correlation (eq. 6): the filter and the babbling."""
 
     arms: Literal["left", "both"] = param(
-        "left",
-        doc="the arms that babble during body discovery: 'left' (the arm that acts; the right arm "
-        "rests in view and is found by its colour only); 'both': the right arm babbles in step "
-        "round its rest posture, so the correlation map (eq. 6) can find it too",
+        "both",
+        doc="the arms that babble during body discovery: 'both' (default): the right arm babbles in "
+        "step round its rest posture, so the correlation map (eq. 6) finds it too; 'left': only the "
+        "arm that acts (the resting right arm is then found by its colour, or not at all with "
+        "mask=correlated)",
     )
     mask: Literal["appearance", "correlated"] = param(
-        "appearance",
-        doc="how the own body is found after discovery: 'appearance', by the stored colour appearance "
-        "(anything of the body's colour); 'correlated', only the appearance's components that moved "
-        "with the joints (eq. 6), so a still white object or a white glove is not taken for the body",
+        "correlated",
+        doc="how the own body is found after discovery: 'correlated' (default), only the appearance's "
+        "components that moved with the joints (eq. 6), so a still white object or a white glove is "
+        "not taken for the body; 'appearance', by the stored colour appearance alone (anything of "
+        "the body's colour: the earlier protocol)",
     )
 
     babbling_moves: int = param(
@@ -240,8 +280,8 @@ class ActionMirroringConfig(Config):
     actions: list[str] = param(
         list(ACTIONS), doc="actions demonstrated (Table II): a subset of hold, place, take", max_length=3
     )
-    camera: HeadCameraConfig = Field(default_factory=HeadCameraConfig)
-    scene: SceneConfig = Field(default_factory=SceneConfig)
+    camera: CameraConfig = Field(default_factory=CameraConfig)
+    scene: LitSceneConfig = Field(default_factory=LitSceneConfig)
     body: BodyConfig = Field(default_factory=BodyConfig)
     motion: MotionConfig = Field(default_factory=MotionConfig)
     objects: ObjectsConfig = Field(default_factory=ObjectsConfig)

@@ -19,7 +19,9 @@ included) scaled by how much slower than the default synergies move (``robot.spe
 the protocol's clip limits (20 s for the robot, 30 s for a demonstration).  Measured on seed 0 at
 the default timing: a self action 7.05 s on average (7.9 s at most), a demonstration with the
 robot's execution 13.8 s (15.0 s at most), a poke 7.7 s, a babbled move 2.21 s; the estimate is
-1.2-1.35x the measured total (quick: 293 s estimated vs 237 s run; full: 2784 s vs 2080 s).
+1.2-1.35x the measured total without the babbling study (quick: 293 s estimated vs 237 s run;
+full: 2784 s vs 2080 s); the study's bound (an execution per demonstration and size) is loose:
+with it the full run took 2936 s (seed 100), 4779 s estimated.
 
 Memory: the body (MuJoCo model and data, the EGL renderer and its buffers: 97 MB measured at
 160x120, 12 MB more at 640x480), the perception maps (about forty float64 images: motion image,
