@@ -226,7 +226,12 @@ class PlanarArmConfig(Config):
     )
     hand_radius: float = param(0.010, unit="m", doc="fingertip cylinder radius; at most 5 cm", gt=0, le=0.05)
     target_radius: float = param(
-        0.018, unit="m", doc="target cylinder radius; 2 mm (seen as a marker) to 10 cm", ge=0.002, le=0.1
+        0.018,
+        unit="m",
+        doc="target cylinder radius; 2 mm (seen as a marker) to 4 cm: a wider target covers the hand's "
+        "marker in the camera's view when they touch, and the bare-hand reaches start 5 cm from its centre",
+        ge=0.002,
+        le=0.04,
     )
     target_xy: tuple[TableXY, TableXY] = param(
         (0.0, 0.12),

@@ -34,6 +34,7 @@ from bodyschema.models.visuotactile_memory import MemoryConfig
 
 __all__ = [
     "NAME",
+    "CAMERA_SETTINGS",
     "HAND_SETTINGS",
     "SWING_SETTINGS",
     "ToolConfig",
@@ -74,6 +75,14 @@ HAND_SETTINGS = (
     "arm.friction",
 )
 """Settings that decide whether a bare-hand reach touches the target and closes a switch."""
+CAMERA_SETTINGS = (
+    "arm.cam_width",
+    "arm.cam_height",
+    "arm.cam_height_m",
+    "arm.cam_center",
+    "arm.cam_view_width_m",
+)
+"""Settings that decide whether the calibration grid lies in the camera's view."""
 SWING_SETTINGS = (
     "protocol.swing_target_rho",
     "protocol.swing_target_deg",

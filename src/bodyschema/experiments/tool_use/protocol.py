@@ -15,12 +15,18 @@ from bodyschema.behaviour import babbling, effectors, paths, reaching
 from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
 from bodyschema.behaviour.hit_judge import HitJudge
 from bodyschema.behaviour.recording import concat_records, run_commands
-from bodyschema.behaviour.workspace import zones
+from bodyschema.behaviour.workspace import Zones, zones
 from bodyschema.config import apply_overrides
 from bodyschema.embodiments.planar_arm import PlanarArm
-from bodyschema.errors import ProtocolError
+from bodyschema.errors import ConfigError, ProtocolError, SensorError
 from bodyschema.experiments import registry
-from bodyschema.experiments.tool_use.config import HAND_SETTINGS, NAME, SWING_SETTINGS, ToolUseConfig
+from bodyschema.experiments.tool_use.config import (
+    CAMERA_SETTINGS,
+    HAND_SETTINGS,
+    NAME,
+    SWING_SETTINGS,
+    ToolUseConfig,
+)
 from bodyschema.experiments.tool_use.controls import cross_wires, delay_touch, poke_decoys
 from bodyschema.experiments.tool_use.grading import (
     Witness,
@@ -73,7 +79,10 @@ def calibrate(arm: Any) -> MarkerTracker:
     Returns:
         The tracker of the hand, stick-tip and target markers in body coordinates.
     """
-    return marker_tracker(arm, calibrate_camera(arm))
+    try:
+        return marker_tracker(arm, calibrate_camera(arm))
+    except SensorError as exc:
+        raise ProtocolError("camera calibration", str(exc), CAMERA_SETTINGS) from None
 
 
 # ------------------------------------------------------------------ 1: temporal integration (sec. 5)
@@ -355,6 +364,14 @@ def reach_hand_or_stick(
 
 
 # ---------------------------------------------------------------------------------------- the run
+def _workspace(cfg: ToolUseConfig) -> Zones:
+    """The experimenter's zones of the hand's and the stick's reach (where swing and babbling go)."""
+    try:
+        return zones(cfg.arm.l1, cfg.arm.l2, cfg.tool.length, elbow_max_deg=cfg.arm.elbow_limits_deg[1])
+    except ConfigError as exc:
+        raise ProtocolError("workspace", str(exc), ("arm.l1", "arm.l2", "tool.length")) from None
+
+
 def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     """Execute the tool-use protocol (see the package docstring) and grade it.
 
@@ -374,7 +391,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         with timed(timings, "calibration"), ctx.phase("camera calibration", total=1) as ph:
             tracker = calibrate(arm)
             ph.advance()
-        z = zones(arm_cfg.l1, arm_cfg.l2, cfg.tool.length, elbow_max_deg=arm_cfg.elbow_limits_deg[1])
+        z = _workspace(cfg)
         rig = Rig(arm, tracker, cfg, z, ctx.add_frame if ctx.video else None)
         mem = VisuotactileMemory(cfg.memory)
         with timed(timings, "hand_reaching"):
