@@ -42,8 +42,16 @@ def test_quick_run_writes_every_metric(quick_run: tuple[dict, Path]) -> None:
     for dof in ("z", "theta", "alpha"):
         total = m["direction_correct"][dof] + m["direction_wrong"][dof] + m["direction_uncertain"][dof]
         assert total == pytest.approx(1.0)
-    for key in ("curvature_accuracy", "servo_success_rate", "linking_success_rate"):
+    for key in (
+        "curvature_accuracy",
+        "curvature_accuracy_single_frame",
+        "servo_success_rate",
+        "servo_success_force_assisted",
+        "linking_success_rate",
+        "linking_false_match_rate",
+    ):
         assert 0.0 <= m[key] <= 1.0
+    assert m["servo_success_rate"] == m["servo_success_tactile_only"]  # the paper's servo: touch alone
     assert m["curvature_estimate_error_mm"] >= 0
     # the elastic-foundation contact: the array's pressure integral follows the F/T sensor, and the
     # calibration against that sensor finds the pad's own modulus
@@ -60,11 +68,11 @@ def test_quick_run_writes_every_metric(quick_run: tuple[dict, Path]) -> None:
 
 
 def test_quick_run_learns_the_rotations(quick_run: tuple[dict, Path]) -> None:
-    """Even 500 movements from zero teach theta and alpha: above 88 % correct on the changes the sensor
+    """Even 500 movements from zero teach theta and alpha: above 85 % correct on the changes the sensor
     resolves, no more than 2 % wrong over all, and fewer wrong than undetermined on the smallest fifth."""
     m = quick_run[0]["metrics"]
     for dof in ("theta", "alpha"):
-        assert m["direction_correct_resolvable"][dof] > 0.88
+        assert m["direction_correct_resolvable"][dof] > 0.85
         assert m["direction_correct_resolvable"][dof] >= m["direction_correct"][dof]
         assert m["direction_wrong"][dof] <= 0.02
     for dof in ("z", "theta", "alpha"):

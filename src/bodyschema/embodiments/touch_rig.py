@@ -23,21 +23,44 @@ and z), each followed by a reading.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from bodyschema.config import Config, param
 from bodyschema.embodiments.fingertip import Fingertip
 from bodyschema.errors import InputError
 from bodyschema.sensors.ft_sensor import ForceTorqueConfig, ForceTorqueSensor
 from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray
 
-__all__ = ["TouchReading", "TouchRig", "MICRO_MOVEMENT_JOINTS"]
+__all__ = ["TouchReading", "TouchRig", "PoseErrorConfig", "MICRO_MOVEMENT_JOINTS"]
 
 # the wrist joints a micro-movement (d_alpha, d_theta, d_z) moves, in that order (pose indices)
 MICRO_MOVEMENT_JOINTS: tuple[int, int, int] = (5, 4, 2)
 # the wrist sensor of a rig built without one: the physics' force, unchanged
 _PERFECT_FT = ForceTorqueConfig(noise_std_n=0.0, resolution_n=0.0, bias_drift_n_per_sqrt_s=0.0)
+
+
+class PoseErrorConfig(Config):
+    """Repeatability of the arm that places the finger: a fresh pose error at every press."""
+
+    repeatability_mm: float = param(
+        0.1,
+        unit="mm",
+        ge=0,
+        le=2.0,
+        doc="position repeatability (3 s.d., per axis) of each press's pose; the paper's arm is a PUMA, "
+        "whose data sheet gives +-0.1 mm; at most 2 mm, beyond which a press misses its cone height",
+    )
+    repeatability_deg: float = param(
+        0.05,
+        unit="deg",
+        ge=0,
+        le=2.0,
+        doc="orientation repeatability (3 s.d.) of theta and alpha at each press: 0.1 mm over the "
+        "wrist's ~100 mm lever is about 0.05 deg; at most 2 deg",
+    )
 
 
 @dataclass
@@ -58,6 +81,8 @@ class TouchRig:
         array: The array, on ``finger``'s pad grid (it is attached to the finger).
         ft: The wrist force/torque sensor the rig reads and presses by (attached to the finger);
             ``None``: a perfect one (the physics' force).
+        pose_error: The arm's repeatability at each press; ``None``: exact placement.
+        rng: Generator of the pose errors.
 
     Attributes:
         max_force: Safety threshold of the wrist F/T sensor, N (``finger.config.force_limit_n``).
@@ -66,7 +91,14 @@ class TouchRig:
             the pad's elastic-foundation contact loop.
     """
 
-    def __init__(self, finger: Fingertip, array: TactileArray, ft: ForceTorqueSensor | None = None) -> None:
+    def __init__(
+        self,
+        finger: Fingertip,
+        array: TactileArray,
+        ft: ForceTorqueSensor | None = None,
+        pose_error: PoseErrorConfig | None = None,
+        rng: np.random.Generator | None = None,
+    ) -> None:
         if array.grid_u.shape != finger.grid_u.shape or array.grid_v.shape != finger.grid_v.shape:
             raise InputError(
                 f"the array's grid ({len(array.grid_v)} x {len(array.grid_u)}) is not the pad's "
@@ -78,6 +110,8 @@ class TouchRig:
             ft if ft is not None else ForceTorqueSensor(_PERFECT_FT, np.random.default_rng(0))
         )
         self.max_force = float(finger.config.force_limit_n)
+        self.pose_error = pose_error or PoseErrorConfig(repeatability_mm=0.0, repeatability_deg=0.0)
+        self.rng = rng if rng is not None else np.random.default_rng(0)
         self.force_log: list[tuple[float, float]] = []
         self.time_offset = 0.0
 
@@ -128,6 +162,10 @@ class TouchRig:
         pose = self.finger.standard_pose(radius)
         pose[4] += theta
         pose[5] += alpha
+        pe = self.pose_error
+        if pe.repeatability_mm > 0 or pe.repeatability_deg > 0:  # the arm places the finger imprecisely
+            pose[:3] += self.rng.normal(0.0, pe.repeatability_mm * 1e-3 / 3.0, size=3)
+            pose[4:6] += self.rng.normal(0.0, math.radians(pe.repeatability_deg) / 3.0, size=2)
         self.time_offset += self.finger.time
         self.finger.reset(pose)
         self.ft.tare(self.robot_time)  # lifted clear of the cone: nothing touches the finger

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from bodyschema.embodiments.fingertip import Fingertip
-from bodyschema.embodiments.touch_rig import TouchRig
+from bodyschema.embodiments.touch_rig import PoseErrorConfig, TouchRig
 from bodyschema.errors import InputError
 from bodyschema.sensors.tactile_array import FRAME_RATE_HZ, TactileArray, TactileArrayConfig
 
@@ -61,3 +61,22 @@ def test_force_beyond_the_sensor_and_a_foreign_grid_are_refused(rig: TouchRig) -
     )
     with pytest.raises(InputError, match="pad's"):
         TouchRig(rig.finger, other)
+
+
+def test_the_arm_places_each_press_within_its_repeatability() -> None:
+    """With pose error, two presses at one cone height differ by about the repeatability; without, not."""
+    finger = Fingertip()
+    try:
+        array = TactileArray(finger.grid_u, finger.grid_v, TactileArrayConfig(), np.random.default_rng(0))
+        exact = TouchRig(finger, array)
+        a = exact.start(0.02, 0.0, 0.0, 8.0).encoders
+        b = exact.start(0.02, 0.0, 0.0, 8.0).encoders
+        assert np.allclose(a[[0, 1, 4, 5]], b[[0, 1, 4, 5]], atol=1e-9)
+        sloppy = TouchRig(
+            finger, array, pose_error=PoseErrorConfig(repeatability_mm=0.3), rng=np.random.default_rng(1)
+        )
+        xy = np.array([sloppy.start(0.02, 0.0, 0.0, 8.0).encoders[:2] for _ in range(12)])
+        spread = xy.std(axis=0)
+        assert np.all(spread > 0.3e-3 / 3 * 0.4) and np.all(spread < 0.3e-3 / 3 * 2.5)
+    finally:
+        finger.close()

@@ -8,6 +8,7 @@ section        owner                                                       what
 ``finger``     :class:`~bodyschema.embodiments.fingertip.FingertipConfig`   wrist servos, F/T limit, pad
 ``sensor``     :class:`~bodyschema.sensors.tactile_array.TactileArrayConfig` the ARTS array (+ ``calibrate``)
 ``ft``         :class:`~bodyschema.sensors.ft_sensor.ForceTorqueConfig`     the wrist F/T sensor's faults
+``pose``       :class:`~bodyschema.embodiments.touch_rig.PoseErrorConfig`   the arm's repeatability
 ``movement``   :class:`~bodyschema.behaviour.circular_reaction.CircularReactionConfig`  micro-movements
 ``maps``       :class:`~bodyschema.models.feature_maps.CoordinationConfig`  eqs. (3)-(6)
 ``classifier`` :class:`~bodyschema.models.curvature_classifier.CurvatureClassifierConfig`  256-8-5-10
@@ -30,6 +31,7 @@ from bodyschema.behaviour.circular_reaction import CircularReactionConfig
 from bodyschema.behaviour.tactile_servo import RotationConfig, TactileServoConfig
 from bodyschema.config import Config, param
 from bodyschema.embodiments.fingertip import FingertipConfig
+from bodyschema.embodiments.touch_rig import PoseErrorConfig
 from bodyschema.models.curvature_classifier import CurvatureClassifierConfig
 from bodyschema.models.feature_maps import CoordinationConfig
 from bodyschema.sensors.ft_sensor import ForceTorqueConfig
@@ -242,6 +244,7 @@ class CutaneoMotorConfig(Config):
     finger: FingertipConfig = Field(default_factory=FingertipConfig)
     sensor: SensorConfig = Field(default_factory=SensorConfig)
     ft: ForceTorqueConfig = Field(default_factory=ForceTorqueConfig)
+    pose: PoseErrorConfig = Field(default_factory=PoseErrorConfig)
     contact: ContactConfig = Field(default_factory=ContactConfig)
     movement: CircularReactionConfig = Field(default_factory=CircularReactionConfig)
     maps: CoordinationConfig = Field(default_factory=CoordinationConfig)

@@ -13,7 +13,7 @@ import numpy as np
 
 from bodyschema.experiments.cutaneo_motor import grading
 from bodyschema.experiments.cutaneo_motor.config import CutaneoMotorConfig
-from bodyschema.experiments.cutaneo_motor.protocol import Records
+from bodyschema.experiments.cutaneo_motor.records import Records
 from bodyschema.models.feature_maps import (
     DOFS,
     direction_scores,
@@ -117,6 +117,10 @@ def _curvature(
 ) -> None:
     cv = rec.curvature
     metrics["curvature_accuracy"] = grading.curvature_accuracy(cv)
+    if "predicted_single" in cv:
+        metrics["curvature_accuracy_single_frame"] = grading.accuracy(
+            cv["predicted_single"], cv["test"]["labels"]
+        )
     metrics["classifier_initialisations"] = cv["attempts"]
     series["curvature"] = {
         "radii": cv["test"]["radii"],
@@ -129,14 +133,19 @@ def _curvature(
 def _servo(cfg: CutaneoMotorConfig, rec: Records, metrics: dict[str, Any], series: dict[str, Any]) -> None:
     sv = rec.servo
     grades = grading.servo_grades(sv, *cfg.radius_range, cfg.curvature.n_classes)
-    metrics["servo_success_rate"] = float(np.mean(grades["success"]))
+    # the paper's servo (Fig. 14) is tactile only; the wrist force loop's rounds are reported apart
+    metrics["servo_success_rate"] = float(np.mean(grades["success_tactile_only"]))
+    metrics["servo_success_force_assisted"] = float(np.mean(grades["success"]))
     metrics["linking_success_rate"] = float(np.mean(sv["link_success"]))
+    fm = sv.get("link_false_match", np.zeros(0, dtype=bool))
+    metrics["linking_false_match_rate"] = float(np.mean(fm)) if len(fm) else None
     series["servo"] = {
         **grades,
         "converged": sv["converged"],
         "moves": sv["moves"],
         "distances": sv["distances"],
         "link_success": sv["link_success"],
+        "link_false_match": sv.get("link_false_match", np.zeros(0, dtype=bool)),
         "link_distances": sv["link_distances"],
         "prototypes": sv["prototypes"],
     }

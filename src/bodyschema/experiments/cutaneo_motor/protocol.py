@@ -16,7 +16,7 @@ from __future__ import annotations
 import copy
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -37,11 +37,12 @@ from bodyschema.experiments.cutaneo_motor.config import (
     CutaneoMotorConfig,
 )
 from bodyschema.experiments.cutaneo_motor.failures import step_failures
+from bodyschema.experiments.cutaneo_motor.records import Records
 from bodyschema.experiments.registry import RunContext
 from bodyschema.models.active_curvature import InverseRadiusFit
 from bodyschema.models.curvature_classifier import CurvatureClassifier, class_edges, class_prototypes
 from bodyschema.models.feature_maps import CutaneoMotorCoordination, direction_scores
-from bodyschema.perception.tactile_features import ArrayFeatures, feature_change
+from bodyschema.perception.tactile_features import feature_change
 from bodyschema.rng import RngStreams
 from bodyschema.sensors.ft_sensor import ForceTorqueSensor
 from bodyschema.sensors.tactile_array import TactileArray, fit_modulus
@@ -68,6 +69,8 @@ _START_MARGIN = 2e-4
 _ESTIMATION_MARGIN = 5e-4
 # the step-0 reference cones keep this far inside it, m
 _CALIBRATION_MARGIN = 1e-3
+# a linking decoy lies at least this many classes from the true surface
+DECOY_CLASSES = 3
 
 
 @dataclass
@@ -87,36 +90,14 @@ class Setup:
         return r_lo + _START_MARGIN, r_hi - _START_MARGIN
 
 
-@dataclass
-class Records:
-    """Everything the steps recorded, for ``metrics.py`` and ``grading.py``."""
-
-    series: dict[str, Any] = field(default_factory=dict)
-    table1: dict[str, np.ndarray] = field(default_factory=dict)
-    curvature: dict[str, Any] = field(default_factory=dict)
-    servo: dict[str, np.ndarray] = field(default_factory=dict)
-    estimation: dict[str, Any] = field(default_factory=dict)
-    robustness: dict[str, Any] = field(default_factory=dict)
-    adaptation: dict[str, Any] = field(default_factory=dict)
-    force_log: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    force_checks: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    force_scale: float = float("nan")
-    force_checks_intact: int | None = None
-    table1_fields: tuple[np.ndarray, np.ndarray] | None = None
-    sensor_intact: TactileArray | None = None
-    features: ArrayFeatures | None = None
-    modulus: float = float("nan")
-    frames: int = 0
-    robot_time: float = 0.0
-
-
 def build_setup(cfg: CutaneoMotorConfig, seed: int) -> Setup:
     """The fingertip with its ARTS array and the touch primitives (paper section 5, Figs. 7-10)."""
     streams = RngStreams(seed)
     finger = Fingertip(cfg.finger)
     array = TactileArray(finger.grid_u, finger.grid_v, cfg.sensor, streams["sensor"])
     ft = ForceTorqueSensor(cfg.ft, streams["ft"])
-    return Setup(cfg, streams, finger, array, Toucher(TouchRig(finger, array, ft)))
+    rig = TouchRig(finger, array, ft, cfg.pose, streams["pose"])
+    return Setup(cfg, streams, finger, array, Toucher(rig))
 
 
 def calibrate_array(setup: Setup, ctx: RunContext) -> dict[str, np.ndarray]:
@@ -224,6 +205,8 @@ def classify_curvature(setup: Setup, ctx: RunContext, records: Records) -> Curva
     clf = CurvatureClassifier(setup.cfg.classifier, seed=int(setup.streams["classifier"].integers(2**31 - 1)))
     clf.fit(train["patterns"], train["labels"])
     records.curvature = {"train": train, "test": test, "predicted": clf.predict(test["patterns"])}
+    # the same held-out presses read from one frame each (the patterns above average several)
+    records.curvature["predicted_single"] = clf.predict(_resense(setup.array, test["fields"], 1))
     records.curvature["attempts"] = int(clf.attempts)
     return clf
 
@@ -266,9 +249,14 @@ def servo_to_prototypes(
 
 
 def link_poses(setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination) -> None:
-    """Step 3b (section 5): servo a touch onto another touch of the same surface at another pose."""
+    """Step 3b (section 5): servo a touch onto another touch of the same surface at another pose.
+
+    Each trial also servoes a fresh touch of that surface onto a touch of a surface at least
+    ``DECOY_CLASSES`` classes away (the decoy): reaching it within the stop distance is a false match,
+    a link the patterns do not justify (``linking_false_match_rate``).
+    """
     sv = setup.cfg.servo
-    ok, traces = [], []
+    ok, traces, false_match = [], [], []
     with ctx.phase("linking", sv.link_trials) as ph:
         for _ in range(sv.link_trials):
             r = _trial_radius(setup)
@@ -277,9 +265,33 @@ def link_poses(setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMo
             res = servo_to_target(setup.toucher, coord, target, start, sv)
             ok.append(res.converged)
             traces.append(_trace(res.distances, sv.max_moves))
+            r_decoy = _decoy_radius(setup, r)
+            if r_decoy is not None:
+                decoy = _random_touch(setup, r_decoy, "decoy")
+                again = _random_touch(setup, r, "decoy")
+                false_match.append(servo_to_target(setup.toucher, coord, decoy, again, sv).converged)
             ph.advance()
     records.servo["link_success"] = np.array(ok)
     records.servo["link_distances"] = np.array(traces)
+    records.servo["link_false_match"] = np.array(false_match, dtype=bool)
+
+
+def _decoy_radius(setup: Setup, radius: float) -> float | None:
+    """A radius at least DECOY_CLASSES classes from ``radius`` (None if the range has none)."""
+    lo, hi = setup.start_radii
+    gap = (
+        DECOY_CLASSES
+        * (setup.cfg.radius_range[1] - setup.cfg.radius_range[0])
+        / setup.cfg.curvature.n_classes
+    )
+    spans = [(lo, radius - gap), (radius + gap, hi)]
+    spans = [(a, b) for a, b in spans if b > a]
+    if not spans:
+        return None
+    widths = np.array([b - a for a, b in spans])
+    rng = setup.streams["decoy"]
+    k = int(rng.choice(len(spans), p=widths / widths.sum()))
+    return float(rng.uniform(*spans[k]))
 
 
 def estimate_curvature(
@@ -433,9 +445,9 @@ def _trial_radius(setup: Setup) -> float:
     return float(setup.streams["servo"].uniform(lo, hi))
 
 
-def _random_touch(setup: Setup, radius: float) -> Touch:
+def _random_touch(setup: Setup, radius: float, stream: str = "servo") -> Touch:
     """A still press at a random theta/alpha offset and force (the servo trials' starts)."""
-    sv, srng = setup.cfg.servo, setup.streams["servo"]
+    sv, srng = setup.cfg.servo, setup.streams[stream]
     th, al = srng.uniform(-1, 1, size=2) * math.radians(sv.start_angle_deg)
     force = float(srng.uniform(sv.start_force_min_n, sv.start_force_max_n))
     return setup.toucher.start(radius, float(th), float(al), force, setup.cfg.curvature.frames_per_pattern)
