@@ -1,0 +1,102 @@
+"""Motor maps that can rewire: every feature map may drive every motor unit (issue 11).
+
+The paper's architecture (Fig. 5) wires each feature map to one output unit: F^x -> u_alpha,
+F^y -> u_theta, F^p -> u_z.  That wiring is knowledge of the sensor's mounting: after the array is
+remounted rotated by 90 degrees, a rotation along alpha shifts the contact along the array's y
+and theta along its x, and the fixed pathways cannot relearn it (F^x no longer follows alpha at all).
+
+Here every output unit o sums every map m through its own weights (3 x 3 x N)::
+
+    U_o = (1 / A) sum_m sum_k w_k^{o m} U_k^m                       (eq. 5 over all maps)
+    w_k^{o m} += epsilon [S(delta q_o) - U_o] U_k^m                 (eq. 6, the same delta rule)
+
+so the delta rule itself discovers which feature follows which movement: a map whose feature is
+unrelated to a movement's sign averages to no weight, one that follows it grows.
+:meth:`RewiringCoordination.connectivity` is the learned wiring, the sign-structured part of the
+weights of each (output, map) pair, shape (3, 3).  Pure NumPy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bodyschema.errors import ConfigError
+from bodyschema.models.feature_maps import CoordinationConfig, GaussianFeatureMap, direction_scores
+
+__all__ = ["RewiringCoordination"]
+
+
+class RewiringCoordination:
+    """Three outputs (alpha, theta, z), each fed by all three feature maps (x^c, y^c, p).
+
+    Args:
+        maps: Feature maps for (x^c, y^c, p); all with the same number of units.
+        rng: Generator of the random initial weights.
+        init_scale: Half range of the uniform random initial weights.
+        tau: Output threshold.
+        epsilon: Learning rate of eq. (6).
+    """
+
+    def __init__(
+        self,
+        maps: tuple[GaussianFeatureMap, GaussianFeatureMap, GaussianFeatureMap],
+        rng: np.random.Generator,
+        *,
+        init_scale: float,
+        tau: float,
+        epsilon: float,
+    ) -> None:
+        if not 0 < epsilon <= 1:
+            raise ConfigError(f"epsilon={epsilon}: expected 0 < epsilon <= 1 (paper 0.05)")
+        n = {m.n_units for m in maps}
+        if len(n) != 1:
+            raise ConfigError(f"rewiring maps need equal unit counts; got {sorted(n)}")
+        self.maps = maps
+        self.tau, self.epsilon = float(tau), float(epsilon)
+        self.w = rng.uniform(-init_scale, init_scale, (3, 3, maps[0].n_units))
+        # eq. (5)'s A: the summed activation of one map with its input mid-range (as MotorMap's)
+        m0 = maps[0]
+        self.norm = float(np.sqrt(2.0 * np.pi) * m0.sigma * m0.amplitude / m0.spacing)
+
+    @classmethod
+    def from_config(cls, config: CoordinationConfig, rng: np.random.Generator) -> RewiringCoordination:
+        """The rewiring maps of ``config`` with random initial weights."""
+        return cls(config.maps(), rng, init_scale=config.init_scale, tau=config.tau, epsilon=config.epsilon)
+
+    def _activations(self, change: np.ndarray) -> np.ndarray:
+        c = np.asarray(change, dtype=float)
+        return np.stack([m.activation(c[..., k]) for k, m in enumerate(self.maps)], axis=-2)  # (..., 3, N)
+
+    def outputs(self, change: np.ndarray) -> np.ndarray:
+        """Output units (u_alpha, u_theta, u_z) for changes (dx, dy, dp), shape (..., 3)."""
+        act = self._activations(change)
+        return np.einsum("...mk,omk->...o", act, self.w) / self.norm
+
+    def directions(self, change: np.ndarray) -> np.ndarray:
+        """+1, -1 or 0 (undetermined) per output."""
+        u = self.outputs(change)
+        return np.where(np.abs(u) > self.tau, np.sign(u), 0.0)
+
+    def learn(self, change: np.ndarray, teacher: np.ndarray) -> np.ndarray:
+        """One delta-rule step on every connection; returns the outputs before it, shape (3,)."""
+        act = self._activations(change)  # (3, N)
+        u = np.einsum("mk,omk->o", act, self.w) / self.norm
+        err = np.asarray(teacher, dtype=float) - u
+        self.w += self.epsilon * err[:, None, None] * act[None, :, :]
+        return u
+
+    def score(self, change: np.ndarray, teacher: np.ndarray) -> dict[str, np.ndarray]:
+        """Fractions correct / uncertain / wrong per degree of freedom on a batch (Table I)."""
+        return direction_scores(self.directions(change), teacher)
+
+    def connectivity(self) -> np.ndarray:
+        """How strongly each map drives each output, shape (3, 3): rows alpha, theta, z; columns
+        F^x, F^y, F^p.
+
+        The sign-structured part of the weights (paper Fig. 6: a learned motor map follows the sign
+        of the feature change it codes): ``|mean_k w_k^{om} sign(f_k)|`` over the units of map m,
+        with ``f_k`` the units' centres.  Random initial weights give about 0; a learned pathway
+        gives the share of the map's units its changes reach.
+        """
+        signs = np.stack([np.sign(m.centres) for m in self.maps])  # (3 maps, N)
+        return np.abs(np.mean(self.w * signs[None, :, :], axis=-1))
