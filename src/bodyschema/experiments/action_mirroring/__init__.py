@@ -68,7 +68,13 @@ Choices where the paper is silent (each is a config field or a named constant):
   is the border its moving arm enters from;
 - with ``robot.vocabulary=babbling`` the robot stores and recalls babbled codes under their own
   names; the grader names them after the effect their executions had, for the confusion matrix;
-- the head camera renders 160x120 by default (pixel sizes are given for 320 px and scale).
+- the head camera renders 160x120 by default (pixel sizes are given for 320 px and scale), through
+  an image pipeline (gain, blur, noise), in a lit scene with shadows and a white mug of the robot's
+  colour in view (``config.CameraConfig``, ``config.LitSceneConfig``);
+- both arms babble, and the own body after discovery is the appearance's components that moved
+  with the joints (``perception.own_body.CorrelatedBody``), not everything of the body's colour;
+- the near and far points are the border midpoints by default; ``features.sides=approach`` takes
+  them from the direction the effector came from (``perception.action_features.approach_points``).
 
 Modules: :mod:`.config` (the nested configs), :mod:`.estimate` (robot time and memory from the
 settings), :mod:`.runner` (the steps in order), :mod:`.studies` (steps 5-6), :mod:`.session`
@@ -133,6 +139,11 @@ SPEC = register(
             Comparison("mirroring_success_by_action.take", "take", paper=0.8),
             Comparison("body_mask_iou", "own-body mask IoU vs segmentation", target=(">=", 0.8)),
             Comparison("object_identification_rate", "object identification rate", target=(">=", 0.95)),
+            Comparison(
+                "babbling_mirroring_success_rate",
+                "mirroring success through babbled codes",
+                target=(">=", 0.7),
+            ),
             Comparison("hand_tracking_error_px", "hand tracking error", unit="px"),
         ),
         paper={
