@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bodyschema.config import apply_overrides
@@ -149,3 +150,16 @@ def test_cli_rejects_a_bad_key_with_exit_code_2(tmp_path: Path) -> None:
     )
     assert proc.returncode == 2
     assert "sensor.noise" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_each_damage_readapts_with_rewiring_maps(tmp_path: Path) -> None:
+    """Step 7 (adaptation.per_damage): each damage alone, the connectivity recorded before and after;
+    after a 90 degree remount F^y gains weight on alpha and F^x on theta (the maps rewire)."""
+    over = ["adaptation.per_damage=true", "adaptation.iterations=300", "training.n_test=30"]
+    result, folder = execute("cutaneo-motor", 0, over, quick=True, out=tmp_path)
+    moves = result.metrics["readaptation_movements"]
+    assert set(moves) == {"dead_sites", "remount_180", "remount_90", "gain_drift"}
+    r90 = result.series["per_damage"]["remount_90"]
+    before, after = (np.asarray(r90[k]) for k in ("connectivity_before", "connectivity_after"))
+    assert after[0, 1] > before[0, 1] + 0.05 and after[1, 0] > before[1, 0] + 0.05
+    assert (folder / "figures" / "rewiring_connectivity.png").is_file()

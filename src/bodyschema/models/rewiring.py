@@ -21,7 +21,12 @@ from __future__ import annotations
 import numpy as np
 
 from bodyschema.errors import ConfigError
-from bodyschema.models.feature_maps import CoordinationConfig, GaussianFeatureMap, direction_scores
+from bodyschema.models.feature_maps import (
+    CoordinationConfig,
+    CutaneoMotorCoordination,
+    GaussianFeatureMap,
+    direction_scores,
+)
 
 __all__ = ["RewiringCoordination"]
 
@@ -62,6 +67,18 @@ class RewiringCoordination:
     def from_config(cls, config: CoordinationConfig, rng: np.random.Generator) -> RewiringCoordination:
         """The rewiring maps of ``config`` with random initial weights."""
         return cls(config.maps(), rng, init_scale=config.init_scale, tau=config.tau, epsilon=config.epsilon)
+
+    @classmethod
+    def from_pathways(cls, coord: CutaneoMotorCoordination) -> RewiringCoordination:
+        """The paper's learned pathways, now free to rewire: F^x -> alpha, F^y -> theta and F^p -> z
+        keep their learned weights, every other connection starts at zero."""
+        maps = tuple(m.fmap for m in coord.motor)
+        out = cls(
+            maps, np.random.default_rng(0), init_scale=0.0, tau=coord.motor[0].tau, epsilon=coord.epsilon
+        )  # type: ignore[arg-type]
+        for k, m in enumerate(coord.motor):
+            out.w[k, k] = m.weights
+        return out
 
     def _activations(self, change: np.ndarray) -> np.ndarray:
         c = np.asarray(change, dtype=float)

@@ -273,6 +273,27 @@ def patterns(result: RunResult, fig: Any) -> Any:
     return fig
 
 
+def rewiring(result: RunResult, fig: Any) -> Any:
+    """Learned connectivity before and after each damage (step 7, ``adaptation.per_damage``).
+
+    Reads ``per_damage/<damage>/connectivity_before`` and ``connectivity_after`` (3 x 3: rows the
+    motor units alpha, theta, z; columns the feature maps F^x, F^y, F^p).
+    """
+    per = _s(result, "per_damage")
+    kinds = list(per)
+    axes = fig.subplots(2, len(kinds), squeeze=False)
+    vmax = max(float(np.max(per[k][w])) for k in kinds for w in ("connectivity_before", "connectivity_after"))
+    for col, kind in enumerate(kinds):
+        for row, which in enumerate(("connectivity_before", "connectivity_after")):
+            ax = axes[row, col]
+            ax.imshow(np.asarray(per[kind][which]), cmap="viridis", vmin=0, vmax=vmax)
+            ax.set_xticks(range(3), ["F^x", "F^y", "F^p"], fontsize=7)
+            ax.set_yticks(range(3), ["alpha", "theta", "z"], fontsize=7)
+            ax.set_title(f"{kind}, {'before' if row == 0 else 'after'}", fontsize=8)
+    fig.suptitle("which feature map drives which motor unit (rewiring maps)")
+    return fig
+
+
 def draw_all(result: RunResult, folder: Path) -> list[Path]:
     """Write every figure of the run into ``folder``; returns the PNG paths."""
     folder.mkdir(parents=True, exist_ok=True)
@@ -292,6 +313,10 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
         fig = fig_of(size)
         fn(result, fig)
         out.append(save_figure(fig, folder / name))
+    if "per_damage" in result.series:
+        fig = fig_of((10, 4.5))
+        rewiring(result, fig)
+        out.append(save_figure(fig, folder / "rewiring_connectivity.png"))
     for name, draw_on_axes, size in (
         ("fig11_learning_curve.png", learning_curve, (6, 4)),
         ("table1.png", table1, (7, 4)),

@@ -58,6 +58,8 @@ def _robot_time(cfg: CutaneoMotorConfig) -> float:
     t += (2 * es.n_calibration + es.n_test) * (press + es.max_steps * move)
     t += walking(cfg.robustness.n_movements)
     t += walking(tr.n_test) + walking(ad.iterations)
+    if ad.per_damage:  # step 7: four damages, each a test set and a re-adaptation
+        t += 4 * (walking(tr.n_test) + walking(ad.iterations))
     return t
 
 

@@ -213,6 +213,12 @@ class AdaptationConfig(Config):
     recovery_fraction: float = param(
         0.95, gt=0, le=1, doc="recovered when every DoF's correct rate reaches this fraction of before"
     )
+    per_damage: bool = param(
+        False,
+        doc="step 7: each damage alone (dead sites, 180 and 90 degree remounts, gain drift) re-adapted "
+        "by motor maps that can rewire (readaptation_movements); off by default, which keeps the paper "
+        "preset's protocol (on: about 45 % more robot time)",
+    )
 
 
 NoiseLevel = Annotated[float, Field(ge=0, lt=0.5)]

@@ -13,6 +13,7 @@ import numpy as np
 
 from bodyschema.experiments.cutaneo_motor import grading
 from bodyschema.experiments.cutaneo_motor.config import CutaneoMotorConfig
+from bodyschema.experiments.cutaneo_motor.damage import readaptation_movements
 from bodyschema.experiments.cutaneo_motor.records import Records
 from bodyschema.models.feature_maps import (
     DOFS,
@@ -66,6 +67,7 @@ def result(cfg: CutaneoMotorConfig, seed: int, rec: Records) -> RunResult:
     metrics["robot_time_per_movement_s"] = float(cfg.finger.settle_s + 1.0 / FRAME_RATE_HZ)
     order = ["calibration", "weights_before", "learning_curve", "weights_after", "table1", "curvature"]
     order += ["servo", "estimation", "robustness", "adaptation", "force"]
+    order += ["per_damage"] if "per_damage" in series else []
     return RunResult(
         experiment="cutaneo-motor",
         seed=seed,
@@ -200,6 +202,10 @@ def _adaptation(
     metrics["damaged_correct_at_start"] = by_dof(corr[0])
     metrics["damaged_correct_at_end"] = by_dof(corr[-1])
     series["adaptation"] = ad
+    if rec.per_damage:
+        moves = readaptation_movements(rec.per_damage, before, cfg.adaptation.recovery_fraction)
+        metrics["readaptation_movements"] = moves
+        series["per_damage"] = rec.per_damage
 
 
 def _force(rec: Records, metrics: dict[str, Any], series: dict[str, Any]) -> None:

@@ -36,6 +36,7 @@ from bodyschema.experiments.cutaneo_motor.config import (
     CALIBRATION_RADII,
     CutaneoMotorConfig,
 )
+from bodyschema.experiments.cutaneo_motor.damage import readapt_each_damage
 from bodyschema.experiments.cutaneo_motor.failures import step_failures
 from bodyschema.experiments.cutaneo_motor.records import Records
 from bodyschema.experiments.registry import RunContext
@@ -401,8 +402,12 @@ def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
             estimate_curvature(setup, ctx, records, coord)
         with step_failures("robustness"):
             resense_degraded(setup, ctx, records, coord, clf)
+        learned = copy.deepcopy(coord) if cfg.adaptation.per_damage else None
         with step_failures("re-adaptation"):
             damage_and_readapt(setup, ctx, records, coord)
+        if learned is not None:
+            with step_failures("re-adaptation"):
+                readapt_each_damage(setup, ctx, records, learned)
         records.force_log = np.array(setup.toucher.rig.force_log)
         records.force_checks = np.array(setup.toucher.force_checks).reshape(-1, 2)
         records.force_scale = float(setup.toucher.force_estimator.scale)
@@ -410,7 +415,7 @@ def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
         setup.finger.close()
     records.features = setup.toucher.features
     records.modulus = float(setup.array.modulus)
-    records.frames = int(setup.array.frames_read)
+    records.frames += int(setup.array.frames_read)
     records.robot_time = setup.toucher.rig.robot_time
     return records
 

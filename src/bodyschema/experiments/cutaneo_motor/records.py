@@ -31,6 +31,7 @@ class Records:
     table1_fields: tuple[np.ndarray, np.ndarray] | None = None
     sensor_intact: TactileArray | None = None
     features: ArrayFeatures | None = None
+    per_damage: dict[str, Any] = field(default_factory=dict)
     modulus: float = float("nan")
     frames: int = 0
     robot_time: float = 0.0
