@@ -23,9 +23,21 @@ from typing import Any
 import numpy as np
 
 from bodyschema.errors import ConfigError
+from bodyschema.perception.lens_calibration import LensCalibration, calibrate_lens
 from bodyschema.perception.markers import Calibration, MarkerTracker, calibrate, marker_specs
 
-__all__ = ["calibration_grid", "calibration_frames", "calibrate_camera", "marker_tracker"]
+__all__ = [
+    "calibration_grid",
+    "calibration_frames",
+    "calibrate_camera",
+    "marker_tracker",
+    "board_poses",
+    "board_frames",
+    "calibrate_lens_with_board",
+]
+
+BOARD_HEIGHT_M = 0.12
+"""Height above the table at which the experimenter holds the checkerboard, m."""
 
 
 def calibration_grid(
@@ -67,16 +79,57 @@ def calibration_frames(arm: Any, grid: np.ndarray) -> Iterator[np.ndarray]:
             arm.set_target(target)
 
 
-def calibrate_camera(arm: Any, n: int = 7) -> Calibration:
+def calibrate_camera(arm: Any, n: int = 7, lens: LensCalibration | None = None) -> Calibration:
     """Pre-calibrate the camera once: show the calibration marker on an ``n`` x ``n`` grid and fit
     the pixel -> body homography (:func:`bodyschema.perception.markers.calibrate`).
 
     The calibration marker lies 0.5 mm above the marker plane, so the arm never hides it, and the
-    target is hidden while the grid is shown.
+    target is hidden while the grid is shown.  With ``lens`` (:func:`calibrate_lens_with_board`)
+    the homography maps undistorted pixels.
     """
     grid = calibration_grid(n)
     spec = marker_specs(arm.marker_colours())["calibration"]
-    return calibrate(calibration_frames(arm, grid), grid, spec)
+    return calibrate(calibration_frames(arm, grid), grid, spec, lens=lens)
+
+
+def board_poses(n: int = 10, tilt_deg: float = 25.0) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Where the experimenter holds the checkerboard: ``n`` poses over the view, tilted up to ``tilt_deg``.
+
+    OpenCV's procedure needs the board in several orientations (a flat board alone cannot separate
+    the focal length from the distance); the centres spread over the view so the distortion is
+    seen from the centre to the edges.
+
+    Returns:
+        ``[(centre (3,) m, quaternion (4,) w x y z), ...]``.
+    """
+    out = []
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        centre = np.array([0.09 * np.cos(a), 0.16 + 0.07 * np.sin(a), BOARD_HEIGHT_M])
+        axis = np.array([np.cos(a + 0.7), np.sin(a + 0.7), 0.0])
+        half = np.radians(tilt_deg if k % 2 == 0 else -tilt_deg) / 2
+        out.append((centre, np.r_[np.cos(half), np.sin(half) * axis]))
+    return out
+
+
+def board_frames(arm: Any, poses: list[tuple[np.ndarray, np.ndarray]]) -> Iterator[np.ndarray]:
+    """Frames of the checkerboard held at each pose (target hidden meanwhile, the board put away after)."""
+    target = arm.target_placement()
+    arm.hide_target()
+    try:
+        for pos, quat in poses:
+            arm.place_board(pos, quat)
+            yield arm.camera_frame()
+    finally:
+        arm.place_board(None)
+        if target is not None:
+            arm.set_target(target)
+
+
+def calibrate_lens_with_board(arm: Any, pattern: tuple[int, int], square_m: float) -> LensCalibration:
+    """The lens's intrinsics and distortion from the checkerboard in :func:`board_poses`
+    (:func:`bodyschema.perception.lens_calibration.calibrate_lens`)."""
+    return calibrate_lens(board_frames(arm, board_poses()), pattern, square_m)
 
 
 def marker_tracker(arm: Any, calibration: Calibration) -> MarkerTracker:

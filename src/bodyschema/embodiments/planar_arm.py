@@ -93,6 +93,8 @@ from bodyschema.embodiments.base import MujocoBody
 from bodyschema.embodiments.planar_arm_mjcf import (
     ACTUATOR_NAMES,
     ARM_Z,
+    BOARD_PATTERN,
+    BOARD_SQUARE_M,
     BODY_NAMES,
     GEOM_NAMES,
     JOINT_NAMES,
@@ -106,11 +108,14 @@ from bodyschema.embodiments.planar_arm_mjcf import (
 from bodyschema.errors import InputError, SensorError
 from bodyschema.sensors import check_finite
 from bodyschema.sensors.camera import Camera
+from bodyschema.sensors.lens import Lens, LensConfig
 from bodyschema.sensors.touch import TouchSwitches
 
 __all__ = [
     "PlanarArmConfig",
     "PlanarArm",
+    "BOARD_PATTERN",
+    "BOARD_SQUARE_M",
     "ContactEvent",
     "BODY_NAMES",
     "GEOM_NAMES",
@@ -155,7 +160,14 @@ class PlanarArm(MujocoBody):
     The simulation has no random element: the same commands give the same trajectory, bit for bit.
     """
 
-    def __init__(self, config: PlanarArmConfig | None = None, **overrides: Any) -> None:
+    def __init__(
+        self,
+        config: PlanarArmConfig | None = None,
+        *,
+        lens: LensConfig | None = None,
+        rng: np.random.Generator | None = None,
+        **overrides: Any,
+    ) -> None:
         cfg = config if config is not None else PlanarArmConfig()
         if overrides:
             cfg = apply_overrides(cfg, overrides)
@@ -185,6 +197,7 @@ class PlanarArm(MujocoBody):
         self._target_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "target")
         self._target_mocap = int(m.body_mocapid[self._target_body])
         self._calib_mocap = int(m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "calibration")])
+        self._board_mocap = int(m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "board")])
         self._target_geoms = {self._geom["target_body"]}
         self._stick_bits = (
             int(m.geom_contype[self._geom["stick"]]),
@@ -198,7 +211,10 @@ class PlanarArm(MujocoBody):
         """Joint limits, shape (2, 2): rows shoulder, elbow; columns lower, upper; rad."""
         self.switches = TouchSwitches(cfg.switch_threshold_n, debounce=cfg.switch_debounce)
         self.camera = self.attach(Camera(self.model, "overhead", cfg.cam_width, cfg.cam_height))
+        fovy = float(self.model.cam_fovy[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, "overhead")])
         """The overhead camera (an attached sensor, closed with the body)."""
+        self.lens = Lens(cfg.cam_width, cfg.cam_height, fovy, lens or LensConfig(), rng)
+        """The camera's lens and sensor (distortion, noise) applied to every frame."""
         self._has_stick = True
         self.physics_steps = 0
         self.physics_wall_s = 0.0
@@ -421,5 +437,13 @@ class PlanarArm(MujocoBody):
         }
 
     def camera_frame(self) -> np.ndarray:
-        """The overhead camera's RGB frame, shape (cam_height, cam_width, 3), uint8."""
-        return self.camera.frame(self.data)
+        """The overhead camera's RGB frame through its lens, shape (cam_height, cam_width, 3), uint8."""
+        return self.lens.apply(self.camera.frame(self.data))
+
+    def place_board(self, pos: ArrayLike | None, quat: ArrayLike = (1.0, 0.0, 0.0, 0.0)) -> None:
+        """Hold the calibration checkerboard (8 x 6 squares of :data:`BOARD_SQUARE_M`, so
+        :data:`BOARD_PATTERN` inner corners) with its centre at ``pos`` (x, y, z), m, and orientation
+        ``quat`` (w, x, y, z), or put it away below the table (``None``)."""
+        self.data.mocap_pos[self._board_mocap] = (0.0, 0.0, -1.0) if pos is None else np.asarray(pos, float)
+        self.data.mocap_quat[self._board_mocap] = np.asarray(quat, dtype=float)
+        mujoco.mj_forward(self.model, self.data)

@@ -38,6 +38,9 @@
 
   <asset>
     <material name="flat" specular="0" shininess="0" reflectance="0" emission="1"/>
+    <!-- the calibration checkerboard: 4 x 3 repeats of a 2 x 2 checker = 8 x 6 squares -->
+    <texture name="checker" type="2d" builtin="checker" rgb1="1 1 1" rgb2="0 0 0" width="64" height="64"/>
+    <material name="board" texture="checker" texrepeat="4 3" specular="0" reflectance="0" emission="1"/>
     <material name="table" rgba="0.82 0.82 0.80 1" specular="0" reflectance="0"/>
   </asset>
 
@@ -107,6 +110,12 @@
             friction="$friction 0.005 0.0001"/>
       <geom name="target_marker" class="marker" pos="0 0 $target_marker_dz"
             size="$target_marker_radius 0.0005" rgba="$target_rgba"/>
+    </body>
+
+    <!-- held in front of the camera only while the lens is calibrated; below the table otherwise -->
+    <body name="board" mocap="true" pos="0 0 -1">
+      <geom name="board" class="visual" type="box" size="$board_half_x $board_half_y 0.001"
+            material="board"/>
     </body>
 
     <body name="calibration" mocap="true" pos="0 0 -1">

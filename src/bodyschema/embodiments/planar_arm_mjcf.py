@@ -30,11 +30,13 @@ __all__ = [
     "SITE_NAMES",
     "ARM_Z",
     "MARKER_DZ",
+    "BOARD_PATTERN",
+    "BOARD_SQUARE_M",
 ]
 
 TEMPLATE = Path(__file__).with_name("planar_arm.xml")
 
-BODY_NAMES = ("upper_arm", "forearm", "palm", "target", "calibration")
+BODY_NAMES = ("upper_arm", "forearm", "palm", "target", "calibration", "board")
 GEOM_NAMES = (
     "table",
     "torso",
@@ -53,6 +55,7 @@ GEOM_NAMES = (
     "target_body",
     "target_marker",
     "calibration_marker",
+    "board",
 )
 JOINT_NAMES = ("shoulder", "elbow", "wrist_spring")
 ACTUATOR_NAMES = ("shoulder_servo", "elbow_servo")
@@ -77,6 +80,12 @@ MARKER_RGB: dict[str, tuple[float, float, float]] = {
     "calibration": (1.0, 0.0, 1.0),  # magenta
 }
 """Rendered colours of the markers, RGB in [0, 1]; the MJCF paints exactly these (emissive material)."""
+
+
+BOARD_PATTERN = (7, 5)
+"""Inner corners (columns, rows) of the calibration checkerboard (8 x 6 squares)."""
+BOARD_SQUARE_M = 0.03
+"""Side of one square of the calibration checkerboard, m."""
 
 
 def _rgba(name: str) -> str:
@@ -366,6 +375,8 @@ def fill_template(cfg: PlanarArmConfig) -> str:
         "target_rgba": _rgba("target"),
         "calib_marker_radius": 0.007,
         "calib_rgba": _rgba("calibration"),
+        "board_half_x": 4 * BOARD_SQUARE_M,
+        "board_half_y": 3 * BOARD_SQUARE_M,
         "kp": cfg.kp,
         "kv": cfg.kv,
         "max_torque": cfg.max_torque,

@@ -37,6 +37,7 @@ import cv2
 import numpy as np
 
 from bodyschema.errors import InputError, SensorError
+from bodyschema.perception.lens_calibration import LensCalibration, undistort_pixels
 
 __all__ = [
     "MarkerSpec",
@@ -167,6 +168,7 @@ class Calibration:
     max_error_m: float = float("nan")
     n_points: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
+    lens: LensCalibration | None = None
 
     def to_body(self, pixels: np.ndarray) -> np.ndarray:
         """Map pixel coordinates to body-frame positions.
@@ -179,12 +181,15 @@ class Calibration:
         """
         p = np.asarray(pixels, dtype=float)
         flat = p.reshape(-1, 2)
+        if self.lens is not None:  # the homography maps undistorted pixels
+            flat = undistort_pixels(flat, self.lens)
         hom = np.c_[flat, np.ones(len(flat))] @ self.homography.T
         out = hom[:, :2] / hom[:, 2:3]
         return out.reshape(p.shape)
 
     def to_pixels(self, body_xy: np.ndarray) -> np.ndarray:
-        """Map body-frame positions (m), shape (2,) or (N, 2), to pixels (inverse homography)."""
+        """Map body-frame positions (m), shape (2,) or (N, 2), to pixels (inverse homography; with a
+        lens calibration, the undistorted pixels)."""
         p = np.asarray(body_xy, dtype=float)
         flat = p.reshape(-1, 2)
         hom = np.c_[flat, np.ones(len(flat))] @ np.linalg.inv(self.homography).T
@@ -214,6 +219,7 @@ def calibrate(
     frames: Iterable[np.ndarray],
     body_xy: Sequence[Sequence[float]] | np.ndarray,
     spec: MarkerSpec,
+    lens: LensCalibration | None = None,
 ) -> Calibration:
     """Fit the camera-to-body homography from calibration images.
 
@@ -222,6 +228,9 @@ def calibrate(
             marker.
         body_xy: Known body-frame positions of the calibration marker, shape (N, 2), m.
         spec: Colour of the calibration marker.
+        lens: The lens's intrinsics and distortion (:mod:`~bodyschema.perception.lens_calibration`),
+            or ``None`` for a pinhole camera: with it the homography is fitted to undistorted
+            pixels, and :meth:`Calibration.to_body` undistorts before mapping.
 
     Returns:
         The calibration with its residuals on the calibration points.
@@ -240,11 +249,14 @@ def calibrate(
             f"calibration marker seen in {int(seen.sum())} of {len(pix)} frames; need >= 4 "
             "(is the calibration grid inside the camera's view?)"
         )
+    if lens is not None:
+        pix = undistort_pixels(pix, lens)
     hmat, _ = cv2.findHomography(pix[seen], xy[seen], method=0)
     if hmat is None or not np.all(np.isfinite(hmat)):
         raise SensorError("calibration homography is degenerate (calibration points collinear?)")
     cal = Calibration(homography=np.asarray(hmat, dtype=float), n_points=int(seen.sum()))
-    res = np.linalg.norm(cal.to_body(pix[seen]) - xy[seen], axis=1)
+    res = np.linalg.norm(cal.to_body(pix[seen]) - xy[seen], axis=1)  # pix already undistorted
+    cal.lens = lens
     cal.rms_error_m = float(np.sqrt(np.mean(res**2)))
     cal.max_error_m = float(res.max())
     return cal

@@ -15,6 +15,7 @@ key           what                                                          defi
 ``swing``     swinging the stick                                            behaviour.babbling
 ``babbling``  one joint-babbling episode (25 s)                             behaviour.babbling
 ``poke``      the experimenter's decoy pushes                               behaviour.poking
+``camera``    lens distortion, sensor noise, and how the lens is calibrated sensors.lens
 ============  ============================================================  ===========================
 """
 
@@ -31,6 +32,7 @@ from bodyschema.config import Config, param
 from bodyschema.embodiments.planar_arm import PlanarArmConfig
 from bodyschema.models.jacobian_learner import JacobianLearnerConfig
 from bodyschema.models.visuotactile_memory import MemoryConfig
+from bodyschema.sensors.lens import LensConfig
 
 __all__ = [
     "NAME",
@@ -406,6 +408,7 @@ class ToolUseConfig(Config):
     swing: SwingConfig = Field(default_factory=SwingConfig)
     babbling: BabblingConfig = Field(default_factory=BabblingConfig)
     poke: PokeConfig = Field(default_factory=PokeConfig)
+    camera: LensConfig = Field(default_factory=LensConfig)
 
     @model_validator(mode="after")
     def _one_stick_length(self) -> ToolUseConfig:

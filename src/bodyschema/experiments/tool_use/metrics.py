@@ -251,11 +251,13 @@ def tool_reaching(trials: list[TestReach], stick_used: bool) -> Out:
     return m, series
 
 
-def vision(errors_m: np.ndarray) -> Out:
-    """Mean and 95th percentile of the vision error over every recorded frame, mm."""
+def vision(errors_m: np.ndarray, reprojection_px: float | None = None) -> Out:
+    """Mean and 95th percentile of the vision error over every recorded frame, mm; the lens
+    calibration's RMS reprojection error, px (None without one, ``camera.lens_calibration``)."""
     m = {
         "vision_error_mm": float(1000 * errors_m.mean()) if len(errors_m) else None,
         "vision_error_p95_mm": float(1000 * np.percentile(errors_m, 95)) if len(errors_m) else None,
+        "reprojection_error_px": reprojection_px,
     }
     return m, {}
 
@@ -270,6 +272,7 @@ def assemble(
     learned: ControllerLearning | None,
     tests: list[TestReach],
     vision_errors_m: np.ndarray,
+    reprojection_px: float | None = None,
 ) -> Out:
     """All metrics and series of a run, in ``metrics.json``'s order."""
     parts = [
@@ -281,7 +284,7 @@ def assemble(
         controller(learned, cfg.arm.l2, cfg.tool.length),
         tool_reaching(tests, learned is not None),
         decisions_by_margin(tests),
-        vision(vision_errors_m),
+        vision(vision_errors_m, reprojection_px),
     ]
     metrics: dict[str, Any] = {}
     series: dict[str, Any] = {}

@@ -12,12 +12,12 @@ from typing import Any
 import numpy as np
 
 from bodyschema.behaviour import babbling, effectors, paths, reaching
-from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
+from bodyschema.behaviour.calibration import calibrate_camera, calibrate_lens_with_board, marker_tracker
 from bodyschema.behaviour.hit_judge import HitJudge
 from bodyschema.behaviour.recording import concat_records, run_commands
 from bodyschema.behaviour.workspace import Zones, zones
 from bodyschema.config import apply_overrides
-from bodyschema.embodiments.planar_arm import PlanarArm
+from bodyschema.embodiments.planar_arm import BOARD_PATTERN, BOARD_SQUARE_M, PlanarArm
 from bodyschema.errors import ConfigError, ProtocolError, SensorError
 from bodyschema.experiments import registry
 from bodyschema.experiments.tool_use.config import (
@@ -65,22 +65,27 @@ __all__ = [
 
 
 # ------------------------------------------------------------------------- 0: calibration (sec. 4.1)
-def calibrate(arm: Any) -> MarkerTracker:
+def calibrate(arm: Any, method: str = "homography") -> MarkerTracker:
     """Calibrate the camera to the body once, before the experiments, and track the body's markers.
 
     "We pre-calculate the transformation from camera-centered coordinates to body-centered
     coordinates ... using a set of perspective images collected with the camera before performing
     the actual experiments" (sec. 4.1): the calibration marker is shown on a 7 x 7 grid of known
-    table positions and a homography is fitted to its pixel centroids.
+    table positions and a homography is fitted to its pixel centroids.  "We pre-calibrate the
+    distortion of the lens": with ``method="opencv"`` the lens's intrinsics and distortion are
+    first recovered by OpenCV's standard procedure from a checkerboard held in several poses, and
+    the homography is fitted to undistorted pixels.
 
     Args:
         arm: The body (through the witness).
+        method: ``camera.lens_calibration``: ``"homography"`` or ``"opencv"``.
 
     Returns:
         The tracker of the hand, stick-tip and target markers in body coordinates.
     """
     try:
-        return marker_tracker(arm, calibrate_camera(arm))
+        lens = calibrate_lens_with_board(arm, BOARD_PATTERN, BOARD_SQUARE_M) if method == "opencv" else None
+        return marker_tracker(arm, calibrate_camera(arm, lens=lens))
     except SensorError as exc:
         raise ProtocolError("camera calibration", str(exc), CAMERA_SETTINGS) from None
 
@@ -386,10 +391,10 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     streams = RngStreams(seed)
     arm_cfg = apply_overrides(cfg.arm, {"stick_length": cfg.tool.length})  # the stick is tool.length
     timings: dict[str, float] = {}
-    with PlanarArm(arm_cfg) as body:
+    with PlanarArm(arm_cfg, lens=cfg.camera, rng=streams["camera"]) as body:
         arm = Witness(body)
         with timed(timings, "calibration"), ctx.phase("camera calibration", total=1) as ph:
-            tracker = calibrate(arm)
+            tracker = calibrate(arm, cfg.camera.lens_calibration)
             ph.advance()
         z = _workspace(cfg)
         rig = Rig(arm, tracker, cfg, z, ctx.add_frame if ctx.video else None)
@@ -407,7 +412,11 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         with timed(timings, "tool_reaching"):
             tests = reach_hand_or_stick(rig, controller.jc if controller else None, streams["targets"], ctx)
         sim_time = arm.time  # the arm is never reset: its clock is the run's robot time
-    m, series = assemble(cfg, hand, swing, delays, pokes, crossed, controller, tests, arm.vision_errors())
+    lens = tracker.calibration.lens
+    reproj = lens.reprojection_error_px if lens is not None else None
+    m, series = assemble(
+        cfg, hand, swing, delays, pokes, crossed, controller, tests, arm.vision_errors(), reproj
+    )
     return RunResult(
         experiment=NAME,
         seed=seed,
