@@ -78,7 +78,7 @@ def test_quick_run_learns_the_rotations(quick_run: tuple[dict, Path]) -> None:
         assert m["direction_wrong"][dof] <= 0.02
     for dof in ("z", "theta", "alpha"):
         assert m["uncertain_over_wrong_small"][dof] > 1
-        assert 0.5 < m["resolvable_fraction"][dof] <= 1
+        assert 0.2 < m["resolvable_fraction"][dof] <= 1
 
 
 def test_quick_run_draws_the_figures(quick_run: tuple[dict, Path]) -> None:

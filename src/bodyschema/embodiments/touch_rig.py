@@ -134,7 +134,7 @@ class TouchRig:
         for _ in range(frames):
             self.finger.move(self.finger.command(), duration_s=1.0 / FRAME_RATE_HZ)
             pen = self.finger.penetration_field()
-            patterns.append(self.array.frame(pen))
+            patterns.append(self.array.frame(pen, time_s=self.robot_time))
             f_ft = self.force()
             f_ef = self.array.total_force(pen)
             f_true = self.finger.normal_force()

@@ -38,6 +38,7 @@ from scipy import ndimage, sparse
 from bodyschema.config import Config, param
 from bodyschema.errors import ConfigError, InputError
 from bodyschema.sensors import check_finite
+from bodyschema.sensors.arts_faults import Creep, apply_crosstalk
 
 __all__ = [
     "ArtsLayout",
@@ -176,11 +177,15 @@ class TactileArrayConfig(Config):
         "a 20 N press lights no site",
     )
     spread_mm: float = param(
-        0.6,
+        1.3,
         unit="mm",
         ge=0,
         le=5.0,
-        doc="elastomer pressure spread (Gaussian s.d.); at most 5 mm, a cover thicker than the finger's",
+        doc="pressure spread by the elastomer cover over the sensing layer (Gaussian s.d.): under a "
+        "point load a layer of thickness t spreads the normal stress as Boussinesq's "
+        "(1 + (r/t)^2)^-5/2, half width at half maximum 0.51 t, a Gaussian of s.d. 0.43 t; the pad's "
+        "modulus E/t = 0.75 MPa / 3 mm gives t = 3 mm and 1.3 mm (was 0.6, a third of that); at most "
+        "5 mm",
     )
     prefilter_sigma: float = param(
         0.7,
@@ -199,6 +204,32 @@ class TactileArrayConfig(Config):
         doc="Winkler modulus the read-out assumes before calibration: a datasheet value, deliberately "
         "20 % below the pad's true one (finger.pad.modulus, 2.5e8) so that the calibration against "
         "the F/T sensor has an error to find; bounded like the pad's modulus (1e7-1e10)",
+    )
+    crosstalk: float = param(
+        0.02,
+        unit="",
+        ge=0,
+        le=1.0,
+        doc="fraction of the passive strip grid's sneak paths the scan leaves (sensors.arts_faults); "
+        "ours: 0.02, a grid scanned with the unread lines grounded keeps a few percent (paper silent); "
+        "0 = ideal isolation, 1 = no mitigation",
+    )
+    hysteresis: float = param(
+        0.1,
+        unit="",
+        ge=0,
+        lt=1.0,
+        doc="weight of the polymer's lagging state in a reading (hysteresis and creep, "
+        "sensors.arts_faults.Creep); ours: 0.1, as Interlink's FSR data sheets give about +10 % "
+        "hysteresis (the ARTS polymer is Interlink's); 0 = none",
+    )
+    creep_tau_s: float = param(
+        1.0,
+        unit="s",
+        ge=0.02,
+        le=100.0,
+        doc="time constant of the polymer's creep; ours: 1 s (an FSR settles within seconds); from "
+        "one frame period to 100 s",
     )
     floor: float = param(
         0.02,
@@ -252,6 +283,8 @@ class TactileArray:
         self.dead_fraction = float(config.dead_taxel_fraction)
         self.mount_rotation_deg = 0.0
         self.gain_drift = 0.0
+        self._creep = Creep(config.hysteresis, config.creep_tau_s, (N_SITES, N_SITES))
+        self._last_time: float | None = None
         self._configure()
 
     # ------------------------------------------------------------------ set-up
@@ -381,20 +414,26 @@ class TactileArray:
         return pen
 
     # ------------------------------------------------------------------ frames
-    def frame(self, penetration: np.ndarray, *, prefilter: bool = True) -> np.ndarray:
+    def frame(
+        self, penetration: np.ndarray, *, prefilter: bool = True, time_s: float | None = None
+    ) -> np.ndarray:
         """One 50 Hz frame, shape (16, 16), in [0, 1] of full scale (see the module docstring)."""
-        return self.frames(penetration, 1, prefilter=prefilter)[0]
+        return self.frames(penetration, 1, prefilter=prefilter, time_s=time_s)[0]
 
     def expected_frame(self, penetration: np.ndarray) -> np.ndarray:
         """The frame the array would read without noise and quantisation, shape (16, 16).
 
-        The same gains, dead sites, saturation and pre-filter as :meth:`frame`; the mean of many
+        The same gains, dead sites, saturation, crosstalk and pre-filter as :meth:`frame` (no creep:
+        the static response); the mean of many
         frames of a still press tends to it (up to the converter's rounding).  For grading a change
         against what the sensor could have resolved; no noise is drawn and no frame is counted.
         """
         p = self.site_pressure(penetration)
         r = np.where(p >= self.p_min, 1.0 - np.exp(-p / self.p_sat), 0.0) * self.gain
-        r = np.clip(np.where(self.dead, 0.0, r), 0.0, 1.0)
+        r = np.where(self.dead, 0.0, r)
+        if self.config.crosstalk > 0:
+            r = np.where(self.dead, 0.0, apply_crosstalk(r, self.config.crosstalk))
+        r = np.clip(r, 0.0, 1.0)
         if self.config.prefilter_sigma > 0:
             r = self._prefilter @ r @ self._prefilter.T
         return r
@@ -403,11 +442,15 @@ class TactileArray:
         """The mean of ``n`` frames of a still press, shape (16, 16) (noise / sqrt(n))."""
         return self.frames(penetration, n).mean(axis=0)
 
-    def frames(self, penetration: np.ndarray, n: int, *, prefilter: bool = True) -> np.ndarray:
+    def frames(
+        self, penetration: np.ndarray, n: int, *, prefilter: bool = True, time_s: float | None = None
+    ) -> np.ndarray:
         """``n`` successive frames of a still penetration field, shape (n, 16, 16).
 
         The same as ``n`` calls of :meth:`frame` on that field (each frame has its own noise); the
-        deterministic part is computed once.
+        deterministic part is computed once.  ``time_s``: robot time of the first frame (s) of a live
+        reading, which the polymer's hysteresis and creep act on; ``None`` (a recorded field sensed
+        again, a synthetic field): the static response, without creep.
         """
         if n < 1:
             raise InputError(f"n={n}: read at least one frame")
@@ -415,7 +458,14 @@ class TactileArray:
         p = self.site_pressure(penetration)
         r = np.where(p >= self.p_min, 1.0 - np.exp(-p / self.p_sat), 0.0) * self.gain
         r = np.where(self.dead, 0.0, r)
+        if cfg.crosstalk > 0:  # a dead crossing conducts nothing; the grid's sneak paths come next
+            r = np.where(self.dead, 0.0, apply_crosstalk(r, cfg.crosstalk))  # (and a dead channel reads 0)
         out = np.broadcast_to(r, (n, N_SITES, N_SITES))
+        if cfg.hysteresis > 0 and time_s is not None:  # a live reading: the polymer remembers its load
+            period = 1.0 / FRAME_RATE_HZ
+            first = period if self._last_time is None else time_s - self._last_time
+            out = np.stack([self._creep.read(r, first if k == 0 else period) for k in range(n)])
+            self._last_time = time_s + (n - 1) * period
         if cfg.noise_std > 0:
             out = out + cfg.noise_std * self.rng.standard_normal(out.shape)
             out = np.where(self.dead, 0.0, out)

@@ -228,7 +228,7 @@ def _force(rec: Records, metrics: dict[str, Any], series: dict[str, Any]) -> Non
     fc = rec.force_checks
     if len(fc) and np.isfinite(rec.force_scale):
         cut = len(fc) if rec.force_checks_intact is None else rec.force_checks_intact
-        err = relative_errors(rec.force_scale * fc[:, 1], fc[:, 0])
+        err = relative_errors(rec.force_scale * fc[:, 1] ** rec.force_gamma, fc[:, 0])
         metrics["force_estimate_error"] = float(np.median(err[:cut]))
         metrics["force_estimate_error_p90"] = float(np.percentile(err[:cut], 90))
         if cut < len(fc):  # after the damage: the check sees the gain drift and the dead sites
@@ -236,6 +236,6 @@ def _force(rec: Records, metrics: dict[str, Any], series: dict[str, Any]) -> Non
         step_c = max(1, len(fc) // 2000)
         series["force"].update(
             check_ft=fc[::step_c, 0],
-            check_array=rec.force_scale * fc[::step_c, 1],
+            check_array=rec.force_scale * fc[::step_c, 1] ** rec.force_gamma,
             check_damaged=np.arange(len(fc))[::step_c] >= cut,
         )

@@ -124,6 +124,7 @@ def calibrate_array(setup: Setup, ctx: RunContext) -> dict[str, np.ndarray]:
             np.array([t.pattern for t in one]), np.array([t.force_ft for t in one])
         )
         cal["force_scale"] = np.array(setup.toucher.force_estimator.scale)
+        cal["force_gamma"] = np.array(setup.toucher.force_estimator.gamma)
         cal["force_radius"] = np.array(r_one)
         setup.toucher.rig.force_log.clear()  # the consistency check covers the calibrated frames
         setup.toucher.force_checks.clear()  # the force check covers every later touch
@@ -411,6 +412,7 @@ def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
         records.force_log = np.array(setup.toucher.rig.force_log)
         records.force_checks = np.array(setup.toucher.force_checks).reshape(-1, 2)
         records.force_scale = float(setup.toucher.force_estimator.scale)
+        records.force_gamma = float(setup.toucher.force_estimator.gamma)
     finally:
         setup.finger.close()
     records.features = setup.toucher.features

@@ -27,6 +27,7 @@ class Records:
     force_log: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     force_checks: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     force_scale: float = float("nan")
+    force_gamma: float = 1.0
     force_checks_intact: int | None = None
     table1_fields: tuple[np.ndarray, np.ndarray] | None = None
     sensor_intact: TactileArray | None = None
