@@ -14,8 +14,10 @@ Paper step -> function (protocol.py) -> paper section, and the library parts eac
 
     step                                       function                     section
     0  calibrate the array against the F/T     calibrate_array              ours, on the rig of
-       sensor (body: build_setup;                                             s.5 (Figs. 7-9)
-       fit: sensors.tactile_array.fit_modulus)
+       sensor (body: build_setup, the F/T                                     s.5 (Figs. 7-9)
+       sensor's faults sensors.ft_sensor, the arm's repeatability embodiments.touch_rig;
+       fit: sensors.tactile_array.fit_modulus; the array's own force estimate, calibrated on one
+       cone: perception.tactile_force.ArrayForceEstimator)
     1  circular reaction: random micro-        learn_by_circular_reaction   s.3 (Fig. 4), s.4
        movements teach the motor maps;                                      (Figs. 5-6), s.5
        learning curve; Table I; errors against the change                   (Figs. 11-13, Table I)
@@ -27,6 +29,7 @@ Paper step -> function (protocol.py) -> paper section, and the library parts eac
        (models.curvature_classifier.class_prototypes; behaviour.tactile_servo.servo_to_prototype
        and its force-restoring rounds, restore_force_and_centre)
        linking two poses of one curvature      link_poses                   s.5
+       (and onto a decoy surface >= 3 classes away: the false-match rate, ours)
     4  active curvature estimation: rotate     estimate_curvature           s.5, Fig. 15
        until a shift; 1/R from rotation per shift
        (behaviour.tactile_servo.rotate_until_shift; models.active_curvature.InverseRadiusFit)
@@ -34,6 +37,8 @@ Paper step -> function (protocol.py) -> paper section, and the library parts eac
        through noisier / partly dead arrays (runs before step 5, on the intact sensor)
     5  damage (dead sites, remounted array,    damage_and_readapt           s.3 ("adapt to
        gain drift); circular reaction again                                 changed conditions")
+    7  with adaptation.per_damage: each        damage.readapt_each_damage   ours (issue 11)
+       damage alone, re-adapted by maps that can rewire (models.rewiring)
 
     all steps in order, the rig closed in ``finally``: protocol.execute; then metrics.result,
     which grades through grading.py
@@ -55,6 +60,8 @@ Equations -> where they are implemented::
             uncertain / wrong (Fig. 13, issue 11)            grading.noise_free_changes, noise_floor
     Fig. 15 rotation per shift against 1/R                   models.active_curvature
     elastic-foundation pressure of the array (Fig. 8)        sensors.tactile_array.TactileArray
+    the strip grid's crosstalk, the polymer's hysteresis     sensors.arts_faults (in TactileArray.frames)
+    the force from the 256 sites (the check that can fail)   perception.tactile_force
     the pad's elastic-foundation contact                     embodiments.fingertip_pad.PadConfig, Fingertip
 
 Two moduli on purpose: the pad's true one (``finger.pad.modulus``) and the array's nominal one before
