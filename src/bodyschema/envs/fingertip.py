@@ -85,6 +85,7 @@ class FingertipEnv(gym.Env):
         super().reset(seed=seed)
         rng = self.np_random
         self.rig.array.rng = rng
+        self.rig.array.reset_state()  # the polymer's memory of the last episode's presses
         radius = float(rng.uniform(0.011, 0.029))
         th, al = rng.uniform(-1, 1, size=2) * math.radians(3.0)
         force = float(rng.uniform(5.0, 16.0))

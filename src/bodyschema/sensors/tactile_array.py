@@ -181,11 +181,9 @@ class TactileArrayConfig(Config):
         unit="mm",
         ge=0,
         le=5.0,
-        doc="pressure spread by the elastomer cover over the sensing layer (Gaussian s.d.): under a "
-        "point load a layer of thickness t spreads the normal stress as Boussinesq's "
-        "(1 + (r/t)^2)^-5/2, half width at half maximum 0.51 t, a Gaussian of s.d. 0.43 t; the pad's "
-        "modulus E/t = 0.75 MPa / 3 mm gives t = 3 mm and 1.3 mm (was 0.6, a third of that); at most "
-        "5 mm",
+        doc="pressure spread by the elastomer cover (Gaussian s.d.): a cover of thickness t spreads a point "
+        "load as Boussinesq's (1 + (r/t)^2)^-5/2 (s.d. about 0.43 t); E/t = 0.75 MPa / 3 mm gives "
+        "t = 3 mm and 1.3 mm (was 0.6); at most 5 mm",
     )
     prefilter_sigma: float = param(
         0.7,
@@ -380,6 +378,11 @@ class TactileArray:
         other = TactileArray(self.grid_u, self.grid_v, self.config.replace(**changes), rng, self.layout)
         other.calibrate(self.modulus)
         return other
+
+    def reset_state(self) -> None:
+        """Forget the polymer's load history (a fresh episode: the array rested long)."""
+        self._creep.state[:] = 0.0
+        self._last_time = None
 
     def close(self) -> None:
         """Nothing to release (the array holds no renderer or file); lets a body attach it."""
