@@ -213,8 +213,9 @@ class PlanarArm(MujocoBody):
         self.camera = self.attach(Camera(self.model, "overhead", cfg.cam_width, cfg.cam_height))
         fovy = float(self.model.cam_fovy[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, "overhead")])
         """The overhead camera (an attached sensor, closed with the body)."""
-        self.lens = Lens(cfg.cam_width, cfg.cam_height, fovy, lens or LensConfig(), rng)
-        """The camera's lens and sensor (distortion, noise) applied to every frame."""
+        ideal = LensConfig(distortion_k1=0.0, noise_std=0.0, lens_calibration="homography")
+        self.lens = Lens(cfg.cam_width, cfg.cam_height, fovy, lens if lens is not None else ideal, rng)
+        """The camera's lens and sensor applied to every frame (``lens=None``: an ideal pinhole camera)."""
         self._has_stick = True
         self.physics_steps = 0
         self.physics_wall_s = 0.0

@@ -6,10 +6,12 @@ distortion and a noisy sensor; the tool-use paper pre-calibrates the lens before
 
 * radial distortion in OpenCV's model, ``x_d = x_u (1 + k1 r_u^2)`` on normalized image coordinates
   (``k1 < 0``: barrel), applied by resampling the rendered frame (``cv2.remap``, bilinear);
-* additive Gaussian sensor noise of ``noise_std`` grey levels per channel, clipped to 0-255.
+* additive Gaussian sensor noise of ``noise_std`` grey levels per channel (rounded to whole grey
+  levels), clipped to 0-255.  Drawing 230 k normal numbers a frame costs ~5 ms, so the noise comes
+  from a bank of ``NOISE_BANK`` fields drawn once (each ``NOISE_PAD`` px larger than the frame); each
+  frame takes one at a random offset: 1024 distinct fields, independent from pixel to pixel.
 
-Cost, measured on the 2-core machine: the remap about 0.3 ms a 320x240 frame, the noise about 5 ms
-(a quick tool-use run with both on runs ~8x faster than robot time against ~20x without).
+Cost, measured on the 2-core machine: the remap about 0.3 ms a 320x240 frame, the noise about 1 ms.
 
 The intrinsics of the render are known (square pixels, focal length from the camera's vertical
 field of view, principal point at the image centre); the robot does not use them: it recovers them,
@@ -27,26 +29,34 @@ from bodyschema.config import Config, param
 
 __all__ = ["LensConfig", "Lens", "pinhole_matrix"]
 
+NOISE_BANK = 4
+"""Noise fields drawn once per lens."""
+NOISE_PAD = 16
+"""Extra rows and columns of each noise field (the random offsets), px."""
+
 
 class LensConfig(Config):
     """The camera's lens and sensor, and how the robot calibrates them (the paper gives no values)."""
 
     distortion_k1: float = param(
-        0.0,
-        doc="radial distortion k1 (OpenCV's model; negative: barrel; 0: none, the pinhole render). Within "
+        -0.2,
+        doc="radial distortion k1 (OpenCV's model; negative: barrel; 0: none, the pinhole render). -0.2: "
+        "a small camera's barrel (pixels at the image's side edges pulled in by about 5 %; paper silent, it "
+        "calibrates its lens). Within "
         "+-0.4: beyond, the corners of the 320x240 view fold over",
         ge=-0.4,
         le=0.4,
     )
     noise_std: float = param(
-        0.0,
+        2.0,
         unit="grey levels",
-        doc="std of the sensor's Gaussian noise per channel (0: none); at most 40 of 255",
+        doc="std of the sensor's Gaussian noise per channel (0: none; 2: a CCD in good light, paper silent); "
+        "at most 40 of 255",
         ge=0.0,
         le=40.0,
     )
     lens_calibration: Literal["homography", "opencv"] = param(
-        "homography",
+        "opencv",
         doc="'homography': the table homography alone (enough for a pinhole camera); 'opencv': first "
         "intrinsics and distortion by OpenCV's standard procedure from a rendered checkerboard in "
         "several poses, then the homography on undistorted pixels (needed with distortion_k1 != 0)",
@@ -87,6 +97,10 @@ class Lens:
         self.matrix = pinhole_matrix(width, height, fovy_deg)
         self._rng = rng if rng is not None else np.random.default_rng(0)
         self._maps: tuple[np.ndarray, np.ndarray] | None = None
+        self._noise: np.ndarray | None = None
+        if config.noise_std > 0:
+            shape = (NOISE_BANK, height + NOISE_PAD, width + NOISE_PAD, 3)
+            self._noise = np.rint(config.noise_std * self._rng.standard_normal(shape)).astype(np.int16)
         if config.distortion_k1 != 0.0:
             self._maps = self._distortion_maps(width, height, config.distortion_k1)
 
@@ -115,7 +129,9 @@ class Lens:
             out = cv2.remap(
                 out, self._maps[0], self._maps[1], cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE
             )
-        if self.config.noise_std > 0:
-            noisy = out.astype(np.float32) + self._rng.normal(0.0, self.config.noise_std, out.shape)
-            out = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
+        if self._noise is not None:
+            k, dy, dx = self._rng.integers(0, (NOISE_BANK, NOISE_PAD, NOISE_PAD))
+            h, w = out.shape[:2]
+            noisy = out.astype(np.int16) + self._noise[k, dy : dy + h, dx : dx + w]
+            out = np.clip(noisy, 0, 255).astype(np.uint8)
         return np.ascontiguousarray(out)

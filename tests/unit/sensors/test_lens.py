@@ -14,14 +14,15 @@ from bodyschema.sensors.lens import Lens, LensConfig
 
 def test_an_ideal_lens_leaves_frames_untouched():
     frame = np.random.default_rng(0).integers(0, 255, (24, 32, 3), dtype=np.uint8)
-    lens = Lens(32, 24, 40.0, LensConfig())
+    lens = Lens(32, 24, 40.0, LensConfig(distortion_k1=0.0, noise_std=0.0))
     assert not lens.active and lens.apply(frame) is frame
+    assert LensConfig().distortion_k1 < 0 and LensConfig().lens_calibration == "opencv"  # the default: real
 
 
 def test_distortion_moves_a_point_as_the_model_says_and_noise_has_its_std():
     """A bright pixel at normalized radius r_u shows at r_u (1 + k1 r_u^2) (barrel: inwards)."""
     w, h, k1 = 320, 240, -0.25
-    lens = Lens(w, h, 40.0, LensConfig(distortion_k1=k1))
+    lens = Lens(w, h, 40.0, LensConfig(distortion_k1=k1, noise_std=0.0))
     f, cx, cy = lens.matrix[0, 0], lens.matrix[0, 2], lens.matrix[1, 2]
     frame = np.zeros((h, w, 3), np.uint8)
     u0, v0 = 300, 200
@@ -32,14 +33,14 @@ def test_distortion_moves_a_point_as_the_model_says_and_noise_has_its_std():
     x, y = (u0 - cx) / f, (v0 - cy) / f
     scale = 1 + k1 * (x * x + y * y)
     assert np.allclose(seen, [cx + f * x * scale, cy + f * y * scale], atol=0.6)
-    noisy = Lens(w, h, 40.0, LensConfig(noise_std=5.0), np.random.default_rng(1)).apply(
+    noisy = Lens(w, h, 40.0, LensConfig(distortion_k1=0.0, noise_std=5.0), np.random.default_rng(1)).apply(
         np.full((h, w, 3), 128, np.uint8)
     )
     assert abs(noisy.astype(float).std() - 5.0) < 0.3
 
 
 @pytest.mark.parametrize("k1", [-0.25, 0.15])
-def test_calibration_recovers_known_intrinsics_and_distortion_from_rendered_boards(k1):
+def test_calibration_recovers_known_intrinsics_and_distortion_from_rendered_boards(k1: float) -> None:
     """The checkerboard rendered in ten poses through a lens with known k1 and sensor noise: OpenCV's
     procedure recovers the focal length within 1 %, the principal point within 3 px and the
     distortion (the radial scale at the image's side edges within 2 %); marker positions through the
@@ -67,7 +68,7 @@ def test_calibration_recovers_known_intrinsics_and_distortion_from_rendered_boar
 
 
 def test_undistorting_inverts_the_lens_and_too_few_boards_are_refused():
-    with PlanarArm(lens=LensConfig(distortion_k1=-0.25)) as arm:
+    with PlanarArm(lens=LensConfig(distortion_k1=-0.25, noise_std=0.0)) as arm:
         cal = calibrate_lens_with_board(arm, BOARD_PATTERN, BOARD_SQUARE_M)
     pts = np.array([[20.0, 20.0], [160.0, 120.0], [np.nan, np.nan]])
     und = undistort_pixels(pts, cal)
