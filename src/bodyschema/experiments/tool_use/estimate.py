@@ -13,8 +13,9 @@ what grows with the run: every control step keeps its record (time, three tracke
 marker positions, joint command and angles, switches, contact geom; counted as 2 kB in Python
 objects), the internal simulation of every candidate reach keeps ``duration / reach.sim_dt``
 samples, and the NNN holds ``(n_d + n_p)^2`` weights and one learning pattern per control step of
-each episode; the lens's noise bank is 2 MB. Video frames (``--video``) are not counted: the settings do not say whether a video
-is made (the run context does); a video keeps every frame of the reaches and swings (230 kB each).
+each episode; the lens's noise bank is 2 MB.  Video frames (``--video``) are not counted: the
+settings do not say whether a video is made (the run context does); a video keeps every frame of
+the reaches and swings (230 kB each).
 """
 
 from __future__ import annotations
