@@ -10,7 +10,9 @@ records (:mod:`.records`) into metrics and series, and the figures are drawn fro
 Paper step -> function -> section
 ---------------------------------
 
-0. Camera-to-body calibration, once, before the experiments: ``protocol.calibrate`` (sec. 4.1).
+0. Camera calibration, once, before the experiments: the lens's intrinsics and distortion by
+   OpenCV's checkerboard procedure, then the camera-to-body homography on undistorted pixels:
+   ``protocol.calibrate`` (``behaviour.calibration``, ``perception.lens_calibration``; sec. 4.1).
 1. Temporal integration: bare-hand Bezier reaches from phi = 60, 90, 240, 270 deg, each simulated
    first; the memory learns d[t], phi[t] and switches A, B with vision delayed 1.5 s:
    ``protocol.learn_bare_hand``, one reach ``protocol._hand_reach`` (sec. 5, first experiment;
