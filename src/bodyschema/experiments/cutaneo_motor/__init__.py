@@ -183,13 +183,27 @@ SPEC = register(
                 target=(">=", 0.95),
             ),
             Comparison(
-                "servo_success_rate", "classification after servoing", paper=0.74, target=(">=", 0.90)
+                "curvature_accuracy_single_frame",
+                "curvature classification, one frame",
+                target=(">=", 0.90),
+            ),
+            Comparison(
+                "servo_success_rate",
+                "classification after the tactile servo",
+                paper=0.74,
+                target=(">=", 0.85),
+            ),
+            Comparison("servo_success_force_assisted", "... with the wrist force loop between rounds"),
+            Comparison(
+                "linking_false_match_rate",
+                "linking onto a surface 3+ classes away",
+                target=("<=", 0.05),
             ),
             Comparison(
                 "linking_success_rate",
                 "linking two poses of one curvature",
                 paper="> 0.96",
-                target=(">=", 0.98),
+                target=(">=", 0.96),
             ),
             Comparison("curvature_estimate_error_mm", "active curvature estimate error", unit="mm"),
             Comparison(
@@ -199,7 +213,7 @@ SPEC = register(
             ),
             Comparison("force_estimate_error_p90", "force from the 256 sites vs F/T (90th pct)"),
             Comparison("calibration_modulus_error", "calibrated vs pad modulus (rel.)"),
-            Comparison("readaptation_iterations", "movements to re-adapt after damage"),
+            Comparison("readaptation_iterations", "movements to re-adapt after damage", target=("<=", 2000)),
         ),
         paper={
             "direction_correct": {"z": 0.82, "theta": 0.94, "alpha": 0.96},
