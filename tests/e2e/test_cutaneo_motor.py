@@ -62,6 +62,8 @@ def test_quick_run_writes_every_metric(quick_run: tuple[dict, Path]) -> None:
     # F/T sensor on every later touch; after the damage it fails, as it should
     assert m["force_estimate_error"] < 0.05 and m["force_estimate_error_p90"] < 0.2
     assert m["force_estimate_error_damaged"] > 0.15
+    # the pad's contact against the thin-layer (Winkler) formulas: width and peak pressure
+    assert m["contact_model_error"]["width"] < 0.05 and m["contact_model_error"]["peak_pressure"] < 0.05
     assert m["calibration_modulus_error"] < 0.02
     assert "readaptation_iterations" in m
     assert doc["sim_time_s"] > 0 and doc["wall_time_s"] > 0

@@ -212,6 +212,10 @@ SPEC = register(
                 target=("<=", 0.05),
             ),
             Comparison("force_estimate_error_p90", "force from the 256 sites vs F/T (90th pct)"),
+            Comparison("contact_model_error.width", "pad contact width vs thin-layer theory (median rel.)"),
+            Comparison(
+                "contact_model_error.peak_pressure", "pad peak pressure vs thin-layer theory (median rel.)"
+            ),
             Comparison("calibration_modulus_error", "calibrated vs pad modulus (rel.)"),
             Comparison("readaptation_iterations", "movements to re-adapt after damage", target=("<=", 2000)),
         ),

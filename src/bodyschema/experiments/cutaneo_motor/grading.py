@@ -33,6 +33,8 @@ __all__ = [
     "calibration_error",
     "noise_free_changes",
     "noise_floor",
+    "thin_layer_contact",
+    "contact_model_errors",
 ]
 
 
@@ -121,3 +123,60 @@ def noise_floor(measured: np.ndarray, noise_free: np.ndarray) -> np.ndarray:
     """
     diff = np.asarray(measured, dtype=float) - np.asarray(noise_free, dtype=float)
     return np.nanstd(diff, axis=0)
+
+
+def thin_layer_contact(force: float, modulus: float, r_u: float, r_v: float) -> tuple[float, float, float]:
+    """Contact of a curved body on a thin elastic layer (Winkler foundation), from the force.
+
+    The thin-layer limit of contact mechanics (K. L. Johnson, *Contact Mechanics*, 1985, s. 5.9:
+    a layer thin against the contact acts as a Winkler foundation of modulus k = E'/t): with the
+    gap ``u^2 / 2 r_u + v^2 / 2 r_v`` pressed ``delta`` deep the pressure is ``k (delta - gap)``
+    over an ellipse of semi-axes ``a_i = sqrt(2 r_i delta)``, so ``F = pi k delta^2 sqrt(r_u r_v)``
+    and the peak pressure is ``p0 = k delta``.
+
+    Args:
+        force: Normal force, N.
+        modulus: Foundation modulus k, Pa/m.
+        r_u: Radius of the relative curvature across the finger, m.
+        r_v: Radius of the relative curvature along the finger, m.
+
+    Returns:
+        ``(a_u, a_v, p0)``: the semi-axes (m) and the peak pressure (Pa).
+    """
+    delta = np.sqrt(force / (np.pi * modulus * np.sqrt(r_u * r_v)))
+    return float(np.sqrt(2 * r_u * delta)), float(np.sqrt(2 * r_v * delta)), float(modulus * delta)
+
+
+def contact_model_errors(
+    presses: dict[str, np.ndarray],
+    grid_u: np.ndarray,
+    grid_v: np.ndarray,
+    modulus: float,
+    pad_radii: tuple[float, float],
+) -> dict[str, float]:
+    """The pad's contact against :func:`thin_layer_contact` on the standard presses of the cones.
+
+    A cone at the standard pose is locally a cylinder lying across the finger: along the finger
+    (v) the relative curvature is ``1/R + 1/R_pad_y``, across it (u) the pad's own ``1/R_pad_x``.
+    Measured from each press's penetration field (the pad's true modulus times the overlap) with the
+    F/T reading as the force: the contact half width along v from the pressure's second moment
+    (``a_v = sqrt(6 <v^2>)`` for the paraboloid pressure of a Winkler contact) and the peak pressure.
+
+    Returns:
+        Median relative errors ``{"width", "peak_pressure"}`` over the presses.
+    """
+    vv = np.meshgrid(grid_u, grid_v)[1]
+    r_pad_u, r_pad_v = pad_radii
+    width, peak = [], []
+    for pen, radius, force in zip(presses["fields"], presses["radii"], presses["forces"], strict=True):
+        p = modulus * np.maximum(pen, 0.0)
+        if not p.sum() > 0 or not force > 0:
+            continue
+        vc = float((p * vv).sum() / p.sum())
+        a_v = float(np.sqrt(6.0 * (p * (vv - vc) ** 2).sum() / p.sum()))
+        _, a_theory, p0 = thin_layer_contact(
+            float(force), modulus, r_pad_u, 1.0 / (1.0 / radius + 1.0 / r_pad_v)
+        )
+        width.append(abs(a_v / a_theory - 1.0))
+        peak.append(abs(float(p.max()) / p0 - 1.0))
+    return {"width": float(np.median(width)), "peak_pressure": float(np.median(peak))}

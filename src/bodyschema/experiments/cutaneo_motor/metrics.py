@@ -124,6 +124,12 @@ def _curvature(
             cv["predicted_single"], cv["test"]["labels"]
         )
     metrics["classifier_initialisations"] = cv["attempts"]
+    if rec.pad_grid is not None and "forces" in cv["test"]:
+        pad = cfg.finger.pad
+        grid_u, grid_v = rec.pad_grid
+        metrics["contact_model_error"] = grading.contact_model_errors(
+            cv["test"], grid_u, grid_v, pad.modulus, (pad.radius_x, pad.radius_y)
+        )
     series["curvature"] = {
         "radii": cv["test"]["radii"],
         "labels": cv["test"]["labels"],

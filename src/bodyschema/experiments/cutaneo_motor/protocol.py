@@ -179,7 +179,7 @@ def standard_patterns(setup: Setup, stream: str, per_class: int) -> dict[str, np
     cfg = setup.cfg
     rng = setup.streams[stream]
     edges = class_edges(*cfg.radius_range, cfg.curvature.n_classes)
-    pats, labels, radii, fields = [], [], [], []
+    pats, labels, radii, fields, forces = [], [], [], [], []
     for k in range(len(edges) - 1):
         lo, hi = edges[k], edges[k + 1]
         for _ in range(per_class):
@@ -189,10 +189,12 @@ def standard_patterns(setup: Setup, stream: str, per_class: int) -> dict[str, np
             labels.append(k)
             radii.append(r)
             fields.append(setup.finger.penetration_field())
+            forces.append(t.force_ft)
     return {
         "patterns": np.array(pats),
         "labels": np.array(labels),
         "radii": np.array(radii),
+        "forces": np.array(forces),
         "fields": np.array(fields),
     }
 
@@ -416,6 +418,7 @@ def execute(cfg: CutaneoMotorConfig, seed: int, ctx: RunContext) -> Records:
     finally:
         setup.finger.close()
     records.features = setup.toucher.features
+    records.pad_grid = (setup.finger.grid_u, setup.finger.grid_v)
     records.modulus = float(setup.array.modulus)
     records.frames += int(setup.array.frames_read)
     records.robot_time = setup.toucher.rig.robot_time

@@ -33,6 +33,7 @@ class Records:
     sensor_intact: TactileArray | None = None
     features: ArrayFeatures | None = None
     per_damage: dict[str, Any] = field(default_factory=dict)
+    pad_grid: tuple[np.ndarray, np.ndarray] | None = None
     modulus: float = float("nan")
     frames: int = 0
     robot_time: float = 0.0
