@@ -105,8 +105,9 @@ def _md(groups: Mapping[tuple[str, str], list[RunResult]], root: Path) -> str:
         if spec:
             lines += [spec.summary, ""]
         lines += [_timing(runs), ""]
-        if provenance_note(runs):
-            lines += [provenance_note(runs), ""]
+        note = provenance_note(runs)
+        if note:
+            lines += [note, ""]
         lines += [comparison_table(comparison_rows(runs)).markdown()]
         lines += ["", "Commands:", ""]
         lines += [f"- `{r.command}`" for r in runs if r.command]
@@ -142,8 +143,9 @@ def _html(groups: Mapping[tuple[str, str], list[RunResult]], root: Path) -> str:
         if spec:
             out.append(f"<p>{e(spec.summary)}</p>")
         out.append(f"<p>{e(_timing(runs))}</p>")
-        if provenance_note(runs):
-            out.append(f"<p class='FAIL'>{e(provenance_note(runs))}</p>")
+        note = provenance_note(runs)
+        if note:
+            out.append(f"<p class='FAIL'>{e(note)}</p>")
         out.append(comparison_table(comparison_rows(runs)).html())
         out.append("<p>Commands:</p><ul>")
         out += [f"<li><code>{e(r.command)}</code></li>" for r in runs if r.command]

@@ -23,7 +23,7 @@ import json
 import os
 import re
 import shutil
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from bodyschema.errors import InputError
@@ -34,6 +34,8 @@ __all__ = [
     "staging_folder",
     "lock_path",
     "folder_lock",
+    "exclusive_lock",
+    "discard",
     "move_aside",
     "read_fingerprint",
     "ensure_writable",
@@ -101,28 +103,41 @@ def ensure_writable(folder: str | os.PathLike[str]) -> Path:
 
 
 @contextlib.contextmanager
-def folder_lock(folder: str | os.PathLike[str]) -> Iterator[None]:
-    """Hold the write lock of run folder ``folder`` for the ``with`` block.
+def exclusive_lock(
+    path: str | os.PathLike[str], busy: Callable[[str], Exception], remove: bool = False
+) -> Iterator[None]:
+    """Hold an exclusive ``fcntl.flock`` on the file ``path`` for the ``with`` block.
+
+    The file records the holder (``process N``). With ``remove`` it is deleted on release; a lock
+    taken on a file that another process deleted meanwhile is taken again on the new file, so two
+    processes never both hold the lock.
 
     Raises:
-        RunLockedError: If another live process holds it.
+        Exception: ``busy(holder)`` when another live process holds it.
         OutputError: If the lock file cannot be created.
     """
-    path = lock_path(folder)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fh = open(path, "a+")  # noqa: SIM115 - held for the block
-    except OSError as exc:
-        raise write_error(path.parent, exc) from None
-    with fh:
+    path = Path(path)
+    while True:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fh = open(path, "a+")  # noqa: SIM115 - held for the block
+        except OSError as exc:
+            raise write_error(path.parent, exc) from None
         try:
             fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             fh.seek(0)
             holder = fh.read().strip() or "another process"
-            raise RunLockedError(
-                f"{folder}: {holder} is writing this run right now; wait for it or use another --out"
-            ) from None
+            fh.close()
+            raise busy(holder) from None
+        try:
+            same = os.stat(path).st_ino == os.fstat(fh.fileno()).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        fh.close()  # the holder removed this file as we opened it: lock the current one
+    with fh:
         try:
             fh.seek(0)
             fh.truncate()
@@ -130,9 +145,26 @@ def folder_lock(folder: str | os.PathLike[str]) -> Iterator[None]:
             fh.flush()
             yield
         finally:
+            if remove:
+                with contextlib.suppress(OSError):
+                    path.unlink()
             fcntl.flock(fh, fcntl.LOCK_UN)
-            with contextlib.suppress(OSError):
-                path.unlink()
+
+
+def folder_lock(folder: str | os.PathLike[str]) -> contextlib.AbstractContextManager[None]:
+    """Hold the write lock of run folder ``folder`` for the ``with`` block.
+
+    Raises:
+        RunLockedError: If another live process holds it.
+        OutputError: If the lock file cannot be created.
+    """
+
+    def busy(holder: str) -> Exception:
+        return RunLockedError(
+            f"{folder}: {holder} is writing this run right now; wait for it or use another --out"
+        )
+
+    return exclusive_lock(lock_path(folder), busy, remove=True)
 
 
 def read_fingerprint(folder: str | os.PathLike[str]) -> str:

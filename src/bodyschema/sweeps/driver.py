@@ -20,13 +20,11 @@ leaves complete cells and hidden staging folders only, and its local workers exi
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import json
-import shutil
 import sys
 import time
 from collections import deque
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -35,7 +33,7 @@ from bodyschema.errors import InputError
 from bodyschema.experiments import registry
 from bodyschema.plots.sweep import sweep_figures
 from bodyschema.results import atomic_write_text, is_complete
-from bodyschema.results.store import read_fingerprint, staging_folder
+from bodyschema.results.store import discard, exclusive_lock, read_fingerprint, staging_folder
 from bodyschema.results.sweep import Cell, find_sweeps, manifest_path
 from bodyschema.sweeps.aggregate import write_tables
 from bodyschema.sweeps.backends import Backend, WorkerLost, make_backend
@@ -96,21 +94,15 @@ def pending_cells(plan: SweepPlan, keep_stale: bool = False) -> list[Cell]:
     return [c for c in plan.cells if cell_state(plan, c) not in keep]
 
 
-@contextlib.contextmanager
-def _lock(folder: Path) -> Iterator[None]:
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / ".sweep.lock"
-    with open(path, "a+") as fh:
-        try:
-            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            raise InputError(
-                f"{folder}: another sweep is writing here right now; wait for it or use another --out"
-            ) from None
-        try:
-            yield
-        finally:
-            fcntl.flock(fh, fcntl.LOCK_UN)
+def _lock(folder: Path) -> contextlib.AbstractContextManager[None]:
+    """One driver per sweep folder (``DIR/<experiment>/.sweep.lock``)."""
+
+    def busy(holder: str) -> Exception:
+        return InputError(
+            f"{folder}: another sweep is writing here right now; wait for it or use another --out"
+        )
+
+    return exclusive_lock(folder / ".sweep.lock", busy)
 
 
 def _write_manifest(plan: SweepPlan, failures: list[Failure], backend: str, state: str) -> None:
@@ -212,7 +204,7 @@ def run_sweep(
             raise
         finally:
             for task in inflight.values():  # stopped workers leave only staging folders
-                shutil.rmtree(staging_folder(task.folder), ignore_errors=True)
+                discard(staging_folder(task.folder))
             state = "interrupted" if interrupted or inflight else "done"
             _write_manifest(plan, outcome.failures, be.name, state)
             _finish(plan, outcome)
@@ -232,7 +224,7 @@ def _tasks(plan: SweepPlan, outcome: SweepOutcome, keep_stale: bool) -> list[Cel
             outcome.kept_stale += state == "stale"
             continue
         outcome.stale += state == "stale"
-        shutil.rmtree(staging_folder(folder), ignore_errors=True)
+        discard(staging_folder(folder))
         todo.append(
             CellTask(
                 index=idx,
