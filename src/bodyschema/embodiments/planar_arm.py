@@ -104,7 +104,9 @@ from bodyschema.embodiments.planar_arm_mjcf import (
     SITE_NAMES,
     PlanarArmConfig,
     fill_template,
+    geom_names,
 )
+from bodyschema.embodiments.planar_arm_tools import TOOL_GEOMS
 from bodyschema.errors import InputError, SensorError
 from bodyschema.sensors import check_finite
 from bodyschema.sensors.camera import Camera
@@ -192,18 +194,18 @@ class PlanarArm(MujocoBody):
                 for n in ("touch_a", "touch_b")
             ]
         )
-        self._geom = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n) for n in GEOM_NAMES}
+        self._geom = {
+            n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n) for n in geom_names(cfg.tool_shape)
+        }
         self._geom_name = {v: k for k, v in self._geom.items()}
         self._target_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "target")
         self._target_mocap = int(m.body_mocapid[self._target_body])
         self._calib_mocap = int(m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "calibration")])
         self._board_mocap = int(m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "board")])
         self._target_geoms = {self._geom["target_body"]}
-        self._stick_bits = (
-            int(m.geom_contype[self._geom["stick"]]),
-            int(m.geom_conaffinity[self._geom["stick"]]),
-        )
-        self._stick_rgba = m.geom_rgba[self._geom["stick"]].copy()
+        self._tool_geoms = [self._geom[g] for g in TOOL_GEOMS[cfg.tool_shape]]
+        self._stick_bits = [(int(m.geom_contype[g]), int(m.geom_conaffinity[g])) for g in self._tool_geoms]
+        self._stick_rgba = [m.geom_rgba[g].copy() for g in self._tool_geoms]
         self._tip_rgba = m.geom_rgba[self._geom["tip_marker"]].copy()
         self.joint_limits = np.array(
             [m.jnt_range[self._jnt["shoulder"]], m.jnt_range[self._jnt["elbow"]]], dtype=float
@@ -343,16 +345,11 @@ class PlanarArm(MujocoBody):
 
         A removed stick neither collides nor renders (its small mass stays on the palm).
         """
-        g, t = self._geom["stick"], self._geom["tip_marker"]
-        if held:
-            self.model.geom_contype[g], self.model.geom_conaffinity[g] = self._stick_bits
-            self.model.geom_rgba[g] = self._stick_rgba
-            self.model.geom_rgba[t] = self._tip_rgba
-        else:
-            self.model.geom_contype[g] = 0
-            self.model.geom_conaffinity[g] = 0
-            self.model.geom_rgba[g, 3] = 0.0
-            self.model.geom_rgba[t, 3] = 0.0
+        t = self._geom["tip_marker"]
+        for g, bits, rgba in zip(self._tool_geoms, self._stick_bits, self._stick_rgba, strict=True):
+            self.model.geom_contype[g], self.model.geom_conaffinity[g] = bits if held else (0, 0)
+            self.model.geom_rgba[g] = rgba if held else (*rgba[:3], 0.0)
+        self.model.geom_rgba[t] = self._tip_rgba if held else (*self._tip_rgba[:3], 0.0)
         self._has_stick = bool(held)
 
     @property
@@ -436,6 +433,35 @@ class PlanarArm(MujocoBody):
             "stick_tip": d.sensordata[self._sensor["tip_pos"]][:2].copy(),
             "target": d.mocap_pos[self._target_mocap][:2].copy(),
         }
+
+    def true_jacobians(self, thetas: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """MuJoCo's Jacobians of the hand point and the tool's working end (``mj_jacSite``) at postures.
+
+        Simulator truth, for grading only: the theory of a tool's ``J_c = J_h^-1 J_s`` from its
+        geometry. Computed on a scratch copy of the state with the palm's spring at rest; the robot's
+        own state is untouched.
+
+        Args:
+            thetas: Joint angles (theta1, theta2), shape (N, 2), rad.
+
+        Returns:
+            ``(J_h, J_s)``, each shape (N, 2, 2), m/rad: d(x, y) / d(theta1, theta2) of the sites
+            ``hand`` and ``stick_tip``.
+        """
+        th = np.asarray(thetas, dtype=float).reshape(-1, 2)
+        m, d = self.model, mujoco.MjData(self.model)
+        sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, n) for n in ("hand", "stick_tip")]
+        out = np.zeros((2, len(th), 2, 2))
+        jacp = np.zeros((3, m.nv))
+        for i, q in enumerate(th):
+            d.qpos[:] = m.qpos0
+            d.qpos[self._qadr] = q
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            for k, sid in enumerate(sites):
+                mujoco.mj_jacSite(m, d, jacp, None, sid)
+                out[k, i] = jacp[:2][:, self._dadr]
+        return out[0], out[1]
 
     def camera_frame(self) -> np.ndarray:
         """The overhead camera's RGB frame through its lens, shape (cam_height, cam_width, 3), uint8."""

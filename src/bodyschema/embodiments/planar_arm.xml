@@ -93,12 +93,12 @@
           <geom name="hand_marker" class="marker" pos="$palm_len 0 $marker_dz"
                 size="$hand_marker_radius 0.0005" rgba="$hand_rgba"/>
 
-          <!-- the stick, collinear with the forearm, from the hand point to its tip point -->
-          <geom name="stick" type="capsule" fromto="$palm_len 0 0 $tip_x 0 0" size="$stick_radius"
-                contype="1" conaffinity="1" rgba="0.55 0.35 0.15 1" density="$stick_density"
-                friction="$friction 0.005 0.0001"/>
-          <site name="stick_tip" pos="$tip_x 0 0" size="0.002"/>
-          <geom name="tip_marker" class="marker" pos="$tip_x 0 $marker_dz"
+          <!-- the tool (tool_shape): a straight stick collinear with the forearm, a stick bent
+               part-way, or a rake (a shaft with a crossbar head); its working end is the site
+               stick_tip and carries the tip marker -->
+$tool_geoms
+          <site name="stick_tip" pos="$tip_x $tip_y 0" size="0.002"/>
+          <geom name="tip_marker" class="marker" pos="$tip_x $tip_y $marker_dz"
                 size="$tip_marker_radius 0.0005" rgba="$tip_rgba"/>
         </body>
       </body>

@@ -11,11 +11,12 @@ from __future__ import annotations
 import math
 import string
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import Field, ValidationInfo, field_validator
 
 from bodyschema.config import Config, param
+from bodyschema.embodiments.planar_arm_tools import TOOL_GEOMS, tool_geoms_xml
 from bodyschema.errors import ConfigError
 
 __all__ = [
@@ -32,6 +33,7 @@ __all__ = [
     "MARKER_DZ",
     "BOARD_PATTERN",
     "BOARD_SQUARE_M",
+    "geom_names",
 ]
 
 TEMPLATE = Path(__file__).with_name("planar_arm.xml")
@@ -59,6 +61,14 @@ GEOM_NAMES = (
 )
 JOINT_NAMES = ("shoulder", "elbow", "wrist_spring")
 ACTUATOR_NAMES = ("shoulder_servo", "elbow_servo")
+
+
+def geom_names(shape: str = "straight") -> tuple[str, ...]:
+    """Every geom of the MJCF built with ``tool_shape=shape``: :data:`GEOM_NAMES` (the straight stick's
+    robot) and the tool's other parts (:data:`~.planar_arm_tools.TOOL_GEOMS`)."""
+    return GEOM_NAMES + tuple(g for g in TOOL_GEOMS[shape] if g not in GEOM_NAMES)
+
+
 SENSOR_NAMES = ("touch_a", "touch_b", "shoulder_pos", "elbow_pos", "wrist_pos", "hand_pos", "tip_pos")
 SITE_NAMES = ("switch_a", "switch_b", "hand", "stick_tip")
 
@@ -134,7 +144,29 @@ class PlanarArmConfig(Config):
         gt=0,
         le=0.4,
     )
-    stick_radius: float = param(0.004, unit="m", doc="stick radius", gt=0, le=0.02)
+    stick_radius: float = param(0.004, unit="m", doc="stick radius (every part of the tool)", gt=0, le=0.02)
+    tool_shape: Literal["straight", "bent", "rake"] = param(
+        "straight",
+        doc="the held tool (embodiments.planar_arm_tools): 'straight', a stick collinear with the forearm "
+        "(the paper's); 'bent', a stick whose second half turns by tool_bend_deg; 'rake', a straight "
+        "shaft with a crossbar head rake_width across, its working end the head's centre; as tool.shape",
+    )
+    tool_bend_deg: float = param(
+        45.0,
+        unit="deg",
+        doc="turn of the bent tool's second half from its first, counter-clockwise seen from above "
+        "(towards the forearm's left); as tool.bend_deg; -120..120 deg: beyond, the end folds back "
+        "onto the shaft",
+        ge=-120,
+        le=120,
+    )
+    rake_width: float = param(
+        0.05,
+        unit="m",
+        doc="length of the rake's crossbar head, across the shaft; as tool.rake_width; 1-15 cm",
+        ge=0.01,
+        le=0.15,
+    )
     stick_density: float = param(
         400.0,
         unit="kg/m^3",
@@ -303,6 +335,21 @@ class PlanarArmConfig(Config):
         return r
 
 
+def _tool(cfg: PlanarArmConfig) -> dict[str, object]:
+    """The template's tool fields: the tool's geoms and its working end in the palm frame."""
+    xml, tip_x, tip_y = tool_geoms_xml(
+        cfg.tool_shape,
+        hand_x=_PALM_LEN,
+        length=cfg.stick_length,
+        bend_deg=cfg.tool_bend_deg,
+        rake_width=cfg.rake_width,
+        radius=cfg.stick_radius,
+        density=cfg.stick_density,
+        friction=cfg.friction,
+    )
+    return {"tool_geoms": xml, "tip_x": f"{tip_x:.6f}", "tip_y": f"{tip_y:.6f}"}
+
+
 def fill_template(cfg: PlanarArmConfig) -> str:
     """The MJCF of the robot and its scene: ``planar_arm.xml`` with ``cfg``'s values filled in.
 
@@ -360,9 +407,7 @@ def fill_template(cfg: PlanarArmConfig) -> str:
         "marker_dz": MARKER_DZ,
         "hand_marker_radius": 0.7 * cfg.hand_radius,
         "hand_rgba": _rgba("hand"),
-        "tip_x": _PALM_LEN + cfg.stick_length,
-        "stick_radius": cfg.stick_radius,
-        "stick_density": cfg.stick_density,
+        **_tool(cfg),
         "tip_marker_radius": 0.005,
         "tip_rgba": _rgba("stick_tip"),
         "target_x": cfg.target_xy[0],
