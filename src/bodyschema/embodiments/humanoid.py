@@ -55,6 +55,7 @@ from bodyschema.embodiments.humanoid_scene import (
     OBJECT_HALF_HEIGHT,
     OBJECTS,
     ROBOT_ARM,
+    ROBOT_ARMS,
     ROBOT_BASE,
     SHOULDER_OFFSET,
     SIDES,
@@ -65,6 +66,7 @@ from bodyschema.embodiments.humanoid_scene import (
     SceneConfig,
     scene_xml,
 )
+from bodyschema.embodiments.person import PersonBody
 from bodyschema.errors import ConfigError, UnknownNameError
 from bodyschema.sensors.camera import Camera
 
@@ -165,9 +167,11 @@ class Humanoid(MujocoBody):
         sleeve_rgba: The demonstrator's sleeve (upper arm, forearm) colour.
         scene: Lighting, table and distractor (:class:`SceneConfig`; the flat default by default).
         rng: Generator of the camera's sensor noise (needed when ``camera.noise_std > 0``).
+        demonstrator: ``"twin"`` (arm ``"human"``, built like the robot's) or ``"person"``: a body of its
+            own, ``self.person`` (:class:`PersonBody`), ``"human"`` in ``shoulder`` and contacts.
 
     Raises:
-        ConfigError: For an unknown side or a bad colour.
+        ConfigError: For an unknown side or demonstrator, or a bad colour.
     """
 
     camera_name = "head_cam"
@@ -181,6 +185,7 @@ class Humanoid(MujocoBody):
         sleeve_rgba: tuple[float, ...] | list[float] = SLEEVE_RGBA,
         scene: SceneConfig | None = None,
         rng: np.random.Generator | None = None,
+        demonstrator: str = "twin",
     ) -> None:
         cam = camera if camera is not None else HeadCameraConfig()
         self.width, self.height, self.side = int(cam.width), int(cam.height), side
@@ -188,36 +193,39 @@ class Humanoid(MujocoBody):
         if cam.noise_std > 0 and rng is None:
             raise ConfigError("camera.noise_std > 0 needs a noise generator: pass rng= to the Humanoid")
         xml, self._human_base, self.human_yaw = scene_xml(
-            self.width, self.height, cam.fovy, side, human_rgba, sleeve_rgba, scene or SceneConfig()
+            self.width, self.height, cam.fovy, side, human_rgba, sleeve_rgba, scene, demonstrator
         )
         self.model = load_model(xml)
         self.data = mujoco.MjData(self.model)
         m = self.model
-        self._jnt = {a: [m.joint(f"{a}_{j}").id for j in ("yaw", "pitch", "elbow", "wrist")] for a in ARMS}
+        self.arms = ARMS if demonstrator == "twin" else ROBOT_ARMS
+        person = demonstrator != "twin"
+        self.person = PersonBody(m, self.data, self._human_base, self.human_yaw) if person else None
+        joints = ("yaw", "pitch", "elbow", "wrist")
+        self._jnt = {a: [m.joint(f"{a}_{j}").id for j in joints] for a in self.arms}
         self._qadr = {a: np.array([m.jnt_qposadr[j] for j in ids]) for a, ids in self._jnt.items()}
         self._dadr = {a: np.array([m.jnt_dofadr[j] for j in ids]) for a, ids in self._jnt.items()}
-        self._fq = {a: np.array([m.jnt_qposadr[m.joint(f"{a}_f{s}").id] for s in "ab"]) for a in ARMS}
-        self._fd = {a: np.array([m.jnt_dofadr[m.joint(f"{a}_f{s}").id] for s in "ab"]) for a in ARMS}
+        self._fq = {a: np.array([m.jnt_qposadr[m.joint(f"{a}_f{s}").id] for s in "ab"]) for a in self.arms}
+        self._fd = {a: np.array([m.jnt_dofadr[m.joint(f"{a}_f{s}").id] for s in "ab"]) for a in self.arms}
         self._act = {
-            a: np.array([m.actuator(f"{a}_{j}_servo").id for j in ("yaw", "pitch", "elbow", "wrist")])
-            for a in ARMS
+            a: np.array([m.actuator(f"{a}_{j}_servo").id for j in joints]) for a in self.arms
         }
-        self._fact = {a: np.array([m.actuator(f"{a}_f{s}_servo").id for s in "ab"]) for a in ARMS}
+        self._fact = {a: np.array([m.actuator(f"{a}_f{s}_servo").id for s in "ab"]) for a in self.arms}
         self._touch = {
             a: np.array([m.sensor_adr[m.sensor(f"{a}_T{i}{j}").id] for i in range(2) for j in range(3)])
-            for a in ARMS
+            for a in self.arms
         }
-        self._grasp_site = {a: m.site(f"{a}_grasp").id for a in ARMS}
+        self._grasp_site = {a: m.site(f"{a}_grasp").id for a in self.arms}
         self._obj_body = {k: m.body(f"{k}_body").id for k in OBJECTS}
         self._obj_geom = {k: m.geom(k).id for k in OBJECTS}
         self._obj_qadr = {k: m.jnt_qposadr[m.joint(f"{k}_free").id] for k in OBJECTS}
         self._obj_dadr = {k: m.jnt_dofadr[m.joint(f"{k}_free").id] for k in OBJECTS}
         self._table_geom = m.geom("table").id
-        self._finger_geoms = {a: {m.geom(f"{a}_fga").id, m.geom(f"{a}_fgb").id} for a in ARMS}
-        self._hand_geoms = {a: self._finger_geoms[a] | {m.geom(f"{a}_palm").id} for a in ARMS}
+        self._finger_geoms = {a: {m.geom(f"{a}_fga").id, m.geom(f"{a}_fgb").id} for a in self.arms}
+        self._hand_geoms = {a: self._finger_geoms[a] | {m.geom(f"{a}_palm").id} for a in self.arms}
         # ground-truth label of every geom: 1 robot, 2 human, 3+k object k, 0 scene
         robot_root = m.body("robot").id
-        human_root = m.body("human").id
+        human_root = m.body("human" if self.person is None else "person").id
         self._geom_label = np.zeros(m.ngeom, dtype=np.int32)
         for g in range(m.ngeom):
             b = m.geom_bodyid[g]
@@ -236,14 +244,15 @@ class Humanoid(MujocoBody):
     # ------------------------------------------------------------------ geometry
     def shoulder(self, arm: str) -> tuple[np.ndarray, float]:
         """World position of ``arm``'s shoulder [m] and the heading of its forward axis [rad]."""
-        self._check_arm(arm)
-        if arm == "human":
+        if arm == "human":  # the twin's shoulder, or the person's root
             return self._human_base.copy(), self.human_yaw
+        self._check_arm(arm)
         return ROBOT_BASE + SHOULDER_OFFSET[arm], 0.0
 
     def body_position(self, arm: str) -> np.ndarray:
         """World position of the body ``arm`` belongs to [m]: the robot's base or the human's shoulder."""
-        self._check_arm(arm)
+        if arm != "human":
+            self._check_arm(arm)
         return self._human_base.copy() if arm == "human" else ROBOT_BASE.copy()
 
     def geometry(self, arm: str) -> ArmGeometry:
@@ -314,7 +323,9 @@ class Humanoid(MujocoBody):
         """
         mujoco.mj_resetData(self.model, self.data)
         d = self.data
-        for a in ARMS:
+        if self.person is not None:
+            self.person.reset()
+        for a in self.arms:
             q = self.home(a) if not arms or a not in arms else np.asarray(arms[a], float)
             d.qpos[self._qadr[a]] = q
             d.ctrl[self._act[a]] = q
@@ -423,7 +434,9 @@ class Humanoid(MujocoBody):
             other = c.geom2 if c.geom1 == g else c.geom1
             if other == self._table_geom:
                 out.add("table")
-            for a in ARMS:
+            if self.person is not None:
+                out |= self.person.contact_labels(other)
+            for a in self.arms:
                 if other in self._finger_geoms[a]:
                     out.add(f"{a}_finger_{'a' if self.model.geom(other).name.endswith('a') else 'b'}")
                 if other in self._hand_geoms[a]:
@@ -433,7 +446,7 @@ class Humanoid(MujocoBody):
     def holder(self, name: str) -> str | None:
         """The arm holding object ``name`` (both fingers in contact, object off the table), else None."""
         c = self.object_contacts(name)
-        for a in ARMS:
+        for a in ARMS:  # the person's hands are "human" too (PersonBody.contact_labels)
             if f"{a}_finger_a" in c and f"{a}_finger_b" in c and "table" not in c:
                 return a
         return None
@@ -475,10 +488,9 @@ class Humanoid(MujocoBody):
         return np.stack([u, v], axis=1)
 
     # ------------------------------------------------------------------ helpers
-    @staticmethod
-    def _check_arm(arm: str) -> str:
-        if arm not in ARMS:
-            raise UnknownNameError(f"unknown arm {arm!r}; expected one of {list(ARMS)}")
+    def _check_arm(self, arm: str) -> str:
+        if arm not in self.arms:
+            raise UnknownNameError(f"unknown arm {arm!r}; expected one of {list(self.arms)}")
         return arm
 
     @staticmethod

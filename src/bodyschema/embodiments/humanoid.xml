@@ -28,7 +28,7 @@
     </default>
     <default class="taxel">
       <site type="box" size="0.0085 0.012 0.021" rgba="0 0 0 0"/>
-    </default>
+    </default>{person_defaults}
   </default>
 
   <worldbody>
@@ -47,12 +47,8 @@
       {robot_arms}
     </body>
 
-    <!-- the human demonstrator: shoulder on the other side of the table -->
-    <body name="human" pos="{human_pos}" euler="0 0 {human_yaw}">
-      <geom name="human_torso" type="box" pos="-0.1 -0.08 -0.15" size="0.06 0.16 0.25" rgba="{sleeve_rgba}"
-            contype="0" conaffinity="0"/>
-      {human_arm}
-    </body>
+    <!-- the demonstrator, on the other side of the table -->
+{demonstrator}
 
     {objects}
   </worldbody>

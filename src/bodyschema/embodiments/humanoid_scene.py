@@ -19,10 +19,13 @@ from typing import Literal
 import numpy as np
 
 from bodyschema.config import Config, param
+from bodyschema.embodiments.person_mjcf import PERSON, person_parts
 from bodyschema.errors import ConfigError
 
 __all__ = [
     "ARMS",
+    "ROBOT_ARMS",
+    "DEMONSTRATORS",
     "OBJECTS",
     "SIDES",
     "TABLE_Z",
@@ -67,6 +70,8 @@ class SceneConfig(Config):
 _XML = Path(__file__).with_name("humanoid.xml")
 
 ARMS = ("left", "right", "human")
+ROBOT_ARMS = ("left", "right")
+DEMONSTRATORS = ("twin", "person")  # an arm built like the robot's, or a person's own body
 OBJECTS = ("ball", "box", "bottle")
 SIDES = {"opposite": 0.0, "left": 40.0, "right": -40.0}  # demonstrator azimuth about the table [deg]
 
@@ -226,6 +231,7 @@ def scene_xml(
     human_rgba: tuple[float, ...] | list[float],
     sleeve_rgba: tuple[float, ...] | list[float],
     scene: SceneConfig | None = None,
+    demonstrator: str = "twin",
 ) -> tuple[str, np.ndarray, float]:
     """The scene's MJCF for a head camera of ``width`` x ``height`` px and the demonstrator at ``side``.
 
@@ -237,15 +243,20 @@ def scene_xml(
         human_rgba: The demonstrator's hand colour (RGB or RGBA in [0, 1]).
         sleeve_rgba: The demonstrator's sleeve colour.
         scene: Lighting and distractor (the flat scene without a distractor by default).
+        demonstrator: ``"twin"`` (an arm built like the robot's, named ``"human"``) or ``"person"``
+            (a human body of its own, :mod:`bodyschema.embodiments.person_mjcf`; ``human_rgba``
+            colours its hands, skin or glove).
 
     Returns:
-        ``(xml, human_shoulder (3,) [m], human_yaw [rad])``.
+        ``(xml, base (3,) [m], yaw [rad])``: the twin's shoulder or the person's root, and its heading.
 
     Raises:
-        ConfigError: For an unknown side or a bad colour.
+        ConfigError: For an unknown side or demonstrator, or a bad colour.
     """
     if side not in SIDES:
         raise ConfigError(f"demonstrator side {side!r}: expected one of {sorted(SIDES)}")
+    if demonstrator not in DEMONSTRATORS:
+        raise ConfigError(f"demonstrator {demonstrator!r}: expected one of {list(DEMONSTRATORS)}")
     az = math.radians(SIDES[side])
     # Human shoulder: on a circle round the table centre, facing the centre; offset to its left.
     out = np.array([math.cos(az), math.sin(az)])
@@ -259,12 +270,15 @@ def scene_xml(
     )
     hand = rgba_text(human_rgba)
     sleeve = rgba_text(sleeve_rgba)
-    human_arm = _arm_xml("human", HUMAN_ARM, np.zeros(3), "link", "hfinger", sleeve, hand)
     objects = "".join(
         f'<body name="{k}_body" pos="{0.3 + 0.1 * i} 0.6 0.1"><freejoint name="{k}_free"/>'
         f"{_OBJECT_XML[k]}</body>"
         for i, k in enumerate(OBJECTS)
     )
+    look = _look(scene or SceneConfig())
+    if demonstrator == "person":
+        hpos = np.array([*(out * PERSON.torso_radius), TABLE_Z])
+    parts = _demonstrator(demonstrator, hpos, human_yaw, hand, sleeve, look)
     xml = _XML.read_text().format(
         offwidth=max(640, int(width)),
         offheight=max(480, int(height)),
@@ -272,17 +286,49 @@ def scene_xml(
         head_pos=" ".join(f"{v:.4f}" for v in HEAD),
         fovy=f"{fovy:.2f}",
         robot_arms=arms,
-        human_pos=" ".join(f"{v:.4f}" for v in hpos),
-        human_yaw=f"{human_yaw:.5f}",
-        sleeve_rgba=sleeve,
         hand_rgba=hand,
-        human_arm=human_arm,
         objects=objects,
-        actuators="\n    ".join(_actuators(a) for a in ARMS),
-        sensors="\n    ".join(_sensors(a) for a in ARMS),
-        **_look(scene or SceneConfig()),
+        **parts,
+        **look,
     )
     return xml, hpos, human_yaw
+
+
+def _demonstrator(
+    kind: str, base: np.ndarray, yaw: float, hand: str, sleeve: str, look: dict[str, str]
+) -> dict[str, str]:
+    """The template's demonstrator fields: body, defaults, actuators, sensors (person materials to look)."""
+    if kind == "twin":
+        human_arm = _arm_xml("human", HUMAN_ARM, np.zeros(3), "link", "hfinger", sleeve, hand)
+        pos = " ".join(f"{v:.4f}" for v in base)
+        return {
+            "demonstrator": _TWIN_BODY.format(pos=pos, yaw=f"{yaw:.5f}", sleeve=sleeve, arm=human_arm),
+            "person_defaults": "",
+            "actuators": "\n    ".join(_actuators(a) for a in ARMS),
+            "sensors": "\n    ".join(_sensors(a) for a in ARMS),
+        }
+    person = person_parts(base, yaw, rgba_text(HUMAN_HAND_RGBA), hand, sleeve)
+    look["assets"] = _with_materials(look["assets"], person.materials)
+    return {
+        "demonstrator": "    " + person.body,
+        "person_defaults": person.defaults,
+        "actuators": "\n    ".join([*(_actuators(a) for a in ROBOT_ARMS), person.actuators]),
+        "sensors": "\n    ".join([*(_sensors(a) for a in ROBOT_ARMS), person.sensors]),
+    }
+
+
+_TWIN_BODY = """    <body name="human" pos="{pos}" euler="0 0 {yaw}">
+      <geom name="human_torso" type="box" pos="-0.1 -0.08 -0.15" size="0.06 0.16 0.25" rgba="{sleeve}"
+            contype="0" conaffinity="0"/>
+      {arm}
+    </body>"""
+
+
+def _with_materials(assets: str, materials: str) -> str:
+    """The template's asset block with ``materials`` added (a new block if there was none)."""
+    if not assets:
+        return f"  <asset>\n{materials}  </asset>\n"
+    return assets.replace("  </asset>\n", f"{materials}  </asset>\n")
 
 
 def _look(scene: SceneConfig) -> dict[str, str]:
