@@ -37,6 +37,7 @@ __all__ = [
     "features",
     "vision_code",
     "observation_window",
+    "stream_windows",
     "touch_profile",
 ]
 
@@ -246,6 +247,57 @@ def observation_window(
     if not seen_activity:
         return None
     return start, len(de)
+
+
+def stream_windows(
+    d_e: np.ndarray,
+    activity: np.ndarray,
+    start_distance: float,
+    still_samples: int,
+    valid: np.ndarray | None = None,
+    min_samples: int = 3,
+) -> list[tuple[int, int]]:
+    """Every action window of a continuous stream, in order (onsets and ends found, not given).
+
+    An onset is a sample with activity where an effector is seen (``valid``) within
+    ``start_distance`` of the target; its window ends once the scene has been still for
+    ``still_samples`` samples (or at the stream's end), and the next onset is searched from there.
+    Windows shorter than ``min_samples`` are dropped.
+
+    Args:
+        d_e: Target-effector distance per sample (n,) (normalised; inf or NaN where unknown).
+        activity: Whether anything moved at each sample (n,) bool.
+        start_distance: ``d_e`` below which an action may start.
+        still_samples: Still samples that end an action (at least 1).
+        valid: Samples where target and effector are known (n,) bool (default: finite ``d_e``).
+        min_samples: Shortest window kept.
+
+    Returns:
+        ``[(start, stop), ...]`` sample indices, ``stop`` exclusive, non-overlapping, ascending.
+    """
+    de = np.asarray(d_e, float)
+    act = np.asarray(activity, bool)
+    if de.shape != act.shape:
+        raise InputError(f"d_e of shape {de.shape} and activity of shape {act.shape}: expected equal shapes")
+    ok = np.isfinite(de) if valid is None else (np.asarray(valid, bool) & np.isfinite(de))
+    onset = ok & (de < start_distance) & act
+    out: list[tuple[int, int]] = []
+    pos, n, need = 0, len(de), max(1, int(still_samples))
+    while pos < n:
+        cand = np.nonzero(onset[pos:])[0]
+        if len(cand) == 0:
+            break
+        start = pos + int(cand[0])
+        stop, still = n, 0
+        for i in range(start, n):
+            still = 0 if act[i] else still + 1
+            if still >= need:
+                stop = i + 1
+                break
+        if stop - start >= min_samples:
+            out.append((start, stop))
+        pos = stop
+    return out
 
 
 def touch_profile(taxels: np.ndarray) -> np.ndarray:

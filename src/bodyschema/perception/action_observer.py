@@ -34,6 +34,7 @@ from bodyschema.perception.action_features import (
     near_side,
     normalise,
     observation_window,
+    stream_windows,
     vision_code,
 )
 from bodyschema.perception.body_filter import BodySegmenter, components, hand_point
@@ -299,6 +300,31 @@ class ActionObserver:
 
     def finish(self) -> Observation:
         """Detect the action in the stream and code it."""
+        tr = self._tracks()
+        if isinstance(tr, Observation):
+            return tr
+        win = observation_window(tr.de, tr.act, self.params.start_distance, tr.still, tr.valid)
+        if win is None or win[1] - win[0] < 3:
+            tr.empty.reason = "nothing moved near the target"
+            return tr.empty
+        return self._code(tr, win)
+
+    def finish_stream(self) -> list[Observation]:
+        """Segment the whole stream into actions (:func:`stream_windows`) and code each one.
+
+        Returns:
+            One :class:`Observation` per window, in order (each with its ``window``); empty when
+            nothing started near the target.  Whether a window acted on the target is the
+            caller's judgement (:meth:`Observation.target_moved`).
+        """
+        tr = self._tracks()
+        if isinstance(tr, Observation):
+            return []
+        wins = stream_windows(tr.de, tr.act, self.params.start_distance, tr.still, tr.valid)
+        return [self._code(tr, w) for w in wins]
+
+    def _tracks(self) -> _Tracks | Observation:
+        """The filled tracks, ``d_e`` and activity of the stream, or an empty observation saying why."""
         p = self.params
         t = np.asarray(self._t)
         xt = np.asarray(self._xt, float).reshape(-1, 2)
@@ -322,24 +348,37 @@ class ActionObserver:
         ne = normalise(xe_f, self.shape)
         de = np.where(valid, np.linalg.norm(nt - ne, axis=1), np.inf)
         dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
-        win = observation_window(
-            de,
-            np.asarray(self._act),
-            p.start_distance,
-            max(1, int(round(p.still_time / max(dt, 1e-6)))),
-            valid,
-        )
-        if win is None or win[1] - win[0] < 3:
-            empty.reason = "nothing moved near the target"
-            return empty
+        still = max(1, int(round(p.still_time / max(dt, 1e-6))))
+        return _Tracks(empty, nt, ne, de, np.asarray(self._act), valid, still)
+
+    def _code(self, tr: _Tracks, win: tuple[int, int]) -> Observation:
+        """The features and vision code of the samples ``win`` of the tracks."""
+        p, e = self.params, tr.empty
         a, b = win
         points = None
         if p.sides == "approach":
-            seen = np.where(np.all(np.isfinite(xe), axis=1)[:, None], normalise(xe, self.shape), np.nan)
-            points = approach_points(seen, nt, a, p.side_radius)
-        prof = features(t[a:b], nt[a:b], ne[a:b], side, p.side_radius, points)
+            seen = np.where(
+                np.all(np.isfinite(e.effector_px), axis=1)[:, None],
+                normalise(e.effector_px, self.shape),
+                np.nan,
+            )
+            points = approach_points(seen, tr.nt, a, p.side_radius)
+        prof = features(e.t[a:b], tr.nt[a:b], tr.ne[a:b], e.side, p.side_radius, points)
         code = vision_code(prof, p.fraction, p.effector_threshold, p.side_threshold)
-        return Observation(code, prof, "", side, t, xt, xe, win, left)
+        return Observation(code, prof, "", e.side, e.t, e.target_px, e.effector_px, win, e.left_view)
+
+
+@dataclass
+class _Tracks:
+    """A stream's tracks after filling: normalised target and effector, ``d_e``, activity."""
+
+    empty: Observation
+    nt: np.ndarray
+    ne: np.ndarray
+    de: np.ndarray
+    act: np.ndarray
+    valid: np.ndarray
+    still: int
 
 
 def fill_target_track(xt: np.ndarray, shape: tuple[int, int], band: float = 6.0) -> tuple[np.ndarray, bool]:

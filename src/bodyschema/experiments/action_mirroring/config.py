@@ -199,6 +199,12 @@ class DemonstratorConfig(DemonstratorStyle):
         ge=1,
         le=200,
     )
+    kind: Literal["twin", "person"] = param(
+        "twin",
+        doc="who demonstrates: 'twin', the robot's own synergy controller on an arm like its own (a "
+        "control); 'person', a person with its own body and controller (needs "
+        "bodyschema.behaviour.person)",
+    )
     side: Literal["opposite", "left", "right"] = param(
         "opposite",
         doc="where the demonstrator stands: across the table, or 40 degrees towards the robot's left/right",

@@ -11,6 +11,8 @@ positions, MuJoCo contacts, which object is which) to grade:
   rests): *hold* = the actor's two fingers hold it off the table; *place* = an object that was held
   rests on the table, free of the actor; *take* = it rests free on the table, moved at least
   :data:`TAKE_DISTANCE` towards the actor's body (Table IV's success);
+- in a continuous stream, which windows the robot segmented were the script's demonstrations
+  (:func:`match_stream`: misses and false onsets);
 - with action babbling, the name of a babbled code for the confusion matrix: the effect its
   executions had (the robot stores and recalls babbled codes under their own names).
 """
@@ -28,7 +30,7 @@ from bodyschema.experiments.action_mirroring.session import Session
 from bodyschema.perception.body_filter import mask_iou
 from bodyschema.perception.objects import cue_channels
 
-__all__ = ["Grader", "EffectJudge", "TAKE_DISTANCE"]
+__all__ = ["Grader", "EffectJudge", "ScriptItem", "StreamGrade", "match_stream", "TAKE_DISTANCE"]
 
 TAKE_DISTANCE = 0.04  # an object moved this far towards an agent's body was taken by it [m]
 
@@ -77,6 +79,89 @@ class EffectJudge:
         return "none"
 
 
+@dataclass
+class ScriptItem:
+    """One demonstration of a stream's script (the demonstrator's plan and the scene's record).
+
+    Attributes:
+        kind: The action demonstrated.
+        t0: When the demonstrator started it, stream time [s].
+        t1: When it was over (the hand back at rest), stream time [s].
+        target: The object acted on.
+        scene: Where the object stood on the table before the action, world (2,) [m] (for a place,
+            where the demonstrator had picked it up).
+        holding: Whether the demonstrator held the object at the start.
+        effect: The action's graded effect on the object.
+        speed: The demonstrator's speed factor.
+    """
+
+    kind: str
+    t0: float
+    t1: float
+    target: str
+    scene: np.ndarray
+    holding: bool
+    effect: str
+    speed: float
+
+
+@dataclass
+class StreamGrade:
+    """Onsets graded over streams: demonstrations, those segmented, false onsets, robot time."""
+
+    demonstrations: int = 0
+    detected: int = 0
+    false_onsets: int = 0
+    minutes: float = 0.0
+
+    def add(self, items: int, matched: list[int | None], false_onsets: int, seconds: float) -> None:
+        """Add one stream's counts (``matched``: the window of each demonstration, None if missed)."""
+        self.demonstrations += items
+        self.detected += sum(m is not None for m in matched)
+        self.false_onsets += false_onsets
+        self.minutes += seconds / 60.0
+
+    def metrics(self) -> dict[str, float | int | None]:
+        """``onset_detection_rate``, ``false_onsets_per_min`` and their counts."""
+        return {
+            "onset_detection_rate": self.detected / self.demonstrations if self.demonstrations else None,
+            "false_onsets_per_min": self.false_onsets / self.minutes if self.minutes > 0 else None,
+            "demonstrations": self.demonstrations,
+            "false_onsets": self.false_onsets,
+            "stream_minutes": self.minutes,
+        }
+
+
+def match_stream(items: list[ScriptItem], windows: list[tuple[float, float]]) -> tuple[list[int | None], int]:
+    """Match the robot's action windows to the script's demonstrations by their overlap in time.
+
+    Each window goes to the demonstration it overlaps longest; a demonstration keeps the window
+    that overlaps it longest (others given to it are false onsets, as are windows that overlap no
+    demonstration).
+
+    Args:
+        items: The script's demonstrations.
+        windows: ``(start, end)`` stream times [s] of the windows the robot took for actions.
+
+    Returns:
+        ``(window index per demonstration or None (a miss), false onsets)``.
+    """
+    best: dict[int, tuple[float, int]] = {}
+    false = 0
+    for j, (a, b) in enumerate(windows):
+        lap = [min(b, it.t1) - max(a, it.t0) for it in items]
+        i = int(np.argmax(lap)) if lap else -1
+        if i < 0 or lap[i] <= 0:
+            false += 1
+            continue
+        if i in best:
+            false += 1
+            if lap[i] <= best[i][0]:
+                continue
+        best[i] = (lap[i], j)
+    return [best[i][1] if i in best else None for i in range(len(items))], false
+
+
 class Grader:
     """Grades a session's perception and actions against the simulator's ground truth.
 
@@ -93,6 +178,7 @@ class Grader:
         self.iou: list[float] = []
         self.hand_err: list[float] = []
         self._babbled: dict[str, Counter[str]] = {}
+        self.streams: dict[str, StreamGrade] = {}
 
     # ------------------------------------------------------------------ perception
     def body_iou(self, mask: np.ndarray) -> None:
@@ -158,9 +244,23 @@ class Grader:
             "out_of_view_rejected": out_view is None,
         }
 
+    # ------------------------------------------------------------------ streams
+    def match_stream(
+        self, items: list[ScriptItem], windows: list[tuple[float, float]], seconds: float, condition: str
+    ) -> list[int | None]:
+        """Grade one stream's onsets under ``condition`` (see :func:`match_stream`); the matches."""
+        matched, false = match_stream(items, windows)
+        self.streams.setdefault(condition, StreamGrade()).add(len(items), matched, false, seconds)
+        return matched
+
     # ------------------------------------------------------------------ actions
-    def judge(self, obj: str, actor: str, started_holding: bool) -> EffectJudge:
-        """Start judging an action of ``actor`` on ``obj`` (the object's position now is its start)."""
+    def judge(self, obj: str, actor: str, started_holding: bool | None = None) -> EffectJudge:
+        """Start judging an action of ``actor`` on ``obj`` (the object's position now is its start).
+
+        ``started_holding`` None: from the scene, whether ``actor`` holds ``obj`` now.
+        """
+        if started_holding is None:
+            started_holding = self.s.body.holder(obj) == actor
         return EffectJudge(self.s.body, obj, actor, started_holding)
 
     def babbled(self, label: str, effect: str) -> str:

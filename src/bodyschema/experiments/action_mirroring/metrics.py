@@ -220,6 +220,18 @@ def _trial_series(trials: list[Trial]) -> dict[str, np.ndarray]:
     }
 
 
+def _onsets(grades: Grader) -> dict[str, Any]:
+    """The default stream's onset metrics, and every condition's."""
+    by = {k: v.metrics() for k, v in grades.streams.items()}
+    default = by.get("default", {})
+    return {
+        "onset_detection_rate": default.get("onset_detection_rate"),
+        "false_onsets_per_min": default.get("false_onsets_per_min"),
+        "stream_minutes": default.get("stream_minutes"),
+        "onsets_by_condition": by,
+    }
+
+
 def result(
     seed: int,
     actions: list[str],
@@ -264,6 +276,7 @@ def result(
         "frames_rendered": session.frames,
         "robustness": how_far.summary(),
     }
+    metrics.update(_onsets(grades))
     babbled = babbled or BabblingStudy()
     final = babbled.final()
     metrics["babbling_mirroring_success_rate"] = final["rate"]

@@ -11,13 +11,13 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.behaviour.demonstrator import DemonstratorStyle, IndependentMover, demonstrator_controller
+from bodyschema.behaviour.demonstrator import IndependentMover
 from bodyschema.behaviour.synergies import SynergyController, action_code, code_text, random_code
 from bodyschema.behaviour.synergy_babbling import BabblingMove, CompanionBabbling, SynergyBabbling
-from bodyschema.embodiments.humanoid import OBJECTS, WORKSPACE
+from bodyschema.embodiments.humanoid import OBJECTS
 from bodyschema.errors import ProtocolError
 from bodyschema.experiments.action_mirroring.grading import Grader
-from bodyschema.experiments.action_mirroring.metrics import Trial, Vocabulary, profile_series
+from bodyschema.experiments.action_mirroring.metrics import Vocabulary, profile_series
 from bodyschema.experiments.action_mirroring.session import CONTROL_DT, Session
 from bodyschema.models.mirror_memory import MirrorMemory
 from bodyschema.perception.action_observer import ActionObserver
@@ -30,8 +30,8 @@ __all__ = [
     "discover_objects",
     "execute_robot",
     "build_vocabulary",
-    "demonstrate",
-    "mirror_trials",
+    "grasp_first",
+    "starts_in_hand",
     "execute_mirrored",
     "self_action",
 ]
@@ -320,8 +320,8 @@ def self_action(
         and (label == "place" or (not label and rng.random() < 0.33))
     )
     s.scene(target, rng)
-    opening = s.put_in_hand("left", target) if start_holding else None
-    judge = g.judge(target, "left", start_holding)
+    opening = grasp_first(s, g, target) if start_holding else None
+    judge = g.judge(target, "left")
     obs = s.observer(motion_rng)
     log: dict[str, list[Any]] = {"t": [], "touch": []}
     execute_robot(s, g, code, target, opening, obs, log, grade)
@@ -349,69 +349,35 @@ def self_action(
 
 
 # ---------------------------------------------------------------------------------- 4. mirroring
-def demonstrate(
-    s: Session, g: Grader, action: str, rng: np.random.Generator, style: DemonstratorStyle
-) -> Trial:
-    """Step 4 (Table IV): one demonstration, its observation and recall, the robot's execution.
+def grasp_first(s: Session, g: Grader, target: str) -> float | None:
+    """The robot grasps ``target`` itself (its own hold code, unobserved); the felt opening, or None.
 
-    The robot detects the action from ``d_e``, codes what it saw, recalls the nearest stored code
-    and executes it from the same initial scene.
+    Whether it holds is what its fingers feel (the taxels of the left hand), not the scene.
     """
-    body = s.body
-    target = OBJECTS[int(rng.integers(len(OBJECTS)))]
-    pos = s.scene(target, rng)
-    holding = action == "place"
-    opening = s.put_in_hand("human", target) if holding else None
-    judge = g.judge(target, "human", holding)
-    place = WORKSPACE + rng.uniform(-0.02, 0.02, size=2)
-    ctl, speed, _ = demonstrator_controller(
-        body, "human", action, target, place, WORKSPACE, style, rng, s.timing, holding_opening=opening
-    )
-    obs = s.observer()
-    obs.begin(target, "other")
-    k = [0]
+    execute_robot(s, g, action_code("hold"), target, None, None, grade=False)
+    if float(np.sum(s.body.finger_touch("left"))) <= 0.0:
+        return None
+    return float(np.mean(s.body.finger_opening("left")))
 
-    def on_frame(fr: np.ndarray, t: float) -> None:
-        obs.add(fr, t)
-        if k[0] % 12 == 6 and obs.last_body is not None:
-            g.body_iou(obs.last_body)
-        k[0] += 1
 
-    s.simulate([ctl], on_frame, limit=30.0)
-    o = obs.finish()
-    demo_effect = judge.effect()
-    rec = s.mirror.recall(None if o.code is None else o.code.ravel())
-    robot_effect = "none"
-    if rec is not None:
-        robot_effect = execute_mirrored(s, g, rec.code, target, pos, holding)
-    recalled = g.recalled_name(rec.label) if rec is not None else "none"
-    return Trial(action, target, speed, o, recalled, demo_effect, robot_effect, start=pos, holding=holding)
+def starts_in_hand(seen: np.ndarray) -> bool:
+    """Whether an observed action started with the object at the effector (initial target-effector 0)."""
+    return int(np.asarray(seen).reshape(2, 3)[0, 0]) == 0
 
 
 def execute_mirrored(
-    s: Session, g: Grader, code: Any, target: str, pos: np.ndarray | None, holding: bool
+    s: Session, g: Grader, code: Any, target: str, pos: np.ndarray | None, seen: np.ndarray
 ) -> str:
     """The robot executes a recalled ``code`` from a demonstration's initial scene; its graded effect.
 
-    The scene is the demonstration's (``target`` at ``pos``), the robot in the demonstrator's
-    initial state (holding the object for a place).
+    The scene is the demonstration's (``target`` at ``pos`` on the table, the robot at home).  The
+    robot's initial state comes from what it perceived: when the demonstration's vision code
+    ``seen`` (2, 3) starts with the object at the effector, the robot first grasps the object
+    itself and starts holding it if its fingers feel it.
     """
     s.body.reset(objects={target: pos} if pos is not None else {})
     s.settle(0.1)
-    r_open = s.put_in_hand("left", target) if holding else None
-    r_judge = g.judge(target, "left", holding)
+    r_open = grasp_first(s, g, target) if starts_in_hand(seen) else None
+    r_judge = g.judge(target, "left")
     execute_robot(s, g, code, target, r_open, None)
     return r_judge.effect()
-
-
-def mirror_trials(
-    s: Session, g: Grader, n: int, style: DemonstratorStyle, rng: np.random.Generator, phase: str
-) -> list[Trial]:
-    """``n`` demonstrations of every configured action, in turn."""
-    trials = []
-    with s.ctx.phase(phase, n * len(s.cfg.actions)) as ph:
-        for _ in range(n):
-            for a in s.cfg.actions:
-                trials.append(demonstrate(s, g, a, rng, style))
-                ph.advance()
-    return trials

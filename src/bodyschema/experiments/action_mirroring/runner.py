@@ -15,9 +15,9 @@ from bodyschema.experiments.action_mirroring.protocol import (
     build_vocabulary,
     discover_body,
     discover_objects,
-    mirror_trials,
 )
 from bodyschema.experiments.action_mirroring.session import Session
+from bodyschema.experiments.action_mirroring.stream import demonstration_stream
 from bodyschema.experiments.action_mirroring.studies import babbling_study, how_far
 from bodyschema.experiments.registry import RunContext
 from bodyschema.results import RunResult
@@ -44,7 +44,9 @@ def run(cfg: ActionMirroringConfig, seed: int, ctx: RunContext) -> RunResult:
         vocab = build_vocabulary(s, g)
         d = cfg.demonstrator
         i0 = len(g.iou)
-        trials = mirror_trials(s, g, d.trials_per_action, d, s.streams["demonstrations"], "mirroring")
+        trials = demonstration_stream(
+            s, g, d.trials_per_action, d, s.streams["demonstrations"], "default"
+        ).trials
         far = how_far(s, g)
         far.default_iou = float(np.mean(g.iou[i0:])) if len(g.iou) > i0 else None
         babbled = babbling_study(s, g, trials)

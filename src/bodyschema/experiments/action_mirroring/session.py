@@ -151,12 +151,6 @@ class Session:
         self.settle(0.1)
         return pos
 
-    def put_in_hand(self, arm: str, obj: str) -> float:
-        """Initial state 'grasp': ``obj`` handed to ``arm`` at home; returns the felt finger opening [m]."""
-        self.body.place_in_hand(obj, arm)
-        self.settle(0.3)
-        return float(np.mean(self.body.finger_opening(arm)))
-
     # ------------------------------------------------------------------ the robot's parts
     def robot_controller(self) -> SynergyController:
         """The synergy controller of the robot's left arm and hand, at home."""

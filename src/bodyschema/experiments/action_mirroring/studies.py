@@ -16,8 +16,9 @@ from bodyschema.behaviour.synergies import code_text, random_code
 from bodyschema.experiments.action_mirroring.config import DemonstratorConfig, RobustnessConfig
 from bodyschema.experiments.action_mirroring.grading import Grader
 from bodyschema.experiments.action_mirroring.metrics import BabblingStudy, HowFar, Trial, Vocabulary
-from bodyschema.experiments.action_mirroring.protocol import execute_mirrored, mirror_trials, self_action
+from bodyschema.experiments.action_mirroring.protocol import execute_mirrored, self_action
 from bodyschema.experiments.action_mirroring.session import Session
+from bodyschema.experiments.action_mirroring.stream import demonstration_stream
 from bodyschema.models.mirror_memory import MirrorMemory
 
 __all__ = ["how_far", "babbling_study", "checkpoints"]
@@ -49,7 +50,7 @@ def how_far(s: Session, g: Grader) -> HowFar:
             s.replace_body(side, rgba)
         style = d.model_copy(update={"speed_scale": speed})
         i0 = len(g.iou)
-        trials = mirror_trials(s, g, r.trials_per_action, style, rng, f"how far: {kind} {name}")
+        trials = demonstration_stream(s, g, r.trials_per_action, style, rng, f"{kind} {name}").trials
         out.ious.append(float(np.mean(g.iou[i0:])) if len(g.iou) > i0 else None)
         out.kinds.append(kind)
         out.names.append(name)
@@ -107,10 +108,10 @@ def _mirror_babbled(
         sub = MirrorMemory(codes=mirror.codes[:n], actions=mirror.actions[:n])
         rec = sub.recall(code)
         effect = "none"
-        if rec is not None:
+        if rec is not None and code is not None:
             key = code_text(rec.code)
             if key not in done:
-                done[key] = execute_mirrored(s, g, rec.code, t.target, t.start, t.holding)
+                done[key] = execute_mirrored(s, g, rec.code, t.target, t.start, code)
             effect = done[key]
         results.append(t.demo_effect != "none" and effect == t.demo_effect)
     return results

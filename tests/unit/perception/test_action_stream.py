@@ -1,0 +1,94 @@
+"""Segmenting a continuous stream: onsets and ends found from the features, distractors dropped."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+
+from bodyschema.errors import InputError
+from bodyschema.perception.action_features import stream_windows
+from bodyschema.perception.action_observer import ActionObserver
+from bodyschema.perception.body_filter import BodyAppearance
+from bodyschema.perception.objects import ObjectMemory, cue_channels
+
+H, W = 120, 160
+TABLE = (120, 85, 55)
+SKIN = (230, 175, 140)
+RED = (200, 25, 25)
+
+
+def test_stream_windows_split_at_stillness_and_skip_far_motion():
+    """Two actions separated by a pause give two windows; motion far from the target gives none."""
+    n = 100
+    de = np.full(n, 1.5)
+    act = np.zeros(n, bool)
+    act[5:15] = True  # a distractor far from the target (d_e 1.5): no onset
+    de[30:45], act[30:45] = 0.3, True  # first action
+    de[45:60] = 0.3  # the hand rests near the target, still: the first action ends
+    de[60:75], act[60:75] = 0.2, True  # second action, after the pause
+    w = stream_windows(de, act, 0.9, 8)
+    assert [a for a, _ in w] == [30, 60]
+    assert w[0][1] == 45 + 8 and w[1][1] == 75 + 8
+    assert stream_windows(de, np.zeros(n, bool), 0.9, 8) == []
+    with pytest.raises(InputError):
+        stream_windows(de, act[:-1], 0.9, 8)
+
+
+def _frame(ball: tuple[float, float], hand: tuple[float, float] | None) -> np.ndarray:
+    img = np.full((H, W, 3), TABLE, np.uint8)
+    cv2.circle(img, (int(round(ball[0])), int(round(ball[1]))), 7, RED, -1)
+    if hand is not None:  # an arm entering from the top border, its hand at ``hand``
+        x, y = int(round(hand[0])), int(round(hand[1]))
+        cv2.line(img, (x, 0), (x, y), SKIN, 9)
+        cv2.circle(img, (x, y), 7, SKIN, -1)
+    return img
+
+
+def _script() -> list[tuple[tuple[float, float], tuple[float, float] | None]]:
+    """(ball, hand) per frame: idle, a pass over the table, idle, a push, idle, another push, idle."""
+    ball = np.array([80.0, 80.0])
+    out: list[tuple[tuple[float, float], tuple[float, float] | None]] = []
+    rest = np.array([80.0, 12.0])
+    out += [(tuple(ball), tuple(rest))] * 15
+    for x in np.linspace(20, 140, 14):  # the pass: across, above the ball, never touching it
+        out.append((tuple(ball), (float(x), 45.0)))
+    out += [(tuple(ball), tuple(rest))] * 15
+    for _ in range(2):  # push the ball up (towards the demonstrator) and go back
+        for y in np.linspace(12, 68, 8):
+            out.append((tuple(ball), (80.0, float(y))))
+        for _ in range(8):
+            ball = ball + [0.0, -2.5]
+            out.append((tuple(ball), (80.0, float(ball[1] - 12))))
+        for y in np.linspace(ball[1] - 12, 12, 6):
+            out.append((tuple(ball), (80.0, float(y))))
+        out += [(tuple(ball), tuple(rest))] * 16
+    return out
+
+
+def test_observer_segments_a_stream_with_pauses_and_a_pass():
+    """Of a synthetic stream the windows whose target moved are the two pushes; the pass moves nothing."""
+    img = _frame((80, 80), None)
+    ch = cue_channels(img)
+    mem = ObjectMemory()
+    ys, xs = np.mgrid[74:87, 74:87]
+    mem.memorise(
+        "ball", ch.cues_at(np.stack([xs.ravel(), ys.ravel()], 1))[None], (16, 16), np.random.default_rng(0)
+    )
+    app = BodyAppearance()  # the own body: a white disk, out of this stream's frames
+    own = img.copy()
+    cv2.circle(own, (12, 108), 8, (235, 235, 240), -1)
+    body = np.zeros((H, W), bool)
+    cv2.circle(body.view(np.uint8), (12, 108), 8, 1, -1)
+    app.add(own, body)
+    obs = ActionObserver(mem, app, (H, W), np.random.default_rng(1))
+    obs.begin("ball", "other")
+    frames = _script()
+    for k, (ball, hand) in enumerate(frames):
+        obs.add(_frame(ball, hand), 0.1 * k)
+    seen = obs.finish_stream()
+    acted = [o for o in seen if o.target_moved(6.0)]
+    assert len(acted) == 2
+    starts = [o.t[o.window[0]] for o in acted]
+    assert 4.3 <= starts[0] <= 5.2 and 8.0 <= starts[1] <= 8.9, starts
+    assert all(o.code is not None for o in acted)
