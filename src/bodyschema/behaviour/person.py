@@ -54,6 +54,7 @@ GESTURES = ("pass", "fidget", "idle")
 PASS_HEIGHT = 0.21  # grasp-point height of a pass over the table [m]: the open hand clears 0.12 m
 REST_HEIGHT = 0.085  # grasp-point height of a hand resting on the table's edge [m]
 GRASP_BELOW_TOP = 0.025  # a tall object is grasped this far below its top [m]
+RELEASE = 0.3  # closure a release opens by before the hand lifts off (fingers just leave the object)
 
 
 class PersonStyle(Config):
@@ -159,9 +160,9 @@ def _put_down(ctl: PersonController, target: str, body: Any, xy: np.ndarray, hom
     return [
         Move(above, aim=True),
         Wait(0.1),
-        Open(),
+        Open(by=RELEASE),
         Move(lambda cur: cur + [0.0, 0.0, 0.07], lift=0.0),
-        Move(lambda _: home),
+        Move(lambda _: home, closure=0.0),
     ]
 
 

@@ -141,6 +141,7 @@ class Move:
         rots = np.stack([palm_down(np.array([math.cos(a), math.sin(a)])) for a in ang])
         self.plan = ctl.ik.plan(ctl.hand, q0, points, rots)
         self.c0 = ctl.closure
+        self.lag = ctl.person.servo_lag(ctl.hand)  # the targets lead by the servos' lag
         self.t = 0.0
 
     def step(self, ctl: PersonController, dt: float) -> bool:
@@ -148,8 +149,9 @@ class Move:
         self.t += dt
         u = min(1.0, self.t / self.duration) * (len(self.plan) - 1)
         i = min(int(u), len(self.plan) - 2)
-        q = self.plan[i] + (u - i) * (self.plan[i + 1] - self.plan[i])
-        ctl.person.set_arm_target(ctl.hand, q)
+        dq = self.plan[i + 1] - self.plan[i]
+        rate = dq * (len(self.plan) - 1) / self.duration if self.t < self.duration else 0.0 * dq
+        ctl.person.set_arm_target(ctl.hand, self.plan[i] + (u - i) * dq + self.lag * rate)
         if self.closure is not None:
             ctl.closure = self.c0 + (self.closure - self.c0) * min(1.0, self.t / self.duration)
             ctl.person.set_closure(ctl.hand, ctl.closure)
@@ -183,17 +185,26 @@ class Close:
 
 
 class Open:
-    """Open the hand over :data:`OPEN_TIME` (what it held is let go)."""
+    """Open the hand over :data:`OPEN_TIME` (what it held is let go).
+
+    Args:
+        by: Open by this much closure only (a release: the fingers just leave the object, so they
+            do not push it; the hand opens fully on its way home), fully if None.
+    """
+
+    def __init__(self, by: float | None = None) -> None:
+        self.by = by
 
     def start(self, ctl: PersonController) -> None:
         """Begin opening."""
         self.t, self.c0 = 0.0, ctl.closure
+        self.c1 = OPEN_CLOSURE if self.by is None else max(OPEN_CLOSURE, self.c0 - self.by)
         ctl.holding = False
 
     def step(self, ctl: PersonController, dt: float) -> bool:
         """Open a little more; True when open."""
         self.t += dt
-        ctl.closure = self.c0 + (OPEN_CLOSURE - self.c0) * min(1.0, self.t / OPEN_TIME)
+        ctl.closure = self.c0 + (self.c1 - self.c0) * min(1.0, self.t / OPEN_TIME)
         ctl.person.set_closure(ctl.hand, ctl.closure)
         return self.t >= OPEN_TIME + 0.05
 

@@ -79,6 +79,17 @@ class PersonBody:
             for h in HANDS
         }
         self._grasp = {h: m.site(f"person_{h[0]}_grasp").id for h in HANDS}
+        # a servo's lag behind a moving target: (kv + joint damping) / kp [s]
+        self._lag = {
+            h: np.array(
+                [
+                    (-m.actuator_biasprm[a, 2] + m.dof_damping[m.jnt_dofadr[m.actuator_trnid[a, 0]]])
+                    / m.actuator_gainprm[a, 0]
+                    for a in self._act[h]
+                ]
+            )
+            for h in HANDS
+        }
         self._labels: dict[int, set[str]] = {}
         for h in HANDS:
             hand_body = m.body(f"person_{h[0]}_hand").id
@@ -117,6 +128,14 @@ class PersonBody:
     def set_arm_target(self, hand: str, q: np.ndarray) -> None:
         """Command ``hand``'s seven arm servos to ``q`` (7,) [rad]."""
         self.data.ctrl[self._act[self._check(hand)]] = np.asarray(q, float)
+
+    def servo_lag(self, hand: str) -> np.ndarray:
+        """How far each arm servo lags behind a target moving at 1 rad/s [rad], i.e. [s], shape (7,).
+
+        A position servo with gain ``kp``, damping ``kv`` and joint damping ``b`` settles
+        ``(kv + b) / kp * dq/dt`` behind a ramp; a controller can lead its targets by that much.
+        """
+        return self._lag[self._check(hand)].copy()
 
     def set_closure(self, hand: str, closure: float) -> None:
         """Command ``hand``'s fingers to ``closure`` (0 open pre-shape, 1 a fist)."""
