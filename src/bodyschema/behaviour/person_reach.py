@@ -19,10 +19,13 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-import mink
 import numpy as np
 
-from bodyschema._mujoco import load_model
+# isort: off
+from bodyschema._mujoco import load_model  # first: it sets MUJOCO_GL before mink imports mujoco
+import mink
+
+# isort: on
 from bodyschema.embodiments.person_mjcf import ARM_JOINTS, HANDS
 
 __all__ = [

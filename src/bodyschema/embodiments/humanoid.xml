@@ -8,7 +8,7 @@
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="5"/>
   <visual>
-    <quality shadowsize="{shadowsize}" offsamples="0"/>
+    <quality shadowsize="{shadowsize}" offsamples="0"{quality}/>
     <global offwidth="{offwidth}" offheight="{offheight}"/>
     <headlight ambient="{head_ambient}" diffuse="{head_diffuse}" specular="0 0 0"/>
   </visual>

@@ -72,6 +72,9 @@ _XML = Path(__file__).with_name("humanoid.xml")
 ARMS = ("left", "right", "human")
 ROBOT_ARMS = ("left", "right")
 DEMONSTRATORS = ("twin", "person")  # an arm built like the robot's, or a person's own body
+# The person's 40 capsules at MuJoCo's default 28 x 16 facets tripled the CPU render time of a frame
+# (19 -> 57 ms at 160x120, lit); 16 x 8 facets render in 22 ms and look the same at that size.
+PERSON_MESH_QUALITY = ' numslices="16" numstacks="8"'
 OBJECTS = ("ball", "box", "bottle")
 SIDES = {"opposite": 0.0, "left": 40.0, "right": -40.0}  # demonstrator azimuth about the table [deg]
 
@@ -304,6 +307,7 @@ def _demonstrator(
         return {
             "demonstrator": _TWIN_BODY.format(pos=pos, yaw=f"{yaw:.5f}", sleeve=sleeve, arm=human_arm),
             "person_defaults": "",
+            "quality": "",
             "actuators": "\n    ".join(_actuators(a) for a in ARMS),
             "sensors": "\n    ".join(_sensors(a) for a in ARMS),
         }
@@ -312,6 +316,7 @@ def _demonstrator(
     return {
         "demonstrator": "    " + person.body,
         "person_defaults": person.defaults,
+        "quality": PERSON_MESH_QUALITY,
         "actuators": "\n    ".join([*(_actuators(a) for a in ROBOT_ARMS), person.actuators]),
         "sensors": "\n    ".join([*(_sensors(a) for a in ROBOT_ARMS), person.sensors]),
     }
