@@ -110,7 +110,8 @@ from bodyschema.embodiments.planar_arm_tools import TOOL_GEOMS
 from bodyschema.errors import InputError, SensorError
 from bodyschema.sensors import check_finite
 from bodyschema.sensors.camera import Camera
-from bodyschema.sensors.lens import Lens, LensConfig
+from bodyschema.sensors.exposure import Shutter
+from bodyschema.sensors.lens import CameraConfig, Lens, LensConfig
 from bodyschema.sensors.touch import TouchSwitches
 
 __all__ = [
@@ -218,10 +219,19 @@ class PlanarArm(MujocoBody):
         ideal = LensConfig(distortion_k1=0.0, noise_std=0.0, lens_calibration="homography")
         self.lens = Lens(cfg.cam_width, cfg.cam_height, fovy, lens if lens is not None else ideal, rng)
         """The camera's lens and sensor applied to every frame (``lens=None``: an ideal pinhole camera)."""
+        self.shutter = self._shutter(lens)
         self._has_stick = True
         self.physics_steps = 0
         self.physics_wall_s = 0.0
         self.reset()
+
+    def _shutter(self, lens: LensConfig | None) -> Shutter:
+        """The shutter of a :class:`CameraConfig` lens (its exposure), else an instantaneous one."""
+        c, timed = self.config, isinstance(lens, CameraConfig)
+        reach = c.l1 + c.l2 + c.stick_length  # the farthest marker from each joint's axis
+        exp, sub = (lens.exposure_s, lens.exposure_max_subframes) if timed else (0.0, 1)  # type: ignore[union-attr]
+        px = c.cam_view_width_m / c.cam_width
+        return Shutter(exp, c.timestep, sub, px, self._qadr.tolist(), (reach, reach - c.l1))
 
     # ------------------------------------------------------------------ state and actions
     def reset(
@@ -239,6 +249,7 @@ class PlanarArm(MujocoBody):
             target_xy: Target position, m (default the config's ``target_xy``).
         """
         mujoco.mj_resetData(self.model, self.data)
+        self.shutter.clear()
         q = (
             np.radians(self.config.initial_angles_deg)
             if angles is None
@@ -299,8 +310,11 @@ class PlanarArm(MujocoBody):
         tidx = self._touch_idx
         targets = self._target_geoms
         t0 = _time.perf_counter()
-        for _ in range(n):
+        exposed_from = n - self.shutter.keep_steps
+        for k in range(n):
             mujoco.mj_step(m, d)
+            if k >= exposed_from:
+                self.shutter.note(d.time, d.qpos, d.mocap_pos)
             np.maximum(peak, d.sensordata[tidx], out=peak)
             for i in range(d.ncon):
                 c = d.contact[i]
@@ -351,6 +365,7 @@ class PlanarArm(MujocoBody):
             self.model.geom_rgba[g] = rgba if held else (*rgba[:3], 0.0)
         self.model.geom_rgba[t] = self._tip_rgba if held else (*self._tip_rgba[:3], 0.0)
         self._has_stick = bool(held)
+        self.shutter.clear()
 
     @property
     def has_stick(self) -> bool:
@@ -363,12 +378,14 @@ class PlanarArm(MujocoBody):
         if p.shape != (2,) or not np.all(np.isfinite(p)):
             raise InputError(f"target position {xy!r}: expected two finite numbers (x, y) in m")
         self.data.mocap_pos[self._target_mocap] = (p[0], p[1], ARM_Z)
+        self.shutter.clear()
         mujoco.mj_forward(self.model, self.data)
 
     def hide_target(self) -> None:
         """Move the target out of the scene (below the table, out of reach and of view)."""
         self.data.mocap_pos[self._target_mocap] = (0.0, 0.0, -1.0)
         mujoco.mj_forward(self.model, self.data)
+        self.shutter.clear()
 
     def place_calibration_marker(self, xy: ArrayLike | None) -> None:
         """Show the calibration marker at ``xy`` (m) on the marker plane, or hide it (``None``)."""
@@ -378,6 +395,7 @@ class PlanarArm(MujocoBody):
             p = np.asarray(xy, dtype=float).reshape(2)
             pos = (float(p[0]), float(p[1]), ARM_Z + MARKER_DZ + 0.0005)
         self.data.mocap_pos[self._calib_mocap] = pos
+        self.shutter.clear()
         mujoco.mj_forward(self.model, self.data)
 
     def target_placement(self) -> np.ndarray | None:
@@ -464,13 +482,17 @@ class PlanarArm(MujocoBody):
         return out[0], out[1]
 
     def camera_frame(self) -> np.ndarray:
-        """The overhead camera's RGB frame through its lens, shape (cam_height, cam_width, 3), uint8."""
-        return self.lens.apply(self.camera.frame(self.data))
+        """The overhead camera's RGB frame through its lens and shutter (the last ``exposure_s`` of motion
+        integrated; instantaneous right after the scene was rearranged), (cam_height, cam_width, 3) u8."""
+        states = self.shutter.states(float(self.data.time))
+        raw = self.camera.exposed_frame(self.data, states) if states else self.camera.frame(self.data)
+        return self.lens.apply(raw)
 
     def place_board(self, pos: ArrayLike | None, quat: ArrayLike = (1.0, 0.0, 0.0, 0.0)) -> None:
         """Hold the calibration checkerboard (8 x 6 squares of :data:`BOARD_SQUARE_M`, so
         :data:`BOARD_PATTERN` inner corners) with its centre at ``pos`` (x, y, z), m, and orientation
         ``quat`` (w, x, y, z), or put it away below the table (``None``)."""
         self.data.mocap_pos[self._board_mocap] = (0.0, 0.0, -1.0) if pos is None else np.asarray(pos, float)
+        self.shutter.clear()
         self.data.mocap_quat[self._board_mocap] = np.asarray(quat, dtype=float)
         mujoco.mj_forward(self.model, self.data)

@@ -19,8 +19,8 @@
   </option>
 
   <visual>
-    <quality shadowsize="0" offsamples="0" numslices="12" numstacks="6"/>
-    <headlight ambient="0.55 0.55 0.55" diffuse="0.45 0.45 0.45" specular="0 0 0"/>
+    <quality shadowsize="$shadowsize" offsamples="0" numslices="12" numstacks="6"/>
+    <headlight ambient="$head_ambient" diffuse="$head_diffuse" specular="0 0 0"/>
     <global offwidth="$cam_width" offheight="$cam_height"/>
   </visual>
 
@@ -29,7 +29,7 @@
       <geom contype="0" conaffinity="0" group="1"/>
     </default>
     <default class="marker">
-      <geom type="cylinder" contype="0" conaffinity="0" group="2" material="flat"/>
+      <geom type="cylinder" contype="0" conaffinity="0" group="2" material="$marker_material"/>
     </default>
     <default class="link">
       <geom type="box" contype="4" conaffinity="0" group="0" rgba="0.55 0.55 0.6 1" density="600"/>
@@ -38,6 +38,12 @@
 
   <asset>
     <material name="flat" specular="0" shininess="0" reflectance="0" emission="1"/>
+    <!-- the lit scene: matte paint (no emission) lit by the lamp, a printed board, a cloth-grain table -->
+    <material name="paint" specular="0.15" shininess="0.2" reflectance="0" emission="0"/>
+    <material name="board_print" texture="checker" texrepeat="4 3" specular="0.05" reflectance="0"/>
+    <texture name="cloth" type="2d" builtin="flat" rgb1="0.80 0.79 0.76" rgb2="0.72 0.71 0.68"
+             mark="random" random="0.1" width="256" height="256"/>
+    <material name="table_cloth" texture="cloth" texrepeat="4 4" specular="0" reflectance="0"/>
     <!-- the calibration checkerboard: 4 x 3 repeats of a 2 x 2 checker = 8 x 6 squares -->
     <texture name="checker" type="2d" builtin="checker" rgb1="1 1 1" rgb2="0 0 0" width="64" height="64"/>
     <material name="board" texture="checker" texrepeat="4 3" specular="0" reflectance="0" emission="1"/>
@@ -46,10 +52,10 @@
 
   <worldbody>
     <geom name="table" class="visual" type="box" size="0.6 0.5 0.01" pos="0 0.15 -0.01"
-          material="table"/>
+          material="$table_material"/>
     <geom name="torso" class="visual" type="box" size="0.10 0.05 0.0075" pos="0 -0.11 0.0075"
           rgba="0.35 0.35 0.4 1"/>
-    <camera name="overhead" mode="fixed" pos="$cam_x $cam_y $cam_z" xyaxes="1 0 0 0 1 0"
+$lights    <camera name="overhead" mode="fixed" pos="$cam_x $cam_y $cam_z" xyaxes="1 0 0 0 1 0"
             fovy="$cam_fovy"/>
 
     <body name="upper_arm" pos="0 0 $arm_z">
@@ -115,7 +121,7 @@ $tool_geoms
     <!-- held in front of the camera only while the lens is calibrated; below the table otherwise -->
     <body name="board" mocap="true" pos="0 0 -1">
       <geom name="board" class="visual" type="box" size="$board_half_x $board_half_y 0.001"
-            material="board"/>
+            material="$board_material"/>
     </body>
 
     <body name="calibration" mocap="true" pos="0 0 -1">

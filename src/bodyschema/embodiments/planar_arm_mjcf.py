@@ -286,6 +286,13 @@ class PlanarArmConfig(Config):
         unit="deg",
         doc="rest posture (theta1, theta2): hand at (0.06, 0.06) m; each within +-360 deg",
     )
+    lighting: Literal["flat", "lit"] = param(
+        "lit",
+        doc="how the scene looks. 'lit': matte (non-emissive) paint on the markers, a printed board and a "
+        "cloth-grain table under a ceiling lamp (a directional light casting shadows, a 512 shadow map: "
+        "enough for 320x240, DESIGN.md) with a dim headlight; 'flat': the earlier cartoon, emissive "
+        "markers and board, even light, no shadows",
+    )
     cam_width: int = param(320, unit="px", doc="camera image width", ge=32, le=2048)
     cam_height: int = param(240, unit="px", doc="camera image height", ge=24, le=2048)
     cam_height_m: float = param(
@@ -333,6 +340,35 @@ class PlanarArmConfig(Config):
         if stick is not None and r <= stick:
             raise ValueError(f"the fingertip must be wider than the stick (stick_radius={stick})")
         return r
+
+
+_LAMP = (
+    '    <light name="lamp" directional="true" pos="0.3 -0.2 1.5" dir="-0.35 0.3 -1" '
+    'diffuse="0.75 0.73 0.68" specular="0.15 0.15 0.15" castshadow="true"/>\n'
+)
+
+
+def _look(lighting: str) -> dict[str, str]:
+    """The template's lighting and material fields of the ``lighting`` setting."""
+    if lighting == "flat":
+        return {
+            "shadowsize": "0",
+            "head_ambient": "0.55 0.55 0.55",
+            "head_diffuse": "0.45 0.45 0.45",
+            "lights": "",
+            "marker_material": "flat",
+            "table_material": "table",
+            "board_material": "board",
+        }
+    return {
+        "shadowsize": "512",
+        "head_ambient": "0.3 0.3 0.3",
+        "head_diffuse": "0.12 0.12 0.12",
+        "lights": _LAMP,
+        "marker_material": "paint",
+        "table_material": "table_cloth",
+        "board_material": "board_print",
+    }
 
 
 def _tool(cfg: PlanarArmConfig) -> dict[str, object]:
@@ -425,5 +461,6 @@ def fill_template(cfg: PlanarArmConfig) -> str:
         "kp": cfg.kp,
         "kv": cfg.kv,
         "max_torque": cfg.max_torque,
+        **_look(cfg.lighting),
     }
     return string.Template(TEMPLATE.read_text()).substitute(values)

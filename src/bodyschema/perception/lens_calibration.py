@@ -2,8 +2,11 @@
 
 "We pre-calibrate the distortion of the lens ... using a set of perspective images collected with the
 camera before performing the actual experiments" (tool-use paper, section 4.1).  Each view's inner
-corners are found (``cv2.findChessboardCorners``) and refined to sub-pixel accuracy
-(``cv2.cornerSubPix``); ``cv2.calibrateCamera`` then fits the intrinsic matrix and the radial
+corners are found by OpenCV's sector-based detector (``cv2.findChessboardCornersSB``: it finds the
+lit board, whose outer squares touch the table, in all 10 views, where the classic
+``cv2.findChessboardCorners`` finds 3), or else by the classic one, and refined by
+``cv2.cornerSubPix`` (RMS reprojection 0.11 px against 0.15 px for the sector detector's own
+corners, lit scene, noise 2); ``cv2.calibrateCamera`` then fits the intrinsic matrix and the radial
 distortion (k1, k2; tangential terms and k3 fixed at zero: a symmetric lens) to all views.  The
 root-mean-square reprojection error of the corners is the calibration's quality, in pixels.
 """
@@ -70,9 +73,12 @@ def calibrate_lens(
         seen += 1
         grey = cv2.cvtColor(np.asarray(frame, np.uint8), cv2.COLOR_RGB2GRAY)
         size = grey.shape[::-1]
-        ok, corners = cv2.findChessboardCorners(grey, pattern)
+        ok, corners = cv2.findChessboardCornersSB(grey, pattern, flags=cv2.CALIB_CB_NORMALIZE_IMAGE)
+        if not ok:
+            ok, corners = cv2.findChessboardCorners(grey, pattern)
         if not ok:
             continue
+        corners = np.asarray(corners, np.float32).reshape(-1, 1, 2)
         img.append(cv2.cornerSubPix(grey, corners, (3, 3), (-1, -1), crit))
         obj.append(board_points(pattern, square_m))
     if len(img) < min_views or size is None:

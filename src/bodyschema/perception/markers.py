@@ -44,6 +44,7 @@ __all__ = [
     "marker_spec",
     "marker_specs",
     "find_marker",
+    "find_marker_blob",
     "Calibration",
     "calibrate",
     "MarkerTracker",
@@ -118,7 +119,14 @@ def _mask(hsv: np.ndarray, spec: MarkerSpec) -> np.ndarray:
 
 
 def find_marker(frame: np.ndarray, spec: MarkerSpec, *, hsv: np.ndarray | None = None) -> np.ndarray:
-    """Pixel centroid of a marker in an RGB frame.
+    """Pixel centroid of a marker in an RGB frame (:func:`find_marker_blob` without the area)."""
+    return find_marker_blob(frame, spec, hsv=hsv)[0]
+
+
+def find_marker_blob(
+    frame: np.ndarray, spec: MarkerSpec, *, hsv: np.ndarray | None = None
+) -> tuple[np.ndarray, int]:
+    """Pixel centroid and area of a marker in an RGB frame.
 
     The centroid is the first image moment of the largest 8-connected blob of the marker's colour
     (the blob search runs only inside the bounding box of the colour's pixels, which keeps it cheap
@@ -131,25 +139,27 @@ def find_marker(frame: np.ndarray, spec: MarkerSpec, *, hsv: np.ndarray | None =
 
     Returns:
         ``(u, v)`` in pixels (column, row; pixel centres at integers), shape (2,), or ``[nan, nan]``
-        when no blob of at least ``spec.min_area_px`` pixels has the marker's colour.
+        when no blob of at least ``spec.min_area_px`` pixels has the marker's colour; and the blob's
+        area, px (0 when none).
     """
     img = _check_frame(frame)
     if hsv is None:
         hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
     mask = _mask(hsv, spec)
     pts = cv2.findNonZero(mask)
+    none = (np.full(2, np.nan), 0)
     if pts is None or len(pts) < spec.min_area_px:
-        return np.full(2, np.nan)
+        return none
     x, y, w, h = cv2.boundingRect(pts)
     roi = mask[y : y + h, x : x + w]
     n, _, stats, centroids = cv2.connectedComponentsWithStats(roi, connectivity=8)
     if n <= 1:
-        return np.full(2, np.nan)
+        return none
     areas = stats[1:, cv2.CC_STAT_AREA]
     best = int(np.argmax(areas))
     if areas[best] < spec.min_area_px:
-        return np.full(2, np.nan)
-    return np.asarray(centroids[1 + best], dtype=float) + (x, y)
+        return none
+    return np.asarray(centroids[1 + best], dtype=float) + (x, y), int(areas[best])
 
 
 @dataclass
@@ -294,6 +304,16 @@ class MarkerTracker:
     def positions(self, frame: np.ndarray) -> dict[str, np.ndarray]:
         """Body-frame position of each tracked marker, ``{name: (2,)}`` in m; NaN when not visible."""
         return {n: self.calibration.to_body(p) for n, p in self.pixels(frame).items()}
+
+    def observe(self, frame: np.ndarray) -> dict[str, tuple[np.ndarray, int]]:
+        """Body-frame position (m, shape (2,), NaN when not visible) and blob area (px) of each marker."""
+        img = _check_frame(frame)
+        hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
+        out = {}
+        for n, s in self.specs.items():
+            pix, area = find_marker_blob(img, s, hsv=hsv)
+            out[n] = (self.calibration.to_body(pix), area)
+        return out
 
     def positions_array(self, frame: np.ndarray) -> np.ndarray:
         """Positions in ``names`` order, shape (len(names), 2), m; NaN rows for unseen markers."""

@@ -12,8 +12,16 @@ is registered with :mod:`bodyschema._mujoco`, which releases it before a fork an
 camera makes a new one in whichever process asks for the next frame, so a body made in a parent
 renders in a forked or unpickled child too (the renderer is never pickled).
 
-Models that are rendered must switch shadows and multisampling off
-(``<quality shadowsize="0" offsamples="0"/>``): CPU rendering is otherwise 30-50x slower.
+Models that are rendered should keep multisampling off (``<quality offsamples="0"/>``): CPU
+rendering is otherwise 30-50x slower.  Shadows cost a second pass (the planar arm's lit scene:
+about 3.5 ms a 320x240 frame on the 2-core machine, against 1 ms for the flat one).
+
+Exposure (motion blur). :meth:`Camera.exposed_frame` renders a list of simulator states (the
+positions the scene passed through while the shutter was open) and returns their mean: a CCD
+integrates the light over its exposure, so a marker that moves during it is smeared along its path
+and its centroid is where it was in the middle of the exposure.  Which states, and how many, the body
+decides (:class:`~bodyschema.embodiments.planar_arm.PlanarArm` takes them from its last physics
+steps).
 """
 
 from __future__ import annotations
@@ -81,6 +89,7 @@ class Camera:
         self.height = int(height)
         self.scene_option = scene_option
         self._renderer: Any = None
+        self._scratch: Any = None
         self._pid = os.getpid()
         self.frames_rendered = 0
 
@@ -119,6 +128,35 @@ class Camera:
         img = renderer.render()
         self.frames_rendered += 1
         return np.array(img, dtype=np.uint8, copy=True)
+
+    def exposed_frame(self, data: Any, states: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+        """The mean of the frames of ``states``: an exposure integrated over the scene's motion.
+
+        Args:
+            data: The current ``MjData`` (its model's other state, e.g. colours, is used as is).
+            states: ``[(qpos (nq,), mocap_pos (nmocap, 3)), ...]`` the scene passed through while the
+                shutter was open; one state renders like :meth:`frame` of that state.
+
+        Returns:
+            The image, shape (height, width, 3), uint8 (the mean rounded to whole grey levels).
+        """
+        if not states:
+            return self.frame(data)
+        renderer = self._ensure()
+        if self._scratch is None:
+            self._scratch = mujoco.MjData(self.model)
+        sub = self._scratch
+        acc = np.zeros((self.height, self.width, 3), np.float32)
+        for qpos, mocap in states:
+            sub.qpos[:] = qpos
+            sub.mocap_pos[:] = mocap
+            sub.mocap_quat[:] = data.mocap_quat
+            mujoco.mj_kinematics(self.model, sub)
+            mujoco.mj_camlight(self.model, sub)
+            self._update(renderer, sub)
+            acc += renderer.render()
+        self.frames_rendered += len(states)
+        return np.rint(acc / len(states)).astype(np.uint8)
 
     def segmentation(self, data: Any) -> np.ndarray:
         """MuJoCo's segmentation image of ``data``: object id and object type per pixel.
@@ -161,6 +199,7 @@ class Camera:
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
         state["_renderer"] = None  # a GL context does not travel between processes
+        state["_scratch"] = None  # remade on the next exposed frame
         opt = state.pop("scene_option")
         state["_scene_option"] = None if opt is None else _option_fields(opt)
         return state

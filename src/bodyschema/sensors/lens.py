@@ -27,7 +27,7 @@ import numpy as np
 
 from bodyschema.config import Config, param
 
-__all__ = ["LensConfig", "Lens", "pinhole_matrix"]
+__all__ = ["LensConfig", "CameraConfig", "Lens", "pinhole_matrix"]
 
 NOISE_BANK = 4
 """Noise fields drawn once per lens."""
@@ -60,6 +60,32 @@ class LensConfig(Config):
         doc="'homography': the table homography alone (enough for a pinhole camera); 'opencv': first "
         "intrinsics and distortion by OpenCV's standard procedure from a rendered checkerboard in "
         "several poses, then the homography on undistorted pixels (needed with distortion_k1 != 0)",
+    )
+
+
+class CameraConfig(LensConfig):
+    """The lens and sensor (:class:`LensConfig`) and the shutter: how long each frame integrates.
+
+    A body given a plain :class:`LensConfig` takes its frames in an instant (no motion blur), as before.
+    """
+
+    exposure_s: float = param(
+        0.03,
+        unit="s",
+        doc="exposure of each frame, ending when the frame is taken: the scene's motion over it is "
+        "integrated (motion blur). 0.03 s: a CCD's indoor auto-exposure near 1/30 s, within the 50 ms "
+        "frame interval of the 20 Hz camera (the paper gives no shutter time; Table 1's dt = 0.05 s is the "
+        "frame rate); 0: an instantaneous frame. At most 0.2 s (the longest frame interval)",
+        ge=0.0,
+        le=0.2,
+    )
+    exposure_max_subframes: int = param(
+        8,
+        doc="most renders averaged into one exposed frame; the body renders as many as keep consecutive "
+        "renders within 2 px of marker motion (one when the arm is still; sensors.exposure), at most this "
+        "many; 1-32",
+        ge=1,
+        le=32,
     )
 
 

@@ -88,12 +88,19 @@ def test_every_element_is_named(rig):
         assert names == set(expected) | extra
 
 
-def test_shadows_off_and_camera_size(rig):
-    """The rendered model has shadows and multisampling off and gives (240, 320, 3) uint8 frames."""
+def test_the_lit_scene_casts_shadows_and_the_flat_one_does_not(rig):
+    """The default scene is lit by a lamp that casts shadows (512 map) onto matte markers; 'flat' has
+    emissive markers and no shadows; both have multisampling off and give (240, 320, 3) uint8 frames."""
     arm, _, _ = rig
-    assert arm.model.vis.quality.shadowsize == 0 and arm.model.vis.quality.offsamples == 0
+    q = arm.model.vis.quality
+    assert q.shadowsize == 512 and q.offsamples == 0 and arm.model.light("lamp").castshadow
+    marker = arm.model.geom("hand_marker")
+    assert arm.model.mat_emission[marker.matid[0]] == 0
     frame = arm.camera_frame()
     assert frame.shape == (240, 320, 3) and frame.dtype == np.uint8
+    with pa.PlanarArm(lighting="flat") as flat:
+        assert flat.model.vis.quality.shadowsize == 0 and flat.model.nlight == 0
+        assert flat.model.mat_emission[flat.model.geom("hand_marker").matid[0]] == 1
 
 
 def test_follows_the_embodiment_protocol_and_move_is_step_for_a_duration():

@@ -15,7 +15,8 @@ key           what                                                          defi
 ``swing``     swinging the stick                                            behaviour.babbling
 ``babbling``  one joint-babbling episode (25 s)                             behaviour.babbling
 ``poke``      the experimenter's decoy pushes                               behaviour.poking
-``camera``    lens distortion, sensor noise, and how the lens is calibrated sensors.lens
+``camera``    lens distortion, sensor noise, lens calibration, exposure      sensors.lens
+``tracking``  the markers' Kalman tracks through missed frames              perception.tracking
 ============  ============================================================  ===========================
 """
 
@@ -32,7 +33,8 @@ from bodyschema.config import Config, param
 from bodyschema.embodiments.planar_arm import PlanarArmConfig
 from bodyschema.models.jacobian_learner import JacobianLearnerConfig
 from bodyschema.models.visuotactile_memory import MemoryConfig
-from bodyschema.sensors.lens import LensConfig
+from bodyschema.perception.tracking import TrackingConfig
+from bodyschema.sensors.lens import CameraConfig
 
 __all__ = [
     "NAME",
@@ -408,7 +410,8 @@ class ToolUseConfig(Config):
     swing: SwingConfig = Field(default_factory=SwingConfig)
     babbling: BabblingConfig = Field(default_factory=BabblingConfig)
     poke: PokeConfig = Field(default_factory=PokeConfig)
-    camera: LensConfig = Field(default_factory=LensConfig)
+    camera: CameraConfig = Field(default_factory=CameraConfig)
+    tracking: TrackingConfig = Field(default_factory=TrackingConfig)
 
     @model_validator(mode="after")
     def _one_stick_length(self) -> ToolUseConfig:
@@ -436,6 +439,11 @@ class ToolUseConfig(Config):
             raise ValueError(
                 f"jacobian.period_s={self.jacobian.period_s:g} must lie between timing.control_period_s="
                 f"{self.timing.control_period_s:g} and babbling.duration_s={self.babbling.duration_s:g}"
+            )
+        if self.camera.exposure_s > self.timing.control_period_s:
+            raise ValueError(
+                f"camera.exposure_s={self.camera.exposure_s:g} must not exceed the frame interval "
+                f"timing.control_period_s={self.timing.control_period_s:g}"
             )
         if self.protocol.tip_contact_tol_m > self.tool.length:
             raise ValueError("protocol.tip_contact_tol_m must not exceed tool.length")

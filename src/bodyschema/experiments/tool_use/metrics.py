@@ -33,6 +33,7 @@ __all__ = [
     "tool_reaching",
     "decisions_by_margin",
     "vision",
+    "tracking",
     "assemble",
 ]
 
@@ -262,6 +263,29 @@ def vision(errors_m: np.ndarray, reprojection_px: float | None = None) -> Out:
     return m, {}
 
 
+def tracking(counts: dict[str, Any] | None, coast_s: float) -> Out:
+    """What the markers' tracks did over the run (:mod:`bodyschema.perception.tracking`), per marker:
+    frames it was not found in; the occlusions the track bridged (``marker_occlusions``: gaps between
+    two sightings, with at least one frame missing the marker, no longer than ``coast_s``) and the
+    longest of them, s; frames bridged by the prediction, frames reported lost (a marker absent
+    longer: the stick put away, the target hidden), measurements refused by the gate, and restarts
+    after a loss or a refused run.  None without tracking (``tracking.enabled``)."""
+    if counts is None:
+        return {"marker_unseen_frames": None}, {}
+    d = {n: c.as_dict() for n, c in counts.items()}
+    bridged = {n: [g for g in v["gaps_s"] if g <= coast_s + 1e-9] for n, v in d.items()}
+    m: dict[str, Any] = {
+        "marker_unseen_frames": {n: int(v["frames"]) - int(v["seen"]) for n, v in d.items()},
+        "marker_occlusions": {n: len(g) for n, g in bridged.items()},
+        "marker_occlusion_max_s": {n: max(g, default=0.0) for n, g in bridged.items()},
+    }
+    for key in ("coasted", "lost", "gated", "reacquired"):
+        m[f"marker_{key}_frames" if key != "reacquired" else "marker_reacquisitions"] = {
+            n: int(v[key]) for n, v in d.items()
+        }
+    return m, {}
+
+
 def assemble(
     cfg: ToolUseConfig,
     hand: HandLearning,
@@ -273,6 +297,7 @@ def assemble(
     tests: list[TestReach],
     vision_errors_m: np.ndarray,
     reprojection_px: float | None = None,
+    track_counts: dict[str, Any] | None = None,
 ) -> Out:
     """All metrics and series of a run, in ``metrics.json``'s order."""
     parts = [
@@ -285,6 +310,7 @@ def assemble(
         tool_reaching(tests, learned is not None),
         decisions_by_margin(tests),
         vision(vision_errors_m, reprojection_px),
+        tracking(track_counts, cfg.tracking.coast_s),
     ]
     metrics: dict[str, Any] = {}
     series: dict[str, Any] = {}

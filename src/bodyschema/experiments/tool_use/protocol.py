@@ -49,6 +49,7 @@ from bodyschema.models import kinematics
 from bodyschema.models.jacobian_learner import JacobianLearner, babbling_pairs
 from bodyschema.models.visuotactile_memory import VisuotactileMemory
 from bodyschema.perception.markers import MarkerTracker
+from bodyschema.perception.tracking import MarkerTracks
 from bodyschema.results import RunResult
 from bodyschema.rng import RngStreams
 
@@ -396,6 +397,10 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         with timed(timings, "calibration"), ctx.phase("camera calibration", total=1) as ph:
             tracker = calibrate(arm, cfg.camera.lens_calibration)
             ph.advance()
+        tracks = None
+        if cfg.tracking.enabled:
+            tracks = MarkerTracks(tracker, lambda: arm.time, cfg.tracking)
+            tracker = tracks  # type: ignore[assignment]  # the same interface, tracked through gaps
         z = _workspace(cfg)
         rig = Rig(arm, tracker, cfg, z, ctx.add_frame if ctx.video else None)
         mem = VisuotactileMemory(cfg.memory)
@@ -415,7 +420,8 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
     lens = tracker.calibration.lens
     reproj = lens.reprojection_error_px if lens is not None else None
     m, series = assemble(
-        cfg, hand, swing, delays, pokes, crossed, controller, tests, arm.vision_errors(), reproj
+        cfg, hand, swing, delays, pokes, crossed, controller, tests, arm.vision_errors(), reproj,
+        tracks.counts if tracks is not None else None,
     )
     return RunResult(
         experiment=NAME,
