@@ -169,6 +169,7 @@ class Humanoid(MujocoBody):
         rng: Generator of the camera's sensor noise (needed when ``camera.noise_std > 0``).
         demonstrator: ``"twin"`` (arm ``"human"``, built like the robot's) or ``"person"``: a body of its
             own, ``self.person`` (:class:`PersonBody`), ``"human"`` in ``shoulder`` and contacts.
+        skin_rgba: The person's face and wrists (its hands are ``human_rgba``: skin or a glove).
 
     Raises:
         ConfigError: For an unknown side or demonstrator, or a bad colour.
@@ -186,6 +187,7 @@ class Humanoid(MujocoBody):
         scene: SceneConfig | None = None,
         rng: np.random.Generator | None = None,
         demonstrator: str = "twin",
+        skin_rgba: tuple[float, ...] | list[float] = HUMAN_HAND_RGBA,
     ) -> None:
         cam = camera if camera is not None else HeadCameraConfig()
         self.width, self.height, self.side = int(cam.width), int(cam.height), side
@@ -193,7 +195,7 @@ class Humanoid(MujocoBody):
         if cam.noise_std > 0 and rng is None:
             raise ConfigError("camera.noise_std > 0 needs a noise generator: pass rng= to the Humanoid")
         xml, self._human_base, self.human_yaw = scene_xml(
-            self.width, self.height, cam.fovy, side, human_rgba, sleeve_rgba, scene, demonstrator
+            self.width, self.height, cam.fovy, side, human_rgba, sleeve_rgba, scene, demonstrator, skin_rgba
         )
         self.model = load_model(xml)
         self.data = mujoco.MjData(self.model)
@@ -207,9 +209,7 @@ class Humanoid(MujocoBody):
         self._dadr = {a: np.array([m.jnt_dofadr[j] for j in ids]) for a, ids in self._jnt.items()}
         self._fq = {a: np.array([m.jnt_qposadr[m.joint(f"{a}_f{s}").id] for s in "ab"]) for a in self.arms}
         self._fd = {a: np.array([m.jnt_dofadr[m.joint(f"{a}_f{s}").id] for s in "ab"]) for a in self.arms}
-        self._act = {
-            a: np.array([m.actuator(f"{a}_{j}_servo").id for j in joints]) for a in self.arms
-        }
+        self._act = {a: np.array([m.actuator(f"{a}_{j}_servo").id for j in joints]) for a in self.arms}
         self._fact = {a: np.array([m.actuator(f"{a}_f{s}_servo").id for s in "ab"]) for a in self.arms}
         self._touch = {
             a: np.array([m.sensor_adr[m.sensor(f"{a}_T{i}{j}").id] for i in range(2) for j in range(3)])
@@ -228,8 +228,7 @@ class Humanoid(MujocoBody):
         human_root = m.body("human" if self.person is None else "person").id
         self._geom_label = np.zeros(m.ngeom, dtype=np.int32)
         for g in range(m.ngeom):
-            b = m.geom_bodyid[g]
-            root = b
+            root = m.geom_bodyid[g]
             while m.body_parentid[root] != 0:
                 root = m.body_parentid[root]
             if root == robot_root:

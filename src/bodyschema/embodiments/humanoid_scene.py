@@ -235,6 +235,7 @@ def scene_xml(
     sleeve_rgba: tuple[float, ...] | list[float],
     scene: SceneConfig | None = None,
     demonstrator: str = "twin",
+    skin_rgba: tuple[float, ...] | list[float] = HUMAN_HAND_RGBA,
 ) -> tuple[str, np.ndarray, float]:
     """The scene's MJCF for a head camera of ``width`` x ``height`` px and the demonstrator at ``side``.
 
@@ -249,6 +250,7 @@ def scene_xml(
         demonstrator: ``"twin"`` (an arm built like the robot's, named ``"human"``) or ``"person"``
             (a human body of its own, :mod:`bodyschema.embodiments.person_mjcf`; ``human_rgba``
             colours its hands, skin or glove).
+        skin_rgba: The person's face and wrists (a person only).
 
     Returns:
         ``(xml, base (3,) [m], yaw [rad])``: the twin's shoulder or the person's root, and its heading.
@@ -281,7 +283,7 @@ def scene_xml(
     look = _look(scene or SceneConfig())
     if demonstrator == "person":
         hpos = np.array([*(out * PERSON.torso_radius), TABLE_Z])
-    parts = _demonstrator(demonstrator, hpos, human_yaw, hand, sleeve, look)
+    parts = _demonstrator(demonstrator, hpos, human_yaw, hand, sleeve, look, rgba_text(skin_rgba))
     xml = _XML.read_text().format(
         offwidth=max(640, int(width)),
         offheight=max(480, int(height)),
@@ -298,7 +300,7 @@ def scene_xml(
 
 
 def _demonstrator(
-    kind: str, base: np.ndarray, yaw: float, hand: str, sleeve: str, look: dict[str, str]
+    kind: str, base: np.ndarray, yaw: float, hand: str, sleeve: str, look: dict[str, str], skin: str
 ) -> dict[str, str]:
     """The template's demonstrator fields: body, defaults, actuators, sensors (person materials to look)."""
     if kind == "twin":
@@ -311,7 +313,7 @@ def _demonstrator(
             "actuators": "\n    ".join(_actuators(a) for a in ARMS),
             "sensors": "\n    ".join(_sensors(a) for a in ARMS),
         }
-    person = person_parts(base, yaw, rgba_text(HUMAN_HAND_RGBA), hand, sleeve)
+    person = person_parts(base, yaw, skin, hand, sleeve)
     look["assets"] = _with_materials(look["assets"], person.materials)
     return {
         "demonstrator": "    " + person.body,
