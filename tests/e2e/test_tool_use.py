@@ -18,6 +18,7 @@ from bodyschema.experiments.tool_use.config import ToolUseConfig
 from bodyschema.experiments.tool_use.grading import Witness, jc_theory
 from bodyschema.experiments.tool_use.rig import Rig
 from bodyschema.models import kinematics
+from bodyschema.perception.tracking import MarkerTracks
 from bodyschema.results import load_run
 from bodyschema.runs import execute
 
@@ -170,13 +171,18 @@ def test_a_setting_that_keeps_the_hand_from_touching_names_the_step_and_settings
 @pytest.mark.parametrize(("rho", "zone"), [(0.19, "hand"), (0.21, "stick"), (0.31, "stick"), (0.335, "none")])
 def test_a_rendered_target_1cm_from_a_zone_boundary_is_decided_right(rho: float, zone: str) -> None:
     """Targets 1 cm inside and outside the hand's reach (0.20 m) and the stick's (0.32 m), seen by the
-    camera and decided by internal simulation (the true J_c for the stick), get their true zone."""
+    run's camera (the lit scene, lens distortion calibrated from the board, sensor noise, 30 ms exposure,
+    Kalman tracks) and decided by internal simulation (the true J_c for the stick), get their true
+    zone: the run's >= 0.98 beyond 1 cm, asked where it is hardest."""
     cfg = ToolUseConfig()
     arm_cfg = cfg.arm.replace(stick_length=cfg.tool.length)
-    with PlanarArm(arm_cfg) as body:
+    with PlanarArm(arm_cfg, lens=cfg.camera, rng=np.random.default_rng(0)) as body:
         arm = Witness(body)
         z = zones(arm_cfg.l1, arm_cfg.l2, cfg.tool.length, elbow_max_deg=arm_cfg.elbow_limits_deg[1])
-        rig = Rig(arm, protocol.calibrate(arm), cfg, z)
+        tracker = MarkerTracks(
+            protocol.calibrate(arm, cfg.camera.lens_calibration), lambda: arm.time, cfg.tracking
+        )
+        rig = Rig(arm, tracker, cfg, z)
         stick = effectors.tool_effector(arm_cfg.l1, arm_cfg.l2, jc_theory(arm_cfg.l2, cfg.tool.length))
         target = rho * np.array([np.cos(np.radians(100)), np.sin(np.radians(100))])
         trial = protocol._test_reach(rig, target, zone, stick)
