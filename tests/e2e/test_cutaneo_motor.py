@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -17,9 +18,14 @@ from bodyschema.runs import execute
 
 
 @pytest.fixture(scope="module")
-def quick_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, Path]:
+def quick_exec(tmp_path_factory: pytest.TempPathFactory) -> tuple[Any, Path]:
     out = tmp_path_factory.mktemp("cutaneo")
-    _, folder = execute("cutaneo-motor", 0, quick=True, out=out)
+    return execute("cutaneo-motor", 0, quick=True, out=out)
+
+
+@pytest.fixture(scope="module")
+def quick_run(quick_exec: tuple[Any, Path]) -> tuple[dict, Path]:
+    folder = quick_exec[1]
     return json.loads((folder / "metrics.json").read_text()), folder
 
 
@@ -154,14 +160,20 @@ def test_cli_rejects_a_bad_key_with_exit_code_2(tmp_path: Path) -> None:
     assert "sensor.noise" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
 
 
-def test_each_damage_readapts_with_rewiring_maps(tmp_path: Path) -> None:
-    """Step 7 (adaptation.per_damage): each damage alone, the connectivity recorded before and after;
-    after a 90 degree remount F^y gains weight on alpha and F^x on theta (the maps rewire)."""
-    over = ["adaptation.per_damage=true", "adaptation.iterations=300", "training.n_test=30"]
-    result, folder = execute("cutaneo-motor", 0, over, quick=True, out=tmp_path)
+def test_each_damage_readapts_with_rewiring_maps(quick_exec: tuple[Any, Path]) -> None:
+    """Step 7 (adaptation.per_damage, on by default): each damage alone, the connectivity recorded
+    before and after; after a 90 degree remount F^y gains weight on alpha and F^x on theta (the maps
+    rewire); each curve is measured against its own rate before the damage on the same movements."""
+    result, folder = quick_exec
     moves = result.metrics["readaptation_movements"]
     assert set(moves) == {"dead_sites", "remount_180", "remount_90", "gain_drift"}
     r90 = result.series["per_damage"]["remount_90"]
     before, after = (np.asarray(r90[k]) for k in ("connectivity_before", "connectivity_after"))
     assert after[0, 1] > before[0, 1] + 0.05 and after[1, 0] > before[1, 0] + 0.05
     assert (folder / "figures" / "rewiring_connectivity.png").is_file()
+    assert (folder / "figures" / "readaptation_per_damage.png").is_file()
+    for kind in moves:
+        before = np.asarray(result.series["per_damage"][kind]["correct_before"])
+        assert before.shape == (3,) and np.all(before > 0.5)
+    # the intact coordination reads the dead-site and gain-drift arrays well from the first movement
+    assert moves["dead_sites"] is not None and moves["remount_180"] != 0

@@ -10,11 +10,11 @@ direction of each micro-movement.
   the class prototypes, then restore the standard pressure with the wrist force loop and centre the
   contact again (:func:`restore_force_and_centre`), so the pattern is judged at the force the
   classifier was trained at.
-* :func:`rotate_until_shift` (Fig. 15): rotate along theta, in the direction the theta unit gives
-  for a desired shift of the contact centroid along y, until that shift is reached or the force
-  reaches the safety threshold.
+* :func:`servo_to_target` (section 5's linking): the servo and its refinement towards one target,
+  judged by its own stop rule on a still press (``link_threshold``).
 
-:class:`TactileServoConfig` and :class:`RotationConfig` hold their parameters and defaults.
+The active curvature measurement of Fig. 15 is :mod:`bodyschema.behaviour.tactile_rotation`.
+:class:`TactileServoConfig` holds the parameters and defaults.
 """
 
 from __future__ import annotations
@@ -27,7 +27,6 @@ import numpy as np
 
 from bodyschema.behaviour.touch import Touch, Toucher
 from bodyschema.config import Config, param
-from bodyschema.errors import InputError
 from bodyschema.models.feature_maps import CutaneoMotorCoordination
 from bodyschema.perception.tactile_features import PatternFeatures, pattern_distance
 
@@ -39,9 +38,6 @@ __all__ = [
     "PrototypeServo",
     "servo_to_prototype",
     "restore_force_and_centre",
-    "RotationConfig",
-    "RotationResult",
-    "rotate_until_shift",
 ]
 
 
@@ -52,13 +48,16 @@ class TactileServoConfig(Config):
         30, ge=1, le=500, doc="largest number of movements of one servo run (500: 40 robot seconds)"
     )
     distance_threshold: float = param(
-        0.3,
+        0.03,
         gt=0,
         le=16.0,
         unit="full scale",
         paper=2.0,
-        doc="stop distance; the paper's 2 is in unknown units, ours is in full-scale units over 256 sites "
-        "(at most 16, the distance of a full frame from an empty one)",
+        doc="stop distance of the servo to a prototype; the paper's 2 is in unknown units, ours is in "
+        "full-scale units over 256 sites: 0.03 is about the noise between one frame and an 8-frame "
+        "prototype, so the servo runs to what the maps resolve (0.3 stopped it where a pattern of "
+        "the wrong class was as near: 0.78 classified right after it, 0.92-0.97 at 0.03, seeds 1-2); "
+        "at most 16, the distance of a full frame from an empty one",
     )
     angle_step_deg: float = param(
         1.0, unit="deg", gt=0, le=5.0, doc="first rotation step (at most 5 deg, a micro-movement's limit)"
@@ -90,6 +89,23 @@ class TactileServoConfig(Config):
         doc="output threshold the later rounds act on (below the maps' tau: centring needs the "
         "small changes the maps call undetermined; the shrinking steps stop oscillation); below 1",
     )
+    refine: bool = param(
+        True,
+        doc="where the servo stops short of distance_threshold (every output undetermined, or out of "
+        "moves), servo once more acting on outputs above refine_tau with half the first steps; off: "
+        "the paper's single stage",
+    )
+    link_threshold: float = param(
+        0.1,
+        gt=0,
+        le=16.0,
+        unit="full scale",
+        doc="stop distance of linking two patterns (servo_to_target), judged on a still press: what "
+        "the array's noise, the arm's repeatability and the maps' smallest resolvable step leave of "
+        "a link between two poses of one surface (at most 0.094 on seeds 0-2, 160 links), below the "
+        "residual of patterns of surfaces three classes apart (at least 0.08, 10th percentile 0.14); "
+        "the 0.3 of distance_threshold accepts those; at most 16 full scale",
+    )
     refine_threshold: float = param(
         0.02,
         gt=0,
@@ -107,22 +123,6 @@ class TactileServoConfig(Config):
     def z_step(self) -> float:
         """First z step, m."""
         return self.z_step_mm * 1e-3
-
-
-class RotationConfig(Config):
-    """Active curvature measurement: rotate along theta until a centroid shift (Fig. 15)."""
-
-    target_shift_mm: float = param(
-        2.0,
-        unit="mm",
-        gt=0,
-        le=10.0,
-        doc="prefixed centroid shift along y (at most 10 mm: a third of the array)",
-    )
-    step_deg: float = param(0.5, unit="deg", gt=0, le=5.0, doc="rotation step along theta (at most 5 deg)")
-    max_steps: int = param(
-        80, ge=1, le=1000, doc="largest number of steps (1000 half-degree steps: far past the force limit)"
-    )
 
 
 @dataclass
@@ -281,27 +281,73 @@ def _servo_kwargs(config: TactileServoConfig) -> dict[str, Any]:
     return {"max_moves": config.max_moves, "angle_step": config.angle_step, "z_step": config.z_step}
 
 
+def _servo_and_refine(
+    toucher: Toucher,
+    coord: CutaneoMotorCoordination,
+    targets: np.ndarray,
+    target_features: list[PatternFeatures | None],
+    start: Touch,
+    threshold: float,
+    config: TactileServoConfig,
+    reselect: bool,
+) -> ServoResult:
+    """The servo at the maps' tau, then (``config.refine``, if ``threshold`` is not reached) once more
+    acting on outputs above ``config.refine_tau`` with half the first steps: what is left near a
+    target are the small feature differences the maps call undetermined.  ``reselect``: choose the
+    target again after every move, by shape (:func:`servo_to_pattern`)."""
+    kw = _servo_kwargs(config)
+    kw.update(reselect=reselect, select_by_shape=reselect)
+    args = (toucher, coord, targets, target_features)
+    res = servo_to_pattern(*args, start, threshold, **kw)
+    if config.refine and not res.converged and res.final is not None:
+        kw.update(angle_step=0.5 * config.angle_step, z_step=0.5 * config.z_step)
+        fine = servo_to_pattern(
+            *args,
+            res.final,
+            threshold,
+            tau=config.refine_tau,
+            **kw,
+        )
+        res.distances += fine.distances[1:]
+        res.moves += fine.moves
+        res.final, res.converged = fine.final, fine.converged
+    return res
+
+
 def servo_to_target(
     toucher: Toucher,
     coord: CutaneoMotorCoordination,
     target: Touch,
     start: Touch,
     config: TactileServoConfig,
+    frames: int = 1,
 ) -> ServoResult:
-    """Servo from ``start`` until the pattern is within ``config.distance_threshold`` of ``target``'s.
+    """Link two patterns of one surface taken at different poses and pressures (section 5).
 
-    Linking two patterns of one surface taken at different poses and pressures (section 5).
+    The servo towards ``target`` and its refinement (:func:`_servo_and_refine`), run to
+    ``config.distance_threshold`` (what the maps resolve).  The stop rule is then judged on a still
+    press of ``frames`` frames at the best pose: the link holds when it lies within
+    ``config.link_threshold`` of the target.  A pattern of another curvature cannot be reached by
+    matching centroid and intensity alone.
+
+    Returns:
+        Distances of the servo (the last entry: the still press's), moves, whether the link holds,
+        and the final still touch.
     """
-    return servo_to_pattern(
+    res = _servo_and_refine(
         toucher,
         coord,
-        target.pattern,
+        target.pattern[None],
         [target.features],
         start,
         config.distance_threshold,
-        reselect=False,
-        **_servo_kwargs(config),
+        config,
+        False,
     )
+    res.final = toucher.sense(frames)
+    res.distances.append(pattern_distance(res.final.pattern, target.pattern))
+    res.converged = res.distances[-1] <= config.link_threshold
+    return res
 
 
 @dataclass
@@ -348,26 +394,19 @@ def servo_to_prototype(
     """
     k = int(np.argmin([pattern_distance(start.pattern, p) for p in prototypes]))
     if config.reselect:
-        res = servo_to_pattern(
-            toucher,
-            coord,
-            prototypes,
-            prototype_features,
-            start,
-            config.distance_threshold,
-            select_by_shape=True,
-            **_servo_kwargs(config),
+        res = _servo_and_refine(
+            toucher, coord, prototypes, prototype_features, start, config.distance_threshold, config, True
         )
     else:
-        res = servo_to_pattern(
+        res = _servo_and_refine(
             toucher,
             coord,
-            prototypes[k],
+            prototypes[k][None],
             [prototype_features[k]],
             start,
             config.distance_threshold,
-            reselect=False,
-            **_servo_kwargs(config),
+            config,
+            False,
         )
     # the finger rests at the best pose found (or at the start): a still press there
     final = toucher.sense(frames)
@@ -420,67 +459,3 @@ def restore_force_and_centre(
         if again.moves == 0 or again.final is None:
             break
     return moves
-
-
-@dataclass
-class RotationResult:
-    """Outcome of one active curvature measurement.
-
-    Attributes:
-        rotation: Rotation performed along theta, rad (signed).
-        shift: Centroid shift along y reached, m (signed).
-        force: Normal force at the end, N.
-        by_force: Whether the rotation stopped at the force threshold.
-        angles: Rotation after each step, rad, shape (S,).
-        shifts: Shift after each step, m, shape (S,).
-    """
-
-    rotation: float
-    shift: float
-    force: float
-    by_force: bool
-    angles: np.ndarray
-    shifts: np.ndarray
-
-
-def rotate_until_shift(
-    toucher: Toucher,
-    coord: CutaneoMotorCoordination,
-    start: Touch,
-    config: RotationConfig,
-) -> RotationResult:
-    """Rotate along theta until the centroid moves ``config.target_shift_mm`` along y or the force limit.
-
-    The rotation's direction is the sign the theta output unit gives for the desired shift (the
-    F^y feature map driven by the shift one movement can make towards the target), not a known
-    kinematic relation.  The rotation stops at the wrist sensor's safety threshold
-    (``toucher.max_force``, the paper's 20 N), after ``config.max_steps`` steps or on losing contact.
-
-    Raises:
-        InputError: If ``start`` has no contact.
-    """
-    if start.features is None:
-        raise InputError("rotate_until_shift needs a start touch with contact")
-    target_shift = config.target_shift_mm * 1e-3
-    step = math.radians(config.step_deg)
-    force_limit = toucher.max_force
-    request = float(np.clip(target_shift, -MAX_REQUEST[1], MAX_REQUEST[1]))
-    u = coord.directions(np.array([0.0, request, 0.0]))[1]
-    sign = float(u) if u != 0 else 1.0
-    y0 = start.features.yc
-    angles, shifts = [], []
-    rot, shift, force, by_force = 0.0, 0.0, start.force_ft, False
-    for _ in range(config.max_steps):
-        t = toucher.micro_move(np.array([0.0, sign * step, 0.0]))
-        rot += sign * step
-        if t.features is None:
-            break
-        shift, force = t.features.yc - y0, t.force_ft
-        angles.append(rot)
-        shifts.append(shift)
-        if force >= force_limit:
-            by_force = True
-            break
-        if abs(shift) >= abs(target_shift):
-            break
-    return RotationResult(rot, shift, force, by_force, np.array(angles), np.array(shifts))

@@ -11,7 +11,7 @@ per shift q = |d_theta| / |d_s| is a line in the curvature 1/R:
 
 :class:`InverseRadiusFit` fits a and b on cones of known radius (the calibration the paper's
 "measurement of surface curvature" needs) and inverts the line for a new rotation and shift.  Pure
-NumPy; the rotations come from :func:`bodyschema.behaviour.tactile_servo.rotate_until_shift`.
+NumPy; the rotations come from :func:`bodyschema.behaviour.tactile_rotation.rotate_until_shift`.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Motor maps that can rewire: every feature map may drive every motor unit (issue 11).
+"""Motor maps that can rewire: every feature map may drive every motor unit.
 
 The paper's architecture (Fig. 5) wires each feature map to one output unit: F^x -> u_alpha,
 F^y -> u_theta, F^p -> u_z.  That wiring is knowledge of the sensor's mounting: after the array is

@@ -1,4 +1,4 @@
-"""The normal force estimated from the 256 site readings of a tactile frame (issue 11's force check).
+"""The normal force estimated from the 256 site readings of a tactile frame (the force check that can fail).
 
 A piezoresistive array reports, per site, a reading ``r`` in [0, 1] of full scale that grows with
 the pressure as ``r = g (1 - exp(-p / p_sat))`` (saturation, unknown gain ``g`` near 1).  Inverting

@@ -151,8 +151,15 @@ def servoing(result: RunResult, fig: Any) -> Any:
         ax1.plot(trace, color="tab:blue", alpha=0.3, lw=0.8)
     for trace in np.asarray(sv["link_distances"]):
         ax2.plot(trace, color="tab:purple", alpha=0.3, lw=0.8)
-    thr = (result.config.get("servo", {}) or {}).get("distance_threshold")
-    for ax, title in ((ax1, "servo to the nearest prototype"), (ax2, "linking two poses, same curvature")):
+    for trace in np.asarray(sv.get("decoy_distances", np.zeros((0, 0)))):
+        ax2.plot(trace, color="tab:red", alpha=0.25, lw=0.6)
+    ax2.set_yscale("log")
+    servo_cfg = result.config.get("servo", {}) or {}
+    panels = (
+        (ax1, "servo to the nearest prototype", servo_cfg.get("distance_threshold")),
+        (ax2, "linking: same curvature (purple), 3+ classes away (red)", servo_cfg.get("link_threshold")),
+    )
+    for ax, title, thr in panels:
         if thr is not None:
             ax.axhline(thr, color="k", ls="--", lw=0.8, label="threshold")
         ax.set_xlabel("accepted move")
@@ -294,6 +301,27 @@ def rewiring(result: RunResult, fig: Any) -> Any:
     return fig
 
 
+def readaptation(result: RunResult, ax: Any) -> Any:
+    """Step 7: each damage alone, the worst degree of freedom's correct rate over its rate before."""
+    per = _s(result, "per_damage")
+    moves = result.metrics.get("readaptation_movements") or {}
+    for kind in per:
+        c = per[kind]
+        rel = np.min((1.0 - np.asarray(c["errors"])) / np.asarray(c["correct_before"]), axis=1)
+        n = moves.get(kind)
+        label = f"{kind.replace('_', ' ')}: {'not within the run' if n is None else f'{n} movements'}"
+        ax.plot(np.asarray(c["iteration"]), rel, "-", lw=1.2, label=label)
+    frac = (result.config.get("adaptation", {}) or {}).get("recovery_fraction", 0.95)
+    ax.axhline(frac, color="k", ls="--", lw=0.8)
+    ax.axvline(2000, color="gray", ls=":", lw=0.8)
+    ax.set_xlabel("movements after the damage")
+    ax.set_ylabel("worst DoF: correct / correct before")
+    ax.set_ylim(0, 1.08)
+    ax.set_title("re-adaptation, each damage alone (rewiring maps)", fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    return ax
+
+
 def draw_all(result: RunResult, folder: Path) -> list[Path]:
     """Write every figure of the run into ``folder``; returns the PNG paths."""
     folder.mkdir(parents=True, exist_ok=True)
@@ -317,6 +345,9 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
         fig = fig_of((10, 4.5))
         rewiring(result, fig)
         out.append(save_figure(fig, folder / "rewiring_connectivity.png"))
+        fig = fig_of((6, 4))
+        readaptation(result, fig.add_subplot())
+        out.append(save_figure(fig, folder / "readaptation_per_damage.png"))
     for name, draw_on_axes, size in (
         ("fig11_learning_curve.png", learning_curve, (6, 4)),
         ("table1.png", table1, (7, 4)),

@@ -10,13 +10,8 @@ from bodyschema.behaviour.circular_reaction import (
     collect_movements,
     train_coordination,
 )
-from bodyschema.behaviour.tactile_servo import (
-    RotationConfig,
-    TactileServoConfig,
-    rotate_until_shift,
-    servo_to_prototype,
-    servo_to_target,
-)
+from bodyschema.behaviour.tactile_rotation import RotationConfig, rotate_until_shift
+from bodyschema.behaviour.tactile_servo import TactileServoConfig, servo_to_prototype, servo_to_target
 from bodyschema.behaviour.touch import Touch, Toucher
 from bodyschema.embodiments.fingertip import Fingertip
 from bodyschema.embodiments.touch_rig import TouchRig
@@ -62,6 +57,29 @@ def test_linking_brings_a_touch_closer_to_another_of_the_same_surface(
         res = servo_to_target(toucher, coord, target, start, TactileServoConfig(max_moves=15))
         closer += res.distances[-1] < 0.8 * res.distances[0]
     assert closer >= 4
+
+
+def test_the_linking_stop_rule_refuses_a_surface_of_another_curvature(
+    learned: tuple[Toucher, CutaneoMotorCoordination],
+) -> None:
+    """The link holds between two poses and forces on one cone (2 of 3 trials at least) and never
+    onto a cone 12 mm away, however near force and pose come (the still press's distance decides)."""
+    toucher, coord = learned
+    rng = np.random.default_rng(11)
+    cfg = TactileServoConfig(max_moves=20)
+    same, other = 0, 0
+    for _ in range(3):
+        r = float(rng.uniform(0.013, 0.016))
+        th, al = rng.uniform(-0.05, 0.05, size=2)
+        start = pose_touch(toucher, r, float(th), float(al), float(rng.uniform(9.0, 16.0)))
+        target = pose_touch(toucher, r, 0.0, 0.0, 13.0)
+        same += servo_to_target(toucher, coord, target, start, cfg, 4).converged
+        decoy = pose_touch(toucher, r + 0.012, 0.0, 0.0, float(rng.uniform(7.0, 18.0)))
+        start = pose_touch(toucher, r, float(th), float(al), 13.0)
+        res = servo_to_target(toucher, coord, decoy, start, cfg, 4)
+        other += res.converged
+        assert res.distances[-1] > cfg.link_threshold
+    assert same >= 2 and other == 0
 
 
 def test_restoring_the_force_ends_at_the_standard_pressure(

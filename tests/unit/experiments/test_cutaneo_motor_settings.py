@@ -42,7 +42,7 @@ def test_related_settings_are_checked_together(sections: dict) -> None:
         {"robustness": {"noise_levels": [1e12]}},
         {"robustness": {"noise_levels": [0.01] * 21}},
         {"classifier": {"hidden": []}},
-        {"adaptation": {"mount_rotation_deg": 1e9}},
+        {"damage": {"remount_deg": 1e9}},
     ],
 )
 def test_absurd_values_are_refused(sections: dict) -> None:
@@ -55,8 +55,9 @@ def test_estimate_grows_with_the_work_and_bounds_the_measured_runs() -> None:
     longer = estimate(_cfg(training={"iterations": 40000}))
     assert longer.robot_time_s > base.robot_time_s + 36000 * 0.08
     assert longer.memory_bytes > base.memory_bytes
-    # measured: the paper preset took 2320 s of robot time on seed 0; an upper estimate, within 2x
-    assert 2320 <= base.robot_time_s <= 2 * 2320
+    # measured: the paper preset (step 7 on) took 4358 s of robot time on seed 0; an upper estimate,
+    # within 2x
+    assert 4358 <= base.robot_time_s <= 2 * 4358
     assert "training.iterations" in base.drivers
 
 

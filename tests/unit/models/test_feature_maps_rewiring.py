@@ -1,4 +1,4 @@
-"""Motor maps that can rewire (issue 11): a 90 degree remount on synthetic patterns is relearned."""
+"""Motor maps that can rewire: a 90 degree remount on synthetic patterns is relearned."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Table I from zero (issue 11): changes down to zero size, resolvable changes, the smallest fifth."""
+"""Table I from zero: changes down to zero size, resolvable changes, the smallest fifth."""
 
 from __future__ import annotations
 

@@ -29,16 +29,17 @@ Paper step -> function (protocol.py) -> paper section, and the library parts eac
        (models.curvature_classifier.class_prototypes; behaviour.tactile_servo.servo_to_prototype
        and its force-restoring rounds, restore_force_and_centre)
        linking two poses of one curvature      link_poses                   s.5
-       (and onto a decoy surface >= 3 classes away: the false-match rate, ours)
+       (and onto a decoy surface >= 3 classes away: the false-match rate, ours; the stop rule
+       servo.link_threshold on a still press after a refinement at servo.refine_tau)
     4  active curvature estimation: rotate     estimate_curvature           s.5, Fig. 15
        until a shift; 1/R from rotation per shift
-       (behaviour.tactile_servo.rotate_until_shift; models.active_curvature.InverseRadiusFit)
+       (behaviour.tactile_rotation.rotate_until_shift; models.active_curvature.InverseRadiusFit)
     6  robustness: Table I and classification  resense_degraded             ours (no section)
        through noisier / partly dead arrays (runs before step 5, on the intact sensor)
     5  damage (dead sites, remounted array,    damage_and_readapt           s.3 ("adapt to
        gain drift); circular reaction again                                 changed conditions")
-    7  with adaptation.per_damage: each        damage.readapt_each_damage   ours (issue 11)
-       damage alone, re-adapted by maps that can rewire (models.rewiring)
+    7  each damage alone (adaptation.          damage.readapt_each_damage   ours
+       per_damage), re-adapted by maps that can rewire (models.rewiring), tested on Table I's fields
 
     all steps in order, the rig closed in ``finally``: protocol.execute; then metrics.result,
     which grades through grading.py
@@ -57,7 +58,7 @@ Equations -> where they are implemented::
     Table I tally (correct / uncertain / wrong)              models.feature_maps.direction_scores
     Table I over resolvable changes (noise-free size at      models.feature_maps.direction_scores_where;
             least 2 noise floors); the smallest fifth's       uncertain_over_wrong; the sizes from
-            uncertain / wrong (Fig. 13, issue 11)            grading.noise_free_changes, noise_floor
+            uncertain / wrong (Fig. 13)                      grading.noise_free_changes, noise_floor
     Fig. 15 rotation per shift against 1/R                   models.active_curvature
     elastic-foundation pressure of the array (Fig. 8)        sensors.tactile_array.TactileArray
     the strip grid's crosstalk, the polymer's hysteresis     sensors.arts_faults (in TactileArray.frames)
@@ -217,7 +218,15 @@ SPEC = register(
                 "contact_model_error.peak_pressure", "pad peak pressure vs thin-layer theory (median rel.)"
             ),
             Comparison("calibration_modulus_error", "calibrated vs pad modulus (rel.)"),
-            Comparison("readaptation_iterations", "movements to re-adapt after damage", target=("<=", 2000)),
+            Comparison("readaptation_iterations", "movements to re-adapt after the combined damage (step 5)"),
+            *(
+                Comparison(
+                    f"readaptation_movements.{kind}",
+                    f"movements to re-adapt, {kind.replace('_', ' ')} alone",
+                    target=("<=", 2000),
+                )
+                for kind in ("dead_sites", "remount_180", "remount_90", "gain_drift")
+            ),
         ),
         paper={
             "direction_correct": {"z": 0.82, "theta": 0.94, "alpha": 0.96},

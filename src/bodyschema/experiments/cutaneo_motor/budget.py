@@ -2,10 +2,9 @@
 
 Robot time counts the protocol's movements (each ``finger.settle_s`` plus one 50 Hz frame) and presses
 (a press settles about eight times: measured 0.38-0.68 s at the default 0.06 s settle), each step at
-its most expensive (every servo run to ``max_moves`` in every round, every rotation to
-``max_steps``), so it is an upper estimate: measured against seed 0, the quick preset estimates
-361 s for its 283 s of robot time (1.3x) and the paper preset 3450 s for its 2320 s (1.5x; the
-servo and the rotations stop early).
+its most expensive (every servo run and its refinement to ``max_moves`` in every round, every
+rotation to ``max_steps``), so it is an upper estimate: measured against seed 0, the paper preset
+estimates 6284 s for its 4358 s of robot time (1.4x; the servo and the rotations stop early).
 
 Memory counts what the protocol keeps: the penetration fields of the curvature presses and of the
 robustness movements (``nv x nu`` float64 each, 17.7 kB on the default 0.7 mm grid), their
@@ -53,13 +52,16 @@ def _robot_time(cfg: CutaneoMotorConfig) -> float:
     t += walking(tr.n_test) + walking(tr.iterations) + walking(tr.n_eval)
     t += cv.n_classes * (cv.train_per_class + cv.test_per_class) * pattern
     rounds = sv.rounds if sv.restore_force else 1
-    t += sv.trials * (pattern + rounds * (sv.max_moves * move + press + cv.frames_per_pattern * frame))
-    t += sv.link_trials * (2 * pattern + sv.max_moves * move)
+    stages = 2 if sv.refine else 1  # the servo and its refinement, each up to max_moves
+    still = cv.frames_per_pattern * frame
+    t += sv.trials * (pattern + (stages - 1) * sv.max_moves * move)
+    t += sv.trials * rounds * (sv.max_moves * move + press + still)
+    t += 2 * sv.link_trials * (2 * pattern + stages * sv.max_moves * move + still)  # and the decoys
     t += (2 * es.n_calibration + es.n_test) * (press + es.max_steps * move)
     t += walking(cfg.robustness.n_movements)
     t += walking(tr.n_test) + walking(ad.iterations)
-    if ad.per_damage:  # step 7: four damages, each a test set and a re-adaptation
-        t += 4 * (walking(tr.n_test) + walking(ad.iterations))
+    if ad.per_damage:  # step 7: four damages, each a re-adaptation (tested on Table I's fields)
+        t += 4 * walking(ad.iterations)
     return t
 
 

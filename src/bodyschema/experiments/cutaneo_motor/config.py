@@ -13,8 +13,8 @@ section        owner                                                       what
 ``maps``       :class:`~bodyschema.models.feature_maps.CoordinationConfig`  eqs. (3)-(6)
 ``classifier`` :class:`~bodyschema.models.curvature_classifier.CurvatureClassifierConfig`  256-8-5-10
 ``servo``      :class:`~bodyschema.behaviour.tactile_servo.TactileServoConfig` (+ the trials)  Fig. 14
-``estimation`` :class:`~bodyschema.behaviour.tactile_servo.RotationConfig` (+ the radii)  Fig. 15
-``contact``, ``training``, ``curvature``, ``adaptation``, ``robustness``: this experiment's protocol
+``estimation`` :class:`~bodyschema.behaviour.tactile_rotation.RotationConfig` (+ the radii)  Fig. 15
+``contact``, ``training``, ``curvature``, ``damage``, ``adaptation``, ``robustness``: the protocol's
 =============  ==========================================================  ============================
 
 Where a section extends a component's config with the protocol's fields (``sensor``, ``servo``,
@@ -28,7 +28,8 @@ from typing import Annotated
 from pydantic import Field, model_validator
 
 from bodyschema.behaviour.circular_reaction import CircularReactionConfig
-from bodyschema.behaviour.tactile_servo import RotationConfig, TactileServoConfig
+from bodyschema.behaviour.tactile_rotation import RotationConfig
+from bodyschema.behaviour.tactile_servo import TactileServoConfig
 from bodyschema.config import Config, param
 from bodyschema.embodiments.fingertip import FingertipConfig
 from bodyschema.embodiments.touch_rig import PoseErrorConfig
@@ -45,6 +46,7 @@ __all__ = [
     "CurvatureConfig",
     "ServoConfig",
     "EstimationConfig",
+    "DamageConfig",
     "AdaptationConfig",
     "RobustnessConfig",
     "CALIBRATION_FORCES_N",
@@ -189,19 +191,17 @@ class EstimationConfig(RotationConfig):
     n_test: int = param(20, ge=1, le=1000, doc="radii estimated (at most 1000)")
 
 
-class AdaptationConfig(Config):
-    """Damage after learning and renewed circular reaction."""
+class DamageConfig(Config):
+    """What the damage of step 5 does to the array (step 7 meets each part alone, see ``damage.py``)."""
 
-    iterations: int = param(
-        3000, ge=1, le=100000, doc="learning movements after the damage (at most 100 000, like training)"
-    )
     dead_fraction: float = param(0.15, ge=0, lt=1, doc="sites dead after the damage")
-    mount_rotation_deg: float = param(
+    remount_deg: float = param(
         180.0,
         unit="deg",
         ge=-360.0,
         le=360.0,
-        doc="array remounted rotated about the pad normal (one turn either way covers every mounting)",
+        doc="array remounted rotated about the pad normal in step 5 (one turn either way covers every "
+        "mounting); step 7 meets 180 and 90 degrees alone",
     )
     gain_drift: float = param(
         -0.2,
@@ -210,14 +210,22 @@ class AdaptationConfig(Config):
         doc="common gain drift of all sites (aging); above -100 % and at most +1000 % (the readings "
         "saturate long before)",
     )
+
+
+class AdaptationConfig(Config):
+    """Renewed circular reaction after the damage: how long, and when it counts as re-adapted."""
+
+    iterations: int = param(
+        3000, ge=1, le=100000, doc="learning movements after the damage (at most 100 000, like training)"
+    )
     recovery_fraction: float = param(
         0.95, gt=0, le=1, doc="recovered when every DoF's correct rate reaches this fraction of before"
     )
     per_damage: bool = param(
-        False,
+        True,
         doc="step 7: each damage alone (dead sites, 180 and 90 degree remounts, gain drift) re-adapted "
-        "by motor maps that can rewire (readaptation_movements); off by default, which keeps the paper "
-        "preset's protocol (on: about 45 % more robot time)",
+        "by motor maps that can rewire (readaptation_movements); off: step 5's combined damage only "
+        "(about 40 % less robot time)",
     )
 
 
@@ -259,6 +267,7 @@ class CutaneoMotorConfig(Config):
     classifier: CurvatureClassifierConfig = Field(default_factory=CurvatureClassifierConfig)
     servo: ServoConfig = Field(default_factory=ServoConfig)
     estimation: EstimationConfig = Field(default_factory=EstimationConfig)
+    damage: DamageConfig = Field(default_factory=DamageConfig)
     adaptation: AdaptationConfig = Field(default_factory=AdaptationConfig)
     robustness: RobustnessConfig = Field(default_factory=RobustnessConfig)
 

@@ -29,10 +29,10 @@ FEEDS: dict[str, tuple[str, ...]] = {
     "circular reaction": ("movement.start_force_min_n", "movement.force_low_n", "movement.z_max_mm"),
     "curvature classification": ("curvature.train_per_class", "classifier.l2", "classifier.hidden"),
     "tactile servoing": ("servo.start_force_min_n", "servo.max_moves", "servo.distance_threshold"),
-    "linking": ("servo.start_force_min_n", "servo.max_moves", "servo.distance_threshold"),
+    "linking": ("servo.start_force_min_n", "servo.max_moves", "servo.link_threshold"),
     "curvature estimation": ("estimation.step_deg", "estimation.target_shift_mm", "estimation.max_steps"),
     "robustness": ("robustness.noise_levels", "robustness.dead_levels", "robustness.n_movements"),
-    "re-adaptation": ("adaptation.dead_fraction", "adaptation.mount_rotation_deg", "adaptation.gain_drift"),
+    "re-adaptation": ("damage.dead_fraction", "damage.remount_deg", "damage.gain_drift"),
 }
 # what a step raises when a setting leaves it nothing to work with (not a bug: the settings' doing)
 _SETTING_FAILURES = (InputError, SensorError, np.linalg.LinAlgError, ValueError)

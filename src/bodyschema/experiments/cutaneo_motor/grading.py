@@ -20,8 +20,9 @@ from typing import Any
 
 import numpy as np
 
+from bodyschema.experiments.cutaneo_motor.damage import resensed_changes
 from bodyschema.models.curvature_classifier import class_edges, radius_class
-from bodyschema.perception.tactile_features import ArrayFeatures, feature_change
+from bodyschema.perception.tactile_features import ArrayFeatures
 from bodyschema.sensors.tactile_array import TactileArray
 
 __all__ = [
@@ -107,12 +108,7 @@ def noise_free_changes(
         Changes (dx m, dy m, dp) in DOFS order (alpha, theta, z), shape (B, 3); NaN where a
         noise-free frame has no contact.
     """
-    out = np.full((len(before), 3), np.nan)
-    for n, (fb, fa) in enumerate(zip(before, after, strict=True)):
-        c = feature_change(features(array.expected_frame(fb)), features(array.expected_frame(fa)))
-        if c is not None:
-            out[n] = c.as_array()
-    return out
+    return resensed_changes(array, features, before, after, read=array.expected_frame)
 
 
 def noise_floor(measured: np.ndarray, noise_free: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ from bodyschema.sensors.tactile_array import FRAME_RATE_HZ
 
 __all__ = ["result", "by_dof", "ROBUSTNESS_COLUMNS"]
 
-# a change is resolvable when its noise-free size is at least this many noise floors (issue 11)
+# a change is resolvable when its noise-free size is at least this many noise floors
 RESOLVABLE_FLOORS = 2.0
 
 ROBUSTNESS_COLUMNS = (
@@ -155,6 +155,7 @@ def _servo(cfg: CutaneoMotorConfig, rec: Records, metrics: dict[str, Any], serie
         "link_success": sv["link_success"],
         "link_false_match": sv.get("link_false_match", np.zeros(0, dtype=bool)),
         "link_distances": sv["link_distances"],
+        "decoy_distances": sv.get("decoy_distances", np.zeros((0, 0))),
         "prototypes": sv["prototypes"],
     }
     metrics["servo_classification_before"] = float(np.mean(grades["success_before"]))
@@ -209,7 +210,7 @@ def _adaptation(
     metrics["damaged_correct_at_end"] = by_dof(corr[-1])
     series["adaptation"] = ad
     if rec.per_damage:
-        moves = readaptation_movements(rec.per_damage, before, cfg.adaptation.recovery_fraction)
+        moves = readaptation_movements(rec.per_damage, cfg.adaptation.recovery_fraction)
         metrics["readaptation_movements"] = moves
         series["per_damage"] = rec.per_damage
 

@@ -22,12 +22,8 @@ from typing import Any
 import numpy as np
 
 from bodyschema.behaviour.circular_reaction import collect_movements, train_coordination
-from bodyschema.behaviour.tactile_servo import (
-    RotationResult,
-    rotate_until_shift,
-    servo_to_prototype,
-    servo_to_target,
-)
+from bodyschema.behaviour.tactile_rotation import RotationResult, rotate_until_shift
+from bodyschema.behaviour.tactile_servo import servo_to_prototype, servo_to_target
 from bodyschema.behaviour.touch import Touch, Toucher
 from bodyschema.embodiments.fingertip import Fingertip
 from bodyschema.embodiments.touch_rig import TouchRig
@@ -36,14 +32,13 @@ from bodyschema.experiments.cutaneo_motor.config import (
     CALIBRATION_RADII,
     CutaneoMotorConfig,
 )
-from bodyschema.experiments.cutaneo_motor.damage import readapt_each_damage
+from bodyschema.experiments.cutaneo_motor.damage import readapt_each_damage, resensed_changes
 from bodyschema.experiments.cutaneo_motor.failures import step_failures
 from bodyschema.experiments.cutaneo_motor.records import Records
 from bodyschema.experiments.registry import RunContext
 from bodyschema.models.active_curvature import InverseRadiusFit
 from bodyschema.models.curvature_classifier import CurvatureClassifier, class_edges, class_prototypes
 from bodyschema.models.feature_maps import CutaneoMotorCoordination, direction_scores
-from bodyschema.perception.tactile_features import feature_change
 from bodyschema.rng import RngStreams
 from bodyschema.sensors.ft_sensor import ForceTorqueSensor
 from bodyschema.sensors.tactile_array import TactileArray, fit_modulus
@@ -257,27 +252,32 @@ def link_poses(setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMo
 
     Each trial also servoes a fresh touch of that surface onto a touch of a surface at least
     ``DECOY_CLASSES`` classes away (the decoy): reaching it within the stop distance is a false match,
-    a link the patterns do not justify (``linking_false_match_rate``).
+    a link the patterns do not justify (``linking_false_match_rate``).  Both are judged by the
+    linking stop rule (``servo.link_threshold`` on a still press; see
+    :func:`~bodyschema.behaviour.tactile_servo.servo_to_target`).
     """
-    sv = setup.cfg.servo
-    ok, traces, false_match = [], [], []
+    sv, frames = setup.cfg.servo, setup.cfg.curvature.frames_per_pattern
+    ok, traces, false_match, decoy_traces = [], [], [], []
     with ctx.phase("linking", sv.link_trials) as ph:
         for _ in range(sv.link_trials):
             r = _trial_radius(setup)
             target = _random_touch(setup, r)
             start = _random_touch(setup, r)
-            res = servo_to_target(setup.toucher, coord, target, start, sv)
+            res = servo_to_target(setup.toucher, coord, target, start, sv, frames)
             ok.append(res.converged)
-            traces.append(_trace(res.distances, sv.max_moves))
+            traces.append(_trace(res.distances, 2 * sv.max_moves + 1))
             r_decoy = _decoy_radius(setup, r)
             if r_decoy is not None:
                 decoy = _random_touch(setup, r_decoy, "decoy")
                 again = _random_touch(setup, r, "decoy")
-                false_match.append(servo_to_target(setup.toucher, coord, decoy, again, sv).converged)
+                res = servo_to_target(setup.toucher, coord, decoy, again, sv, frames)
+                false_match.append(res.converged)
+                decoy_traces.append(_trace(res.distances, 2 * sv.max_moves + 1))
             ph.advance()
     records.servo["link_success"] = np.array(ok)
     records.servo["link_distances"] = np.array(traces)
     records.servo["link_false_match"] = np.array(false_match, dtype=bool)
+    records.servo["decoy_distances"] = np.array(decoy_traces).reshape(len(false_match), -1)
 
 
 def _decoy_radius(setup: Setup, radius: float) -> float | None:
@@ -358,12 +358,12 @@ def damage_and_readapt(
     setup: Setup, ctx: RunContext, records: Records, coord: CutaneoMotorCoordination
 ) -> None:
     """Step 5: dead sites, a mounting rotated by 180 degrees, a gain drift; circular reaction adapts."""
-    ad, tr = setup.cfg.adaptation, setup.cfg.training
+    ad, dm, tr = setup.cfg.adaptation, setup.cfg.damage, setup.cfg.training
     records.force_checks_intact = len(setup.toucher.force_checks)  # force checks before the damage
     setup.array.damage(
-        dead_fraction=max(ad.dead_fraction, setup.cfg.sensor.dead_taxel_fraction),
-        mount_rotation_deg=ad.mount_rotation_deg,
-        gain_drift=ad.gain_drift,
+        dead_fraction=max(dm.dead_fraction, setup.cfg.sensor.dead_taxel_fraction),
+        mount_rotation_deg=dm.remount_deg,
+        gain_drift=dm.gain_drift,
     )
     with ctx.phase("damaged test set", tr.n_test) as ph:
         test = _movements(setup, setup.streams["test_damaged"], tr.n_test, ph.advance)
@@ -491,9 +491,9 @@ def _resensed_scores(
     setup: Setup, array: TactileArray, coord: CutaneoMotorCoordination, rec: dict[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
     """Table I for recorded movements sensed again through ``array``; no contact = undetermined."""
+    change = resensed_changes(array, setup.toucher.features, rec["field_before"], rec["field_after"])
     est = np.zeros_like(rec["teacher"])
-    for n, (fb, fa) in enumerate(zip(rec["field_before"], rec["field_after"], strict=True)):
-        c = feature_change(setup.toucher.features(array.frame(fb)), setup.toucher.features(array.frame(fa)))
-        if c is not None:
-            est[n] = coord.directions(c.as_array())
+    ok = np.all(np.isfinite(change), axis=1)
+    if np.any(ok):
+        est[ok] = coord.directions(change[ok])
     return direction_scores(est, rec["teacher"])
