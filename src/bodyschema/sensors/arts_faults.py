@@ -51,15 +51,16 @@ def grid_ghosts(conductance: np.ndarray) -> np.ndarray:
     g = full[np.ix_(rows, cols)]
     with np.errstate(divide="ignore"):
         inv = np.where(g > 0, 1.0 / np.maximum(g, 1e-300), np.inf)
-    # over the sub-grid: inv_a[i, j, k, l] = 1/G_il, inv_b = 1/G_kl, inv_c = 1/G_kj
-    with np.errstate(divide="ignore", invalid="ignore"):
-        path = 1.0 / (inv[:, None, None, :] + inv[None, None, :, :] + inv.T[None, :, :, None])
-    path = np.nan_to_num(path, nan=0.0, posinf=0.0)
-    r, c = g.shape
-    same_row = np.eye(r, dtype=bool)[:, None, :, None]  # k == i
-    same_col = np.eye(c, dtype=bool)[None, :, None, :]  # l == j
-    path = np.where(same_row | same_col, 0.0, path)
-    out[np.ix_(rows, cols)] = path.sum(axis=(2, 3))
+    # over the sub-grid: the sum over every k, l of 1/(1/G_il + 1/G_kl + 1/G_kj) (an open crossing's
+    # inf makes its path 0), less the terms k == i and l == j, which are no sneak paths
+    with np.errstate(divide="ignore"):
+        total = np.einsum(
+            "ijkl->ij", 1.0 / (inv[:, None, None, :] + inv[None, None, :, :] + inv.T[None, :, :, None])
+        )
+        row = np.sum(1.0 / (2.0 * inv[:, None, :] + inv[:, :, None]), axis=2)  # k == i: sum over l
+        col = np.sum(1.0 / (2.0 * inv.T[None, :, :] + inv[:, :, None]), axis=2)  # l == j: sum over k
+        both = 1.0 / (3.0 * inv)  # k == i and l == j, counted in both
+    out[np.ix_(rows, cols)] = np.maximum(total - row - col + both, 0.0)
     return out
 
 
