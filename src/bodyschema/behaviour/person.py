@@ -153,7 +153,8 @@ def _put_down(ctl: PersonController, target: str, body: Any, xy: np.ndarray, hom
     """Phases that set the held ``target`` down at ``xy`` (2,), let go and bring the hand home."""
 
     def above(cur: np.ndarray) -> np.ndarray:
-        off = body.object_position(target) - cur  # where the object sits in the hand (seen)
+        # where the object sits in the hand (seen); an empty hand goes down to where it would be
+        off = body.object_position(target) - cur if ctl.holding else np.zeros(3)
         z = TABLE_Z + OBJECT_HALF_HEIGHT[target] - off[2] + 0.004
         return np.array([xy[0] - off[0], xy[1] - off[1], z])
 

@@ -213,3 +213,23 @@ def test_bad_names_are_refused(body):
         person_gesture(body, "left", "wave", 1.0, WORKSPACE, PersonStyle(), rng)
     with pytest.raises(UnknownNameError, match="object 'cup'"):
         person_controller(body, "right", "hold", "cup", WORKSPACE, WORKSPACE, PersonStyle(), rng)
+
+
+def test_a_place_with_an_empty_hand_moves_nothing(body, monkeypatch):
+    """A place by a hand that holds nothing goes down at the place point and leaves the object be."""
+    _scene(body, "box")
+    _NoPoses(body, monkeypatch)
+    p0 = body.object_position("box")
+    point = WORKSPACE + np.array([0.0, 0.1])
+    ctl, _, _ = person_controller(
+        body, "right", "place", "box", point, WORKSPACE, PersonStyle(), np.random.default_rng(5)
+    )
+    assert not ctl.holding
+    near = [1.0]
+    _run(
+        body,
+        ctl,
+        watch=lambda t: near.append(float(np.linalg.norm(body.person.grasp_point("right")[:2] - point))),
+    )
+    assert ctl.done and min(near) < 0.03
+    assert np.linalg.norm(body.object_position("box") - p0) < 0.005
