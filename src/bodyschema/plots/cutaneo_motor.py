@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from bodyschema.models.feature_maps import DOFS
 from bodyschema.plots import new_figure, plt, save_figure
 from bodyschema.results import RunResult
 
@@ -100,6 +101,37 @@ def table1(result: RunResult, ax: Any) -> Any:
     ax.set_title("Table I: direction of the micro-movement")
     ax.legend(fontsize=7, ncol=3)
     return ax
+
+
+def decision_threshold(result: RunResult, fig: Any) -> Any:
+    """Table I's trade-off: correct against wrong over all changes as the output threshold tau varies.
+
+    Reads ``table1`` ``outputs`` and ``teacher`` (the maps as learned; no new movement).  The run's
+    tau is marked; the paper's (wrong, correct) point lies above the curve where no threshold of
+    these maps reaches both of its rates.
+    """
+    t1 = _s(result, "table1")
+    u, s = np.asarray(t1["outputs"]), np.asarray(t1["teacher"])
+    taus = np.linspace(0.02, 0.95, 48)
+    tau = (result.config.get("maps", {}) or {}).get("tau", 0.5)
+    axes = fig.subplots(1, 3)
+    for ax, (k, dof) in zip(axes, enumerate(DOFS), strict=True):
+        d = np.where(np.abs(u[:, k, None]) > taus, np.sign(u[:, k, None]), 0.0)
+        correct = np.mean(d == s[:, k, None], axis=0)
+        wrong = np.mean((d != 0) & (d != s[:, k, None]), axis=0)
+        ax.plot(wrong, correct, "-", color=_COLORS[dof], label="tau from 0.02 to 0.95")
+        i = int(np.argmin(np.abs(taus - tau)))
+        ax.plot(wrong[i], correct[i], "o", color=_COLORS[dof], label=f"this run (tau {tau:g})")
+        pc = (result.paper.get("direction_correct") or {}).get(dof)
+        pw = (result.paper.get("direction_wrong") or {}).get(dof)
+        if pc is not None and pw is not None:
+            ax.plot(pw, pc, "k*", ms=9, label="paper")
+        ax.set_xlabel("wrong, all changes")
+        ax.set_title(dof, fontsize=9)
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0].set_ylabel("correct, all changes")
+    fig.suptitle("Table I against the decision threshold: what lowering tau buys and costs")
+    return fig
 
 
 def errors_vs_change(result: RunResult, fig: Any) -> Any:
@@ -333,6 +365,7 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
     for name, fn, size in (
         ("fig06_motor_maps.png", motor_maps, (9, 6)),
         ("fig13_errors_vs_change.png", errors_vs_change, (11, 3.6)),
+        ("table1_threshold.png", decision_threshold, (11, 3.6)),
         ("fig14_servoing.png", servoing, (12, 3.8)),
         ("fig15_curvature_estimation.png", curvature_estimation, (9, 3.8)),
         ("robustness.png", robustness, (9, 3.8)),
