@@ -90,17 +90,21 @@ def test_quick_run_learns_the_rotations(quick_run: tuple[dict, Path]) -> None:
 
 
 def test_quick_run_draws_the_figures(quick_run: tuple[dict, Path]) -> None:
-    """Figs. 6, 11, 13, 14, 15, Table I, adaptation and robustness are drawn from the saved run."""
+    """Figs. 6, 11, 13, 14, 15, Table I and its threshold trade-off, adaptation, robustness and the
+    re-adaptation per damage are drawn from the saved run."""
     figs = {p.name for p in (quick_run[1] / "figures").glob("*.png")}
     expected = {
         "fig06_motor_maps.png",
         "fig11_learning_curve.png",
         "table1.png",
+        "table1_threshold.png",
         "fig13_errors_vs_change.png",
         "fig14_servoing.png",
         "fig15_curvature_estimation.png",
         "adaptation.png",
         "robustness.png",
+        "readaptation_per_damage.png",
+        "rewiring_connectivity.png",
     }
     assert expected <= figs
 
@@ -124,6 +128,20 @@ def test_issue_config_keys_exist_and_bad_values_fail() -> None:
         apply_overrides(cls(), ["contact.force_n=25"])
     with pytest.raises(ConfigError, match="did you mean"):
         apply_overrides(cls(), ["sensor.noise=0.1"])
+    issue_keys = {
+        "movement.angle_min_deg": 0.0,
+        "movement.angle_max_deg": 2.0,
+        "movement.z_min_mm": 0.0,
+        "movement.z_max_mm": 0.3,
+        "sensor.crosstalk": 0.01,
+        "sensor.hysteresis": 0.05,
+        "ft.noise_std_n": 0.1,
+        "pose.repeatability_mm": 0.05,
+        "damage.remount_deg": 90.0,
+    }
+    assert apply_overrides(cls(), issue_keys).damage.remount_deg == 90.0
+    with pytest.raises(ConfigError, match="adaptation.mount_rotation_deg"):  # one name for the remount
+        apply_overrides(cls(), ["adaptation.mount_rotation_deg=90"])
     assert apply_overrides(cls(), ["finger.pad.contact=point"]).finger.pad.contact == "point"
     with pytest.raises(ConfigError, match="finger.pad.contact"):
         apply_overrides(cls(), ["finger.pad.contact=rigid"])
