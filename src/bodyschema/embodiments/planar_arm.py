@@ -72,10 +72,11 @@ Example (the tool-use experiment drives it through ``bodyschema.behaviour``)::
             touched = arm.palm_switches().any()
         frame = arm.camera_frame()                            # (240, 320, 3) uint8
 
-Measured on the 2-core CPU machine (``python benchmarks/bench_planar_arm.py``): physics about
-1.5e5 steps/s, rendering 800-1100 frames/s at 320x240, marker tracking 0.4 ms a frame; a reach with
-vision at every 50 ms step runs 17-25x faster than robot time depending on the machine's load,
-babbling with vision every 500 ms about 75x.
+Measured on the 2-core CPU machine (``python benchmarks/bench_planar_arm.py``, flat scene): physics
+about 1.5e5 steps/s, rendering 800-1100 frames/s at 320x240, marker tracking 0.4 ms a frame; a reach
+with vision at every 50 ms step runs 17-25x faster than robot time depending on the machine's load,
+babbling with vision every 500 ms about 75x.  The lit scene (``lighting="lit"``, the default) renders
+at 250-300 frames/s (the lamp's shadow pass), and a moving arm's exposed frame averages 1-8 renders.
 """
 
 from __future__ import annotations
