@@ -11,7 +11,8 @@ exposure below the colour threshold, cut by the view's edge) is not a marker tha
 * **seen and inside the gate**: the filter is corrected and the measured position itself is
   reported (the filter is for the gaps; smoothing the seen positions would delay them);
 * **not seen**: the prediction is reported while the last accepted sighting is at most ``coast_s``
-  old (counted as a *coasted* frame); after that NaN (*lost*);
+  old (counted as a *coasted* frame); after that NaN (*lost*), and NaN at once when the track is
+  stale (no frame for ``stale_s``: what was not watched is not predicted);
 * **seen outside the gate** (squared Mahalanobis distance of the innovation above ``gate_chi2``; 9.21
   is the 99 % point of chi-square with 2 degrees of freedom): the prediction is reported and the
   measurement counted as *gated*; ``reacquire_after`` consecutive gated measurements, or any
@@ -197,13 +198,14 @@ class MarkerKalman:
             c.seen, c._run, c._last_seen = c.seen + 1, 0, t
         else:
             c._run += 1
-        stale = self.t is None or t - self.t > cfg.stale_s  # nobody looked for a while: no count
-        lost = not stale and self.seen_at is not None and t - self.seen_at > cfg.coast_s + 1e-9
+        stale = self.t is None or t - self.t > cfg.stale_s  # nobody looked for a while
+        lost = self.seen_at is not None and t - self.seen_at > cfg.coast_s + 1e-9
         if seen and (stale or lost):
-            c.reacquired += int(lost)
+            c.reacquired += int(lost and not stale)  # a restart after a look away is no re-acquisition
             self._start(t, z)
             return z.copy()
-        if self.t is None:
+        if self.t is None or (stale and not seen):  # no track, or none kept across a look away
+            c.lost += int(self.t is not None)
             return np.full(2, np.nan)
         pred = self._predict(t)
         if seen and self._gate(z):

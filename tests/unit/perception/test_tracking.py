@@ -95,3 +95,15 @@ def test_the_tracker_follows_a_rendered_marker_through_an_occlusion():
     assert np.isfinite(err).all() and err.max() < 8e-3 and held > 3 * err.max(), (err, held)
     c = tracks.counts["hand"]
     assert c.coasted == bridged.sum() >= len(gap) and len(c.gaps_s) == 1 and c.lost == 0
+
+
+def test_a_marker_gone_while_nobody_looked_is_not_predicted():
+    """After a look away longer than ``stale_s`` (the arm placed without vision, babbling at 2 Hz) an
+    unseen marker is NaN at once: the track never reports a hidden target where it was."""
+    t, z = _walk(10)
+    kf = MarkerKalman(TrackingConfig())
+    for i in range(10):
+        kf.update(t[i], z[i])
+    later = t[-1] + 0.5 * np.arange(1, 6)
+    assert all(np.isnan(kf.update(s, np.full(2, np.nan))).all() for s in later)
+    assert kf.counts.coasted == 0 and kf.counts.lost == 5
