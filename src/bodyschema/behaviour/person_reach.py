@@ -45,6 +45,11 @@ FITTS_A = 0.25  # Fitts intercept [s] (reaches to a cup: about 0.2-0.3 s)
 FITTS_B = 0.17  # Fitts slope [s/bit]: a 0.3 m reach to a 4 cm object takes about 0.8 s
 FITTS_WIDTH = 0.04  # target width of Fitts' index: the objects' size [m]
 IK_DT = 0.02  # time step of the sampled plan [s]
+_K = np.arange(6)  # powers of a quintic's terms
+# _FALL[d, k]: the factor d/dt^d brings to t^k, k (k-1) ... (k-d+1) (0 for k < d)
+_FALL = np.array(
+    [[np.prod(np.arange(k - d + 1, k + 1)) if k >= d else 0.0 for k in range(6)] for d in range(6)]
+)
 
 
 def min_jerk(p0: np.ndarray, p1: np.ndarray, s: np.ndarray) -> np.ndarray:
@@ -61,10 +66,7 @@ def _via_coefficients(p0: np.ndarray, pv: np.ndarray, p1: np.ndarray, tv: float)
     """Quintic coefficients (2, 6, D) of the two segments meeting at phase ``tv``."""
 
     def row(t: float, d: int) -> np.ndarray:
-        out = np.zeros(6)
-        for k in range(d, 6):
-            out[k] = np.prod(np.arange(k - d + 1, k + 1)) * t ** (k - d)
-        return out
+        return _FALL[d] * t ** np.maximum(_K - d, 0)
 
     a = np.zeros((12, 12))
     b = np.zeros((12, len(p0)))
@@ -79,7 +81,7 @@ def _via_coefficients(p0: np.ndarray, pv: np.ndarray, p1: np.ndarray, tv: float)
 
 
 def min_jerk_via(
-    p0: np.ndarray, pv: np.ndarray, p1: np.ndarray, s: np.ndarray, grid: int = 21
+    p0: np.ndarray, pv: np.ndarray, p1: np.ndarray, s: np.ndarray, grid: int = 11
 ) -> tuple[np.ndarray, float]:
     """The minimum-jerk path from ``p0`` through ``pv`` to ``p1``, at phases ``s`` in [0, 1].
 
@@ -111,10 +113,7 @@ def min_jerk_via(
 
 def _poly(c: np.ndarray, t: np.ndarray, d: int) -> np.ndarray:
     """The ``d``-th derivative of the quintic with coefficients ``c`` (6, D) at ``t`` (N,): (N, D)."""
-    out = np.zeros((len(t), c.shape[1]))
-    for k in range(d, 6):
-        out += np.outer(np.prod(np.arange(k - d + 1, k + 1)) * t ** (k - d), c[k])
-    return out
+    return (_FALL[d] * np.asarray(t, float)[:, None] ** np.maximum(_K - d, 0)) @ c
 
 
 def fitts_duration(distance: float, width: float = FITTS_WIDTH) -> float:
@@ -178,7 +177,7 @@ class PersonIK:
         return d.site_xpos[sid].copy(), d.site_xmat[sid].reshape(3, 3).copy()
 
     def plan(
-        self, hand: str, q0: np.ndarray, points: np.ndarray, rots: np.ndarray, iters: int = 3
+        self, hand: str, q0: np.ndarray, points: np.ndarray, rots: np.ndarray, iters: int = 2
     ) -> np.ndarray:
         """Joint angles (N, 7) [rad] along a hand path: ``points`` (N, 3) [m], orientations (N, 3, 3).
 
