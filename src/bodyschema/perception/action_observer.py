@@ -165,6 +165,30 @@ class Observation:
     window: tuple[int, int] | None
     left_view: bool = False
 
+    def target_changed(self, min_px: float = 6.0) -> bool:
+        """Whether the action changed the target's place in the image (a seen effect on it).
+
+        True when the target moved inside the window (:meth:`target_moved`), or where it is seen at
+        the window's start and at its end (the three samples up to the start, the last three) differ
+        by more than ``min_px`` pixels, or it is seen at the start and hidden at the end (taken into
+        the hand), or hidden at the start and seen at the end (set down from the hand).  A hand that
+        passes over the target and leaves it where it was changes nothing.
+        """
+        if self.target_moved(min_px):
+            return True
+        if self.code is None or self.window is None:
+            return False
+        a, b = self.window
+        found = np.all(np.isfinite(self.target_px), axis=1)
+        lo = max(0, a - 2)
+        before = np.nonzero(found[lo : a + 1])[0]
+        end = np.nonzero(found[max(a, b - 3) : b])[0]
+        if len(before) == 0 or len(end) == 0:
+            return (len(before) == 0) != (len(end) == 0)
+        p0 = self.target_px[lo + before[-1]]
+        p1 = self.target_px[max(a, b - 3) + end].mean(axis=0)
+        return float(np.linalg.norm(p1 - p0)) > min_px
+
     def target_moved(self, min_px: float = 6.0) -> bool:
         """Whether the target moved in the image during the action (a seen effect).
 
@@ -249,7 +273,8 @@ class ActionObserver:
                 area = self._other.update(seg, self.rng) > self.params.motion_level
                 area &= ~hide
                 comps = []
-                if seg.count > 0 and det is not None and area.any():
+                ref = xt if det is not None else self._last_target()  # hidden (in the hand): last seen
+                if seg.count > 0 and ref is not None and area.any():
                     h, w = self.shape
                     comps = [c for c in components(area) if len(c) >= self.params.min_arm_area]
                     entering = [
@@ -258,8 +283,8 @@ class ActionObserver:
                         if np.any((c[:, 0] <= 1) | (c[:, 0] >= w - 2) | (c[:, 1] <= 1) | (c[:, 1] >= h - 2))
                     ]
                     comps = entering or comps
-                if seg.count > 0 and det is not None and area.any() and comps:
-                    arm = min(comps, key=lambda c: float(np.min(np.sum((c - xt) ** 2, axis=1))))
+                if seg.count > 0 and ref is not None and area.any() and comps:
+                    arm = min(comps, key=lambda c: float(np.min(np.sum((c - ref) ** 2, axis=1))))
                     sub = np.zeros(self.shape, bool)
                     sub[arm[:, 1].astype(int), arm[:, 0].astype(int)] = True
                     tip = hand_point(sub, root="border")
@@ -276,6 +301,13 @@ class ActionObserver:
         self._xt.append(xt)
         self._xe.append(xe)
         self._act.append(bool(moving))
+
+    def _last_target(self) -> np.ndarray | None:
+        """The target's last found location (x, y) [px], or None if it was never found."""
+        for x in reversed(self._xt):
+            if np.all(np.isfinite(x)):
+                return x
+        return None
 
     @property
     def last_effector(self) -> np.ndarray:
@@ -337,7 +369,10 @@ class ActionObserver:
         # targets not found keep their last location (occlusion by the hand), unless they left the view
         xt_f, left = fill_target_track(xt, self.shape)
         empty.left_view = left
-        xe_f = _fill_forward(xe)
+        dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
+        still = max(1, int(round(p.still_time / max(dt, 1e-6))))
+        # an effector unseen for longer than a still spell is at rest away from view: not filled
+        xe_f = _fill_forward(xe, still if self.agent == "other" else None)
         valid = np.all(np.isfinite(xt_f), axis=1) & np.all(np.isfinite(xe_f), axis=1)
         if not valid.any():
             empty.reason = (
@@ -347,8 +382,6 @@ class ActionObserver:
         nt = normalise(xt_f, self.shape)
         ne = normalise(xe_f, self.shape)
         de = np.where(valid, np.linalg.norm(nt - ne, axis=1), np.inf)
-        dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
-        still = max(1, int(round(p.still_time / max(dt, 1e-6))))
         return _Tracks(empty, nt, ne, de, np.asarray(self._act), valid, still)
 
     def _code(self, tr: _Tracks, win: tuple[int, int]) -> Observation:
@@ -418,12 +451,15 @@ def fill_target_track(xt: np.ndarray, shape: tuple[int, int], band: float = 6.0)
     return out, True
 
 
-def _fill_forward(x: np.ndarray) -> np.ndarray:
+def _fill_forward(x: np.ndarray, max_gap: int | None = None) -> np.ndarray:
+    """Rows not found (NaN) keep the last found row, for at most ``max_gap`` rows (None: no limit)."""
     out = x.copy()
     last = np.full(x.shape[1], np.nan)
+    gap = 0
     for i in range(len(out)):
         if np.all(np.isfinite(out[i])):
-            last = out[i]
+            last, gap = out[i], 0
         else:
-            out[i] = last
+            gap += 1
+            out[i] = last if max_gap is None or gap <= max_gap else np.nan
     return out

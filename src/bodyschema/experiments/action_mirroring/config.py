@@ -200,10 +200,13 @@ class DemonstratorConfig(DemonstratorStyle):
         le=200,
     )
     kind: Literal["twin", "person"] = param(
-        "twin",
-        doc="who demonstrates: 'twin', the robot's own synergy controller on an arm like its own (a "
-        "control); 'person', a person with its own body and controller (needs "
-        "bodyschema.behaviour.person)",
+        "person",
+        doc="who demonstrates: 'person', a person with its own body (7-joint arms, five-fingered "
+        "hands) and its own controller (minimum-jerk reaches by inverse kinematics, grasps by touch); "
+        "'twin', the robot's own synergy controller on an arm built like the robot's (a control)",
+    )
+    hand: Literal["right", "left"] = param(
+        "right", doc="the person's hand that acts (its own right or left; the twin has one arm, 'right')"
     )
     side: Literal["opposite", "left", "right"] = param(
         "opposite",
@@ -215,6 +218,12 @@ class DemonstratorConfig(DemonstratorStyle):
         min_length=3,
         max_length=4,
     )
+
+    @model_validator(mode="after")
+    def _twin_hand(self) -> DemonstratorConfig:
+        if self.kind == "twin" and self.hand != "right":
+            raise ValueError("demonstrator.hand=left needs demonstrator.kind=person: the twin has one arm")
+        return self
 
     @field_validator("rgba")
     @classmethod

@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.behaviour.demonstrator import IndependentMover
 from bodyschema.behaviour.synergies import SynergyController, action_code, code_text, random_code
 from bodyschema.behaviour.synergy_babbling import BabblingMove, CompanionBabbling, SynergyBabbling
 from bodyschema.embodiments.humanoid import OBJECTS
 from bodyschema.errors import ProtocolError
+from bodyschema.experiments.action_mirroring.demonstrators import Demonstrator
 from bodyschema.experiments.action_mirroring.grading import Grader
 from bodyschema.experiments.action_mirroring.metrics import Vocabulary, profile_series
 from bodyschema.experiments.action_mirroring.session import CONTROL_DT, Session
@@ -31,7 +31,6 @@ __all__ = [
     "execute_robot",
     "build_vocabulary",
     "grasp_first",
-    "starts_in_hand",
     "execute_mirrored",
     "self_action",
 ]
@@ -67,7 +66,7 @@ def discover_body(s: Session, g: Grader) -> dict[str, Any]:
     babbling = SynergyBabbling(
         rng, cur, t.grasp_height, t.open_width, cfg.body.move_time, cfg.body.pause_time
     )
-    mover = IndependentMover(body.home_point("human"), s.streams["independent-mover"])
+    mover = Demonstrator(cfg.demonstrator, body).mover(s.streams["independent-mover"])
     other = None
     if cfg.body.arms == "both":  # the right arm babbles in step (its own stream: the left's draws stay)
         other = CompanionBabbling(
@@ -114,7 +113,7 @@ def discover_body(s: Session, g: Grader) -> dict[str, Any]:
 def _babble_move(
     s: Session,
     move: BabblingMove,
-    mover: IndependentMover,
+    mover: Any,
     clock: float,
     learn: bool,
     snapshot: bool,
@@ -139,7 +138,7 @@ def _babble_move(
         tick += 1
         cur = move.coords(t)
         body.set_arm_target("left", body.posture("left", *cur))
-        body.set_arm_target("human", body.posture_at("human", mover.update(clock)))
+        mover.step(clock)
         if other is not None:
             body.set_arm_target("right", body.posture("right", *other.coords(move, t)))
         body.step(steps)
@@ -336,7 +335,7 @@ def self_action(
         return
     out.effects.append((graded, effect))
     if o.code is not None:
-        mirror.store(o.code.ravel(), name, code)
+        mirror.store(o.code.ravel(), name, (code, opening is not None))  # and whether it felt it held
         out.codes.append((graded, o.code.ravel()))
     if label and label not in out.profiles and o.profile is not None:
         out.profiles[label] = profile_series(o)
@@ -360,24 +359,20 @@ def grasp_first(s: Session, g: Grader, target: str) -> float | None:
     return float(np.mean(s.body.finger_opening("left")))
 
 
-def starts_in_hand(seen: np.ndarray) -> bool:
-    """Whether an observed action started with the object at the effector (initial target-effector 0)."""
-    return int(np.asarray(seen).reshape(2, 3)[0, 0]) == 0
+def execute_mirrored(s: Session, g: Grader, recalled: Any, target: str, pos: np.ndarray | None) -> str:
+    """The robot executes a recalled action from a demonstration's initial scene; its graded effect.
 
-
-def execute_mirrored(
-    s: Session, g: Grader, code: Any, target: str, pos: np.ndarray | None, seen: np.ndarray
-) -> str:
-    """The robot executes a recalled ``code`` from a demonstration's initial scene; its graded effect.
-
-    The scene is the demonstration's (``target`` at ``pos`` on the table, the robot at home).  The
-    robot's initial state comes from what it perceived: when the demonstration's vision code
-    ``seen`` (2, 3) starts with the object at the effector, the robot first grasps the object
-    itself and starts holding it if its fingers feel it.
+    ``recalled`` is a stored pair's action: ``(action code, in hand)``, where ``in hand`` is
+    whether the robot's fingers felt the object when its own execution of that code began.  The
+    scene is the demonstration's (``target`` at ``pos`` on the table, the robot at home); when the
+    recalled action began in hand, the robot first grasps the object itself and starts holding it
+    if its fingers feel it.  The initial state thus comes from the recall of the observed vision
+    code and the robot's own touch, never from a label.
     """
+    code, in_hand = recalled
     s.body.reset(objects={target: pos} if pos is not None else {})
     s.settle(0.1)
-    r_open = grasp_first(s, g, target) if starts_in_hand(seen) else None
+    r_open = grasp_first(s, g, target) if in_hand else None
     r_judge = g.judge(target, "left")
     execute_robot(s, g, code, target, r_open, None)
     return r_judge.effect()

@@ -86,6 +86,7 @@ class Session:
             human_rgba=tuple(rgba),
             scene=self.cfg.scene,
             rng=self.streams["camera-noise"],
+            demonstrator=self.cfg.demonstrator.kind,
         )
 
     def replace_body(self, side: str, rgba: Sequence[float]) -> None:

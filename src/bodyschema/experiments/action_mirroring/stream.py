@@ -7,7 +7,7 @@ towards the demonstrator, so the next block starts near the workspace centre), w
 and movements that act on nothing (a hand passing over the table, a hand resting and fidgeting)
 before and between them.  The robot watches the whole stream with one
 observer and finds onsets and ends itself (:meth:`ActionObserver.finish_stream`); a window counts
-as an action when the robot saw the target move in it (an action is its effect on the object).
+as an action when the robot saw it change the target's place (an action is its effect on the object).
 Each action window's vision code recalls the nearest stored code, which the robot executes from
 the scene the demonstration started from.  The script (what was demonstrated when) is handed to
 the grader only: matching windows to demonstrations, misses and false onsets are graded there.
@@ -20,8 +20,9 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.behaviour.demonstrator import DemonstratorStyle, demonstrator_controller, demonstrator_gesture
+from bodyschema.behaviour.demonstrator import DemonstratorStyle
 from bodyschema.embodiments.humanoid import OBJECTS, WORKSPACE
+from bodyschema.experiments.action_mirroring.demonstrators import Demonstrator
 from bodyschema.experiments.action_mirroring.grading import Grader, ScriptItem
 from bodyschema.experiments.action_mirroring.metrics import Trial
 from bodyschema.experiments.action_mirroring.session import CONTROL_DT, Session
@@ -32,8 +33,7 @@ __all__ = ["demonstration_stream", "stream_script", "BEAT", "StreamRun"]
 BEAT = 1.4  # stillness between two actions back to back [s] (features.still_time, 0.8 s, ends the first)
 IDLE = (1.5, 4.0)  # range of an idle pause [s]
 GESTURE_TIME = {"pass": 2.5, "fidget": 3.0}  # nominal length of a distractor movement [s]
-HELD_OPENING = 0.005  # finger opening above which a closed hand holds something [m] (objects >= 2 cm)
-PLACE_BACK = 0.06  # the demonstrator sets a held object down this far towards the robot [m]
+PLACE_BACK = 0.10  # the demonstrator sets a held object down this far towards the robot [m]
 MOVED_PX = 6.0  # the target moved this far in the image during a window: an action on it [px]
 
 
@@ -87,15 +87,15 @@ def demonstration_stream(
     phase = "mirroring" if condition == "default" else f"how far: {condition}"
     target = OBJECTS[int(rng.integers(len(OBJECTS)))]
     s.scene(target, rng)
-    home = np.asarray(s.body.home_point("human"), float).copy()
-    home[:2] += rng.uniform(-style.start_jitter, style.start_jitter, size=2)
+    who = Demonstrator(s.cfg.demonstrator, s.body)
+    home = who.home(rng, style.start_jitter)
     script = stream_script(n, s.cfg.actions, rng)
     obs = s.observer()
     obs.begin(target, "other")
     watch = StreamObserver(obs, g)
-    items = _perform(s, g, script, target, home, style, rng, watch, phase)
+    items = _perform(s, g, script, target, (who, home), style, rng, watch, phase)
     seen = obs.finish_stream()
-    actions = [o for o in seen if o.target_moved(MOVED_PX)]  # the robot's judgement: it acted on the target
+    actions = [o for o in seen if o.target_changed(MOVED_PX)]  # the robot's judgement: it acted on the target
     matched = g.match_stream(items, [_span(o) for o in actions], watch.clock, condition)
     trials = []
     with s.ctx.phase(phase + ": mirroring", len(items)) as ph:
@@ -115,7 +115,7 @@ def _perform(
     g: Grader,
     script: list[str],
     target: str,
-    home: np.ndarray,
+    who: tuple[Demonstrator, np.ndarray],
     style: DemonstratorStyle,
     rng: np.random.Generator,
     watch: StreamObserver,
@@ -126,7 +126,7 @@ def _perform(
     state: dict[str, Any] = {"opening": None, "picked_at": None}
     with s.ctx.phase(phase, len(script)) as ph:
         for kind in script:
-            item = _one_item(s, g, kind, target, home, style, rng, watch, state)
+            item = _one_item(s, g, kind, target, who, style, rng, watch, state)
             if item is not None:
                 items.append(item)
             ph.advance()
@@ -156,7 +156,7 @@ def _one_item(
     g: Grader,
     kind: str,
     target: str,
-    home: np.ndarray,
+    who: tuple[Demonstrator, np.ndarray],
     style: DemonstratorStyle,
     rng: np.random.Generator,
     watch: StreamObserver,
@@ -172,7 +172,7 @@ def _one_item(
         dur = (
             float(rng.uniform(*IDLE)) if kind == "idle" else GESTURE_TIME[kind] * float(rng.uniform(0.8, 1.2))
         )
-        ctl: Any = demonstrator_gesture(body, "human", kind, dur, WORKSPACE, style, rng, start=home)
+        ctl: Any = who[0].gesture(kind, dur, style, rng, who[1])
         watch.clock += s.simulate([ctl], watch.hook(t0), tail=CONTROL_DT, limit=30.0)
         return None
     holding = state["opening"] is not None
@@ -181,14 +181,10 @@ def _one_item(
     base = np.asarray(body.body_position("human"), float)[:2]
     toward_self = (base - WORKSPACE) / np.linalg.norm(base - WORKSPACE)
     place = WORKSPACE - PLACE_BACK * toward_self + rng.uniform(-0.02, 0.02, size=2)
-    ctl, speed, _ = demonstrator_controller(
-        body, "human", kind, target, place, WORKSPACE, style, rng, s.timing, state["opening"], start=home
-    )
+    ctl, speed = who[0].action(kind, target, place, style, rng, who[1], state["opening"])
     watch.clock += s.simulate([ctl], watch.hook(t0), tail=CONTROL_DT, limit=30.0)
     effect = judge.effect()
-    # the demonstrator feels whether it holds the object: its fingers closed on something, not shut
-    opening = float(np.mean(body.finger_opening("human")))
-    state["opening"] = opening if kind == "hold" and opening > HELD_OPENING else None
+    state["opening"] = who[0].holds(ctl) if kind == "hold" else None  # what it feels, for the place
     scene = state["picked_at"] if holding and state["picked_at"] is not None else start
     state["picked_at"] = start if kind == "hold" else None
     return ScriptItem(kind, t0, watch.clock, target, np.asarray(scene)[:2].copy(), holding, effect, speed)
@@ -202,7 +198,7 @@ def _mirror(s: Session, g: Grader, item: ScriptItem, o: Observation | None) -> T
     rec = s.mirror.recall(None if code is None else code.ravel())
     robot_effect = "none"
     if rec is not None and code is not None:
-        robot_effect = execute_mirrored(s, g, rec.code, item.target, item.scene, code)
+        robot_effect = execute_mirrored(s, g, rec.code, item.target, item.scene)
     recalled = g.recalled_name(rec.label) if rec is not None else "none"
     observation = o if o is not None else _missed(s)
     return Trial(

@@ -109,9 +109,9 @@ def _mirror_babbled(
         rec = sub.recall(code)
         effect = "none"
         if rec is not None and code is not None:
-            key = code_text(rec.code)
+            key = code_text(rec.code[0]) + str(rec.code[1])
             if key not in done:
-                done[key] = execute_mirrored(s, g, rec.code, t.target, t.start, code)
+                done[key] = execute_mirrored(s, g, rec.code, t.target, t.start)
             effect = done[key]
         results.append(t.demo_effect != "none" and effect == t.demo_effect)
     return results
