@@ -17,6 +17,7 @@ import pytest
 
 from bodyschema.embodiments.humanoid import Humanoid
 from bodyschema.experiments.action_mirroring import runner
+from bodyschema.experiments.action_mirroring.grading import match_stream
 from bodyschema.runs import build_config
 
 TRUTH = (
@@ -31,7 +32,9 @@ TRUTH = (
 # the person sees the object; the body's own methods use its state to carry out the experimenter's
 # set-up (``place_in_hand`` hands an object over: the start of a place, an experimenter's act)
 BODY = "bodyschema.embodiments."
-ALLOWED = {"object_position": ("bodyschema.behaviour.demonstrator", BODY)}
+ALLOWED = {
+    "object_position": ("bodyschema.behaviour.demonstrator", "bodyschema.behaviour.person", BODY),
+}
 
 
 class _Phase:
@@ -50,6 +53,7 @@ class _BlindGrader:
     def __init__(self, session: Any) -> None:
         self.iou: list[float] = []
         self.hand_err: list[float] = []
+        self.streams: dict[str, Any] = {}
 
     def body_iou(self, mask: np.ndarray) -> None:
         pass
@@ -63,8 +67,14 @@ class _BlindGrader:
     def identification_test(self) -> dict[str, Any]:
         return {"rate": float("nan"), "errors": np.zeros(0), "queries": 0, "out_of_view_rejected": True}
 
-    def judge(self, obj: str, actor: str, started_holding: bool) -> _Judge:
+    def judge(self, obj: str, actor: str, started_holding: bool | None = None) -> _Judge:
         return _Judge()
+
+    def scene_record(self, obj: str) -> np.ndarray:
+        return np.array([-0.06, 0.0])  # not read from the scene: the robot's scene is set up blind
+
+    def match_stream(self, items: list[Any], windows: list[Any], seconds: float, condition: str) -> list[Any]:
+        return match_stream(items, windows)[0]  # from the script and the robot's windows alone
 
     def babbled(self, label: str, effect: str) -> str:
         return label

@@ -8,7 +8,7 @@ import pytest
 
 from bodyschema.errors import InputError
 from bodyschema.perception.action_features import stream_windows
-from bodyschema.perception.action_observer import ActionObserver
+from bodyschema.perception.action_observer import ActionObserver, Observation
 from bodyschema.perception.body_filter import BodyAppearance
 from bodyschema.perception.objects import ObjectMemory, cue_channels
 
@@ -92,3 +92,26 @@ def test_observer_segments_a_stream_with_pauses_and_a_pass():
     starts = [o.t[o.window[0]] for o in acted]
     assert 4.3 <= starts[0] <= 5.2 and 8.0 <= starts[1] <= 8.9, starts
     assert all(o.code is not None for o in acted)
+
+
+def test_target_changed_by_hiding_moving_or_reappearing_but_not_by_a_pass():
+    """A window changed the target when it moved, vanished into the hand or reappeared; a pass did not."""
+    t = np.arange(12) * 0.1
+    code = np.zeros((2, 3), np.uint8)
+    still = np.tile([50.0, 50.0], (12, 1))
+    passed = still.copy()
+    passed[5:8] = np.nan  # occluded by a passing hand, found again where it was
+    taken = still.copy()
+    taken[6:] = np.nan  # taken into the hand: hidden at the end
+    placed = still.copy()
+    placed[:8] = np.nan  # in the hand at the start, set down
+    shifted = still.copy()
+    shifted[7:] = [60.0, 50.0]
+    shifted[4:7] = np.nan  # hidden while it was carried: never seen moving
+    cases = {"pass": passed, "taken": taken, "placed": placed, "shifted": shifted}
+    seen = {
+        k: Observation(code, None, "", "top", t, x, x.copy(), (2, 12)).target_changed(6.0)
+        for k, x in cases.items()
+    }
+    assert seen == {"pass": False, "taken": True, "placed": True, "shifted": True}
+    assert not Observation(code, None, "", "top", t, still, still.copy(), (2, 12)).target_changed(6.0)

@@ -243,7 +243,7 @@ class RobustnessConfig(Config):
         le=100,
     )
     speeds: list[Annotated[float, Field(gt=0, le=4)]] = param(
-        [0.5, 1.5, 2.0],
+        [0.5, 2.0],
         doc="speed scales tried, each in (0, 4] like demonstrator.speed_scale; at most 8",
         max_length=8,
     )
@@ -255,6 +255,16 @@ class RobustnessConfig(Config):
         doc="hand colours tried: the robot's own white, and a red glove like the red ball; each R, G, "
         "B[, A] in [0, 1]; at most 8",
         max_length=8,
+    )
+
+    hands: list[Literal["left", "right"]] = param(
+        ["left"],
+        doc="the person's other hands tried (demonstrator.hand's values; needs demonstrator.kind=person, "
+        "ignored for the twin); at most 2",
+        max_length=2,
+    )
+    twin: bool = param(
+        True, doc="also mirror the robot's twin (the control; skipped when the twin is the default)"
     )
 
 

@@ -245,6 +245,11 @@ class Grader:
         }
 
     # ------------------------------------------------------------------ streams
+    def scene_record(self, obj: str) -> np.ndarray:
+        """Where ``obj`` stands now, world (2,) [m]: the experimenter's note of a demonstration's
+        initial scene, to set the robot's execution up in it (never shown to the robot)."""
+        return self.s.body.object_position(obj)[:2].copy()
+
     def match_stream(
         self, items: list[ScriptItem], windows: list[tuple[float, float]], seconds: float, condition: str
     ) -> list[int | None]:

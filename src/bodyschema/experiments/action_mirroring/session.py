@@ -78,21 +78,22 @@ class Session:
         self.mirror = MirrorMemory()
         self.body = self.make_body(cfg.demonstrator.side, cfg.demonstrator.rgba)
 
-    def make_body(self, side: str, rgba: Sequence[float]) -> Humanoid:
-        """A fresh humanoid with the demonstrator at ``side`` with hand colour ``rgba``."""
+    def make_body(self, side: str, rgba: Sequence[float], kind: str | None = None) -> Humanoid:
+        """A fresh humanoid with the demonstrator ``kind`` (the configured one by default) at ``side``
+        with hand colour ``rgba``."""
         return Humanoid(
             self.cfg.camera,
             side=side,
             human_rgba=tuple(rgba),
             scene=self.cfg.scene,
             rng=self.streams["camera-noise"],
-            demonstrator=self.cfg.demonstrator.kind,
+            demonstrator=kind or self.cfg.demonstrator.kind,
         )
 
-    def replace_body(self, side: str, rgba: Sequence[float]) -> None:
+    def replace_body(self, side: str, rgba: Sequence[float], kind: str | None = None) -> None:
         """Close the body and make a new one (another demonstrator)."""
         self.body.close()
-        self.body = self.make_body(side, rgba)
+        self.body = self.make_body(side, rgba, kind)
 
     # ------------------------------------------------------------------ the clock
     def frame(self) -> np.ndarray:

@@ -22,6 +22,7 @@ import numpy as np
 
 from bodyschema.behaviour.demonstrator import DemonstratorStyle
 from bodyschema.embodiments.humanoid import OBJECTS, WORKSPACE
+from bodyschema.experiments.action_mirroring.config import DemonstratorConfig
 from bodyschema.experiments.action_mirroring.demonstrators import Demonstrator
 from bodyschema.experiments.action_mirroring.grading import Grader, ScriptItem
 from bodyschema.experiments.action_mirroring.metrics import Trial
@@ -78,16 +79,17 @@ def stream_script(n: int, actions: list[str], rng: np.random.Generator) -> list[
 
 
 def demonstration_stream(
-    s: Session, g: Grader, n: int, style: DemonstratorStyle, rng: np.random.Generator, condition: str
+    s: Session, g: Grader, n: int, style: DemonstratorConfig, rng: np.random.Generator, condition: str
 ) -> StreamRun:
     """Step 4: a stream of ``n`` blocks, segmented by the robot, each demonstration mirrored.
 
-    ``condition`` names the demonstrator (``"default"`` or a study's condition) for the grades.
+    ``style`` is the demonstrator (kind, hand, how it moves; the session's body must be of its
+    kind); ``condition`` names it (``"default"`` or a study's condition) for the grades.
     """
     phase = "mirroring" if condition == "default" else f"how far: {condition}"
     target = OBJECTS[int(rng.integers(len(OBJECTS)))]
     s.scene(target, rng)
-    who = Demonstrator(s.cfg.demonstrator, s.body)
+    who = Demonstrator(style, s.body)
     home = who.home(rng, style.start_jitter)
     script = stream_script(n, s.cfg.actions, rng)
     obs = s.observer()
@@ -176,9 +178,9 @@ def _one_item(
         watch.clock += s.simulate([ctl], watch.hook(t0), tail=CONTROL_DT, limit=30.0)
         return None
     holding = state["opening"] is not None
-    start = body.object_position(target)
-    judge = g.judge(target, "human", holding)
-    base = np.asarray(body.body_position("human"), float)[:2]
+    start = g.scene_record(target)  # the experimenter notes where the object stood
+    judge = g.judge(target, "human")
+    base = np.asarray(body.shoulder("human")[0], float)[:2]  # the demonstrator knows where it stands
     toward_self = (base - WORKSPACE) / np.linalg.norm(base - WORKSPACE)
     place = WORKSPACE - PLACE_BACK * toward_self + rng.uniform(-0.02, 0.02, size=2)
     ctl, speed = who[0].action(kind, target, place, style, rng, who[1], state["opening"])

@@ -10,6 +10,8 @@ demonstration's initial scene, at growing vocabulary sizes.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from bodyschema.behaviour.synergies import code_text, random_code
@@ -25,16 +27,20 @@ __all__ = ["how_far", "babbling_study", "checkpoints"]
 
 
 # ---------------------------------------------------------------------------------- 5. how far
-def _conditions(r: RobustnessConfig, d: DemonstratorConfig) -> list[tuple[str, str, float, str, list[float]]]:
-    """(kind, name, speed, side, hand colour) of each demonstrator of the study."""
-    conds: list[tuple[str, str, float, str, list[float]]] = []
-    for v in r.speeds:
-        conds.append(("speed", f"{v:g}", float(v), d.side, d.rgba))
-    for side in r.sides:
-        conds.append(("side", side, d.speed_scale, side, d.rgba))
+Condition = tuple[str, str, dict[str, Any]]  # (kind, name, demonstrator settings changed)
+
+
+def _conditions(r: RobustnessConfig, d: DemonstratorConfig) -> list[Condition]:
+    """(kind, name, demonstrator settings) of each demonstrator of the study."""
+    conds: list[Condition] = [("speed", f"{v:g}", {"speed_scale": float(v)}) for v in r.speeds]
+    conds += [("side", side, {"side": side}) for side in r.sides]
     for k, rgba in enumerate(r.rgbas):
-        name = ["white (robot-like)", "red glove"][k] if k < 2 else str(rgba)
-        conds.append(("appearance", name, d.speed_scale, d.side, list(rgba)))
+        name = ["white glove (robot-like)", "red glove"][k] if k < 2 else str(rgba)
+        conds.append(("appearance", name, {"rgba": list(rgba)}))
+    if d.kind == "person":
+        conds += [("hand", h, {"hand": h}) for h in r.hands if h != d.hand]
+        if r.twin:
+            conds.append(("demonstrator", "twin", {"kind": "twin", "hand": "right"}))
     return conds
 
 
@@ -45,10 +51,9 @@ def how_far(s: Session, g: Grader) -> HowFar:
     if r.trials_per_action == 0:
         return out
     rng = s.streams["robustness"]
-    for kind, name, speed, side, rgba in _conditions(r, d):
-        if (side, tuple(rgba)) != (s.body.side, tuple(d.rgba)) or kind != "speed":
-            s.replace_body(side, rgba)
-        style = d.model_copy(update={"speed_scale": speed})
+    for kind, name, change in _conditions(r, d):
+        style = d.model_copy(update=change)
+        s.replace_body(style.side, style.rgba, style.kind)
         i0 = len(g.iou)
         trials = demonstration_stream(s, g, r.trials_per_action, style, rng, f"{kind} {name}").trials
         out.ious.append(float(np.mean(g.iou[i0:])) if len(g.iou) > i0 else None)
