@@ -187,3 +187,21 @@ def test_a_rendered_target_1cm_from_a_zone_boundary_is_decided_right(rho: float,
         target = rho * np.array([np.cos(np.radians(100)), np.sin(np.radians(100))])
         trial = protocol._test_reach(rig, target, zone, stick)
     assert trial.seen and trial.choice == zone
+
+
+def test_quick_run_studies_the_bent_stick_and_the_rake(quick_run: tuple[dict, Path]) -> None:
+    """One default run reports every tool: each incorporated by timing and never by touch >= 0.5 s
+    late, its J_c learned (the bent stick's posture-dependent J_c well within the constant
+    perceptron's error), and a figure each."""
+    doc, folder = quick_run
+    m = doc["metrics"]
+    assert m["tools_studied"] == ["straight", "bent", "rake"]
+    for shape in m["tools_studied"]:
+        assert m["stick_incorporated_by_tool"][shape] is True
+        assert m["incorporation_tip_precision_by_tool"][shape] >= 0.95
+        assert m["late_touch_hits_judged_by_tool"][shape] >= 1, "no late hit judged: the check proves nothing"
+        assert m["late_touch_incorporated_by_tool"][shape] == 0
+        assert m["tool_test_targets_by_tool"][shape] >= 1
+    assert m["jc_relative_error_by_tool"]["bent"] < 0.5 * m["jc_constant_relative_error_by_tool"]["bent"]
+    names = {p.name for p in (folder / "figures").glob("*.png")}
+    assert {"tool_straight.png", "tool_bent.png", "tool_rake.png"} <= names

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -53,6 +53,7 @@ __all__ = [
     "simulate_path",
     "plan_paths",
     "choose_plan",
+    "end_first",
     "Decision",
     "decide",
     "execute",
@@ -99,6 +100,14 @@ class ReachConfig(Config):
         "; at most 0.01 m^2/rad^2 (|det J_h| <= l1 l2)",
         gt=0,
         le=0.01,
+    )
+    tool_plan: Literal["least_travel", "end_first"] = param(
+        "end_first",
+        doc="which executable path a held tool takes: 'end_first', the one arriving most squarely along "
+        "the line from the elbow to the tool's end (read from the learned Jacobian), so the end and not "
+        "the shaft meets the target (ours: a bent stick's knee or shaft otherwise touches first); "
+        "'least_travel', the least joint travel (the hand's rule, and the tool's before tools of other "
+        "shapes)",
     )
     tol_m: float = param(
         0.003,
@@ -321,13 +330,37 @@ def plan_paths(
     return plans
 
 
-def choose_plan(plans: Sequence[PathPlan], rng: np.random.Generator | None = None) -> PathPlan | None:
-    """Pick one executable plan: the least joint travel, or a random one when ``rng`` is given."""
+def end_first(plan: PathPlan, effector: Effector) -> float:
+    """How squarely a plan arrives end-first: the cosine between the direction of its last 2 cm and
+    the line from the elbow to the effector's end at the final posture.
+
+    The line is read from the effector's (learned) Jacobian: its elbow column ``dr / dtheta2`` is the
+    elbow-to-end vector turned by 90 deg.  Arriving along that line, the end leads the tool (nothing
+    of a straight stick, a rake's shaft, or a bent stick's knee is further forward), so the end and
+    not the shaft meets the target.  No tool geometry is used beyond the Jacobian.
+    """
+    pred = plan.predicted
+    back = np.linalg.norm(pred - pred[-1], axis=1)
+    before = pred[np.flatnonzero(back >= 0.02)[-1]] if np.any(back >= 0.02) else pred[0]
+    arrive = pred[-1] - before
+    col = effector.jacobian(plan.theta[-1])[:, 1]
+    line = np.array([col[1], -col[0]])  # elbow -> end
+    denom = float(np.linalg.norm(arrive) * np.linalg.norm(line))
+    return float(arrive @ line) / denom if denom > 0 else -1.0
+
+
+def choose_plan(
+    plans: Sequence[PathPlan], rng: np.random.Generator | None = None, effector: Effector | None = None
+) -> PathPlan | None:
+    """Pick one executable plan: the least joint travel, or a random one when ``rng`` is given; with
+    ``effector`` (a held tool), the one arriving most squarely end-first (:func:`end_first`)."""
     ok = [p for p in plans if p.feasible]
     if not ok:
         return None
     if rng is not None:
         return ok[int(rng.integers(len(ok)))]
+    if effector is not None:
+        return max(ok, key=lambda p: end_first(p, effector))
     return min(ok, key=lambda p: p.joint_travel)
 
 
@@ -361,6 +394,7 @@ def decide(
     phis_deg: Iterable[float] = PAPER_PHIS_DEG,
     config: ReachConfig | None = None,
     rng: np.random.Generator | None = None,
+    tool_end_first: bool = False,
 ) -> Decision:
     """Simulate reaches with each candidate effector in order and take the first that can.
 
@@ -373,6 +407,8 @@ def decide(
         phis_deg: Approach directions simulated for each effector, deg.
         config: The planner's parameters.
         rng: If given, a random executable path is chosen instead of the shortest.
+        tool_end_first: For an effector without a forward model (a held tool), choose the path
+            arriving most squarely end-first (:func:`end_first`) instead of the shortest.
 
     Returns:
         The decision; ``effector is None`` when no effector reaches the target.
@@ -389,7 +425,8 @@ def decide(
         )
         plans[eff.name] = ps
         if chosen is None:
-            pick = choose_plan(ps, rng)
+            tool = eff if tool_end_first and eff.forward is None else None
+            pick = choose_plan(ps, rng, tool)
             if pick is not None:
                 chosen, name = pick, eff.name
     return Decision(effector=name, plans=plans, chosen=chosen)

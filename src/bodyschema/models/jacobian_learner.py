@@ -32,7 +32,14 @@ from bodyschema.config import Config, param
 from bodyschema.errors import InputError
 from bodyschema.models import kinematics
 
-__all__ = ["JacobianLearnerConfig", "JacobianLearner", "batch_jc", "babbling_pairs", "relative_error"]
+__all__ = [
+    "JacobianLearnerConfig",
+    "JacobianLearner",
+    "batch_jc",
+    "babbling_pairs",
+    "babbling_pairs_at",
+    "relative_error",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -97,7 +104,15 @@ def relative_error(jc: ArrayLike, jc_ref: ArrayLike) -> float:
 def babbling_pairs(
     theta: ArrayLike, r_s: ArrayLike, l1: float, l2: float, min_step: float = 1e-6
 ) -> tuple[FloatArray, FloatArray]:
-    """Training pairs ``(J_h^-1 dr_s, dtheta)`` from a sampled babbling stream.
+    """Training pairs ``(J_h^-1 dr_s, dtheta)`` from a sampled babbling stream (:func:`babbling_pairs_at`
+    without the postures)."""
+    return babbling_pairs_at(theta, r_s, l1, l2, min_step)[1:]
+
+
+def babbling_pairs_at(
+    theta: ArrayLike, r_s: ArrayLike, l1: float, l2: float, min_step: float = 1e-6
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Training pairs ``(J_h^-1 dr_s, dtheta)`` from a sampled babbling stream, with their postures.
 
     Args:
         theta: Joint angles (the efference copy) [rad], shape (T, 2), sampled every training period.
@@ -107,8 +122,9 @@ def babbling_pairs(
         min_step: Pairs with ``|dtheta|`` below this [rad] are dropped (no movement, no information).
 
     Returns:
-        ``(x, dtheta)``, each shape (N, 2), N <= T - 1; pairs with non-finite vision or a singular
-        hand Jacobian are dropped.
+        ``(theta_mid, x, dtheta)``, each shape (N, 2), N <= T - 1: the midpoint posture of each pair
+        (where ``J_h`` was taken), ``J_h^-1 dr_s`` and ``dtheta``; pairs with non-finite vision or a
+        singular hand Jacobian are dropped.
     """
     th = np.asarray(theta, dtype=float)
     rs = np.asarray(r_s, dtype=float)
@@ -116,13 +132,14 @@ def babbling_pairs(
         raise InputError(f"theta {th.shape} and r_s {rs.shape}: expected two (T, 2) arrays of equal shape")
     dth = np.diff(th, axis=0)
     drs = np.diff(rs, axis=0)
-    jh = kinematics.jacobian(0.5 * (th[1:] + th[:-1]), l1, l2)
+    mid = 0.5 * (th[1:] + th[:-1])
+    jh = kinematics.jacobian(mid, l1, l2)
     det = np.linalg.det(jh)
     ok = (np.abs(det) > 1e-9) & np.all(np.isfinite(drs), axis=1) & (np.linalg.norm(dth, axis=1) > min_step)
     x = np.full_like(drs, np.nan)
     if ok.any():
         x[ok] = np.linalg.solve(jh[ok], drs[ok][..., None])[..., 0]
-    return x[ok], dth[ok]
+    return mid[ok], x[ok], dth[ok]
 
 
 class JacobianLearner:

@@ -25,6 +25,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from bodyschema.plots import new_figure, plt, save_figure
+from bodyschema.plots.tool_shapes import draw_tools, reach_paths
 from bodyschema.results import RunResult
 
 __all__ = [
@@ -147,47 +148,7 @@ def fig15_tool_reaching(result: RunResult, ax: Axes) -> Axes:
     if not s:
         ax.text(0.5, 0.5, "no stick reach (stick not incorporated)", ha="center", transform=ax.transAxes)
         return ax
-    xy, sizes, feas = np.asarray(s["plans_xy"]), np.asarray(s["plan_sizes"]), np.asarray(s["plan_feasible"])
-    start = 0
-    for n, ok in zip(sizes, feas, strict=True):
-        seg = xy[start : start + n]
-        start += n
-        ax.plot(
-            1000 * seg[:, 0],
-            1000 * seg[:, 1],
-            "-" if ok else "--",
-            color="tab:green" if ok else "tab:red",
-            lw=1.2,
-            label="simulated: executable" if ok else "simulated: rejected",
-        )
-    ex = np.asarray(s["executed_tip"])
-    if len(ex):
-        ax.plot(1000 * ex[:, 0], 1000 * ex[:, 1], color="k", lw=2, label="executed: stick tip (seen)")
-        hd = np.asarray(s["executed_hand"])
-        ax.plot(1000 * hd[:, 0], 1000 * hd[:, 1], color="0.5", lw=1.5, label="executed: hand (seen)")
-    tg = np.asarray(s["target"])
-    radius = float(result.config.get("arm", {}).get("target_radius", 0.018))
-    ring = np.linspace(0, 2 * np.pi, 73)
-    ax.plot(
-        1000 * (tg[0] + radius * np.cos(ring)),
-        1000 * (tg[1] + radius * np.sin(ring)),
-        color="tab:blue",
-        lw=1,
-        label="target (its rim)",
-    )
-    contacts = np.asarray(s.get("contacts", np.zeros((0, 2)))).reshape(-1, 2)
-    at_tip = np.asarray(s.get("contact_at_tip", np.zeros(0)), bool)
-    for sel, colour, what in ((at_tip, "tab:green", "tip"), (~at_tip, "tab:red", "shaft")):
-        if sel.any():
-            c = 1000 * contacts[sel]
-            ax.plot(c[:, 0], c[:, 1], "x", color=colour, ms=6, label=f"stick contact on its {what} (MuJoCo)")
-    ax.plot(0, 0, "k+", ms=10)
-    handles, labels = ax.get_legend_handles_labels()
-    uniq = dict(zip(labels, handles, strict=True))
-    ax.legend(uniq.values(), uniq.keys(), fontsize=7)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
+    reach_paths(s, ax, float(result.config.get("arm", {}).get("target_radius", 0.018)))
     test = result.series.get("test", {})
     if len(test):
         acc = result.metrics.get("reach_decision_accuracy")
@@ -289,4 +250,4 @@ def draw_all(result: RunResult, folder: Path) -> list[Path]:
     out.append(save_figure(fig, folder / "timing_control.png"))
     fig = plt.figure(figsize=(10, 4.5), constrained_layout=True)
     out.append(save_figure(decisions_by_margin(result, fig), folder / "decisions_by_margin.png"))
-    return out
+    return out + draw_tools(result, folder)

@@ -42,12 +42,14 @@ def test_the_defaults_and_the_quick_preset_are_consistent() -> None:
 
 
 def test_estimate_bounds_the_measured_runs_and_grows_with_its_drivers() -> None:
-    """Measured on this machine (seed 0): quick 308 s, paper preset 1557 s of robot time."""
+    """Measured on this machine (seed 0, with the bent stick and the rake studied): quick 854 s, paper
+    preset 4431 s of robot time."""
     quick, full = estimate(build_config("tool-use", (), True)), estimate(build_config("tool-use", (), False))
-    assert 308 <= quick.robot_time_s < full.robot_time_s and 1557 <= full.robot_time_s < 3 * 1557
+    assert 854 <= quick.robot_time_s < full.robot_time_s and 4431 <= full.robot_time_s < 3 * 4431
     assert 183e6 <= quick.memory_bytes <= full.memory_bytes < 1e9
     longer = estimate(build_config("tool-use", ("protocol.swing_max_s=3600",), False))
-    assert longer.robot_time_s - full.robot_time_s == pytest.approx(3600 - 120)
+    # the headline's swing and each of the two studied tools' swings (study.shapes)
+    assert longer.robot_time_s - full.robot_time_s == pytest.approx(3 * (3600 - 120))
     assert longer.memory_bytes > full.memory_bytes
     assert "protocol.swing_max_s" in longer.drivers
     phases = robot_time_s(build_config("tool-use", ("protocol.jacobian_episodes=100",), False))

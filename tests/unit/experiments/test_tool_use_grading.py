@@ -10,10 +10,15 @@ import numpy as np
 import pytest
 
 from bodyschema.behaviour.recording import run_commands
+from bodyschema.behaviour.workspace import reach_zone
+from bodyschema.config import apply_overrides
+from bodyschema.embodiments.planar_arm_tools import end_axis_turn, tool_end_offset
 from bodyschema.experiments.tool_use import grading
+from bodyschema.experiments.tool_use.config import ToolUseConfig
+from bodyschema.models import kinematics
 
 SRC = Path(__file__).resolve().parents[3] / "src" / "bodyschema"
-TRUTH_READINGS = {"true_positions", "contact_events", "segmentation"}
+TRUTH_READINGS = {"true_positions", "contact_events", "segmentation", "true_jacobians"}
 
 
 def _attributes(path: Path) -> set[str]:
@@ -27,7 +32,7 @@ TOOL_USE_LIBRARY = [
         ("behaviour", "workspace"),
         ("perception", "approach markers"),
         ("models", "coding gating_network jacobian_learner kinematics nonmonotone_network"),
-        ("models", "rationalization visuotactile_memory"),
+        ("models", "rationalization visuotactile_memory posture_jacobian"),
         ("sensors", "delay touch"),
     )
     for m in names.split()
@@ -146,3 +151,43 @@ def test_reach_succeeded_grades_by_the_touching_geom():
     assert not grading.reach_succeeded("hand", "hand", {"touch_index": -1}, fingertip)
     assert grading.reach_succeeded("none", "none", None, None)
     assert not grading.reach_succeeded("none", "stick", None, None)
+
+
+def test_a_bent_tools_tip_is_its_second_halfs_last_centimetre():
+    """For a stick bent 45 deg, "behind the end" is measured along its second half: a contact 5 mm
+    back along it is a tip hit, 10.5 mm back or at the knee is not (measured along the hand-to-end
+    line instead, the 10.5 mm one would pass: 9.7 mm)."""
+    end = np.array(tool_end_offset("bent", 0.12, 45.0))  # the forearm along +x, the hand at (0, 0)
+    u = np.array([np.cos(np.pi / 4), np.sin(np.pi / 4)])
+    truth = grading.Truth(
+        t=np.arange(3) * 0.05,
+        positions={"hand": np.zeros((3, 2)), "stick_tip": np.tile(end, (3, 1)), "target": np.zeros((3, 2))},
+        contact_geom=np.array(["stick_end", "stick_end", "stick"]),
+        stick_contact=np.stack([end - 0.005 * u, end - 0.0105 * u, [0.06, 0.0]]),
+        end_turn_rad=end_axis_turn("bent", 0.12, 45.0),
+    )
+    assert grading.tip_steps(truth, 0.01).tolist() == [True, False, False]
+    straight = grading.Truth(**{**truth.__dict__, "end_turn_rad": 0.0})  # measured along hand -> end
+    assert grading.tip_steps(straight, 0.01).tolist() == [True, True, False]
+
+
+def test_tool_zone_is_the_straight_sticks_reach_zone_and_tool_posture_puts_the_end_there():
+    """tool_zone equals workspace.reach_zone for the straight stick; for a bent stick, tool_posture's
+    joint angles put its end on the point (kinematics.tool_point)."""
+    rng = np.random.default_rng(3)
+    limits = np.radians([[-30.0, 210.0], [0.0, 150.0]])
+    straight = ToolUseConfig()
+    bent = apply_overrides(straight, {"tool.shape": "bent"})
+    along, across = tool_end_offset("bent", 0.12, 45.0)
+    points = rng.uniform([-0.33, -0.05], [0.33, 0.35], (300, 2))
+    for p in points:
+        assert grading.tool_zone(p, straight, limits) == reach_zone(p, 0.1, 0.1, 0.12, limits)
+    reached = 0
+    for p in points:
+        th = grading.tool_posture(p, bent, limits)
+        if th is not None:
+            reached += 1
+            assert np.all(th >= limits[:, 0] - 1e-9) and np.all(th <= limits[:, 1] + 1e-9)
+            stick, angle = float(np.hypot(along, across)), float(np.arctan2(across, along))
+            np.testing.assert_allclose(kinematics.tool_point(th, 0.1, 0.1, stick, angle), p, atol=1e-9)
+    assert reached > 50

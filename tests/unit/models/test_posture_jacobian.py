@@ -10,7 +10,7 @@ from bodyschema.embodiments.planar_arm_tools import tool_end_offset
 from bodyschema.errors import InputError
 from bodyschema.models import kinematics as K
 from bodyschema.models.jacobian_learner import JacobianLearner, babbling_pairs, batch_jc
-from bodyschema.models.posture_jacobian import PostureJacobian
+from bodyschema.models.posture_jacobian import PostureJacobian, PostureJacobianConfig
 
 L1 = L2 = 0.1
 LIMITS = np.radians([[-30.0, 210.0], [0.0, 150.0]])
@@ -49,7 +49,7 @@ def _errors(jc_fn, shape: str, seed: int = 7) -> np.ndarray:
 @pytest.fixture(scope="module")
 def bent_learners():
     """The posture model and the constant perceptron, trained on the same bent-tool babbling."""
-    model, perceptron = PostureJacobian(LIMITS), JacobianLearner()
+    model, perceptron = PostureJacobian(LIMITS, L1, L2), JacobianLearner()
     for th, x, d in _pairs("bent"):
         model.update(th, x, d)
         perceptron.update(x, d)
@@ -79,7 +79,7 @@ def test_posture_model_learning_error_falls(bent_learners):
 
 def test_posture_model_recovers_the_straight_sticks_constant_jc():
     """On a straight stick the posture model is [[1, 0], [k - 1, k]] everywhere it babbled (within 3 %)."""
-    model = PostureJacobian(LIMITS)
+    model = PostureJacobian(LIMITS, L1, L2)
     for th, x, d in _pairs("straight"):
         model.update(th, x, d)
     assert _errors(model.jc, "straight").max() <= 0.03
@@ -88,7 +88,7 @@ def test_posture_model_recovers_the_straight_sticks_constant_jc():
 
 def test_far_from_every_babbled_posture_the_model_falls_back_on_eq14():
     """Where no basis near it was trained, J_c(theta) is the constant J_0 of eq. (14)."""
-    model = PostureJacobian(LIMITS)
+    model = PostureJacobian(LIMITS, L1, L2, PostureJacobianConfig(length_scale_rad=0.3))
     th, x, d = (np.concatenate(a) for a in zip(*_pairs("bent", n_episodes=10), strict=True))
     model.add(th, x, d)
     np.testing.assert_allclose(model.jc(np.radians([200.0, 140.0])), model.jc0, atol=1e-3)
@@ -97,23 +97,24 @@ def test_far_from_every_babbled_posture_the_model_falls_back_on_eq14():
 
 def test_posture_model_rejects_bad_input():
     """Mismatched shapes, non-finite values and inverted limits are input errors."""
-    model = PostureJacobian(LIMITS)
+    model = PostureJacobian(LIMITS, L1, L2)
     with pytest.raises(InputError):
         model.add(np.zeros((3, 2)), np.zeros((3, 2)), np.zeros((4, 2)))
     with pytest.raises(InputError):
         model.add(np.full((3, 2), np.nan), np.zeros((3, 2)), np.zeros((3, 2)))
     with pytest.raises(InputError):
-        PostureJacobian(LIMITS[:, ::-1])
+        PostureJacobian(LIMITS[:, ::-1], L1, L2)
 
 
 def test_online_sums_equal_scikit_learns_ridge_on_all_pairs():
     """Episode by episode: eq. (14)'s J_0 and the weights of one Ridge (no intercept) fit to all pairs."""
-    online = PostureJacobian(LIMITS)
+    online = PostureJacobian(LIMITS, L1, L2)
     parts = list(_pairs("bent", n_episodes=6))
     for th, x, d in parts:
         online.add(th, x, d)
     th, x, d = (np.concatenate(a) for a in zip(*parts, strict=True))
     np.testing.assert_allclose(online.jc0, batch_jc(x, d), atol=1e-9)
     feats = online._features(th, d)
-    ridge = Ridge(alpha=online.config.alpha, fit_intercept=False).fit(feats, x - d @ online.jc0.T)
+    residual = np.einsum("nij,nj->ni", K.jacobian(th, L1, L2), x - d @ online.jc0.T)  # dr_s - J_h J_0 dtheta
+    ridge = Ridge(alpha=online.config.alpha, fit_intercept=False).fit(feats, residual)
     np.testing.assert_allclose(online._c, ridge.coef_.reshape(2, -1, 2).transpose(1, 0, 2), atol=1e-6)

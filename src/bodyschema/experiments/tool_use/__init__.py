@@ -34,10 +34,16 @@ Paper step -> function -> section
    ``protocol.reach_hand_or_stick``, one target ``protocol._test_reach`` (sec. 5, fourth
    experiment; Fig. 15).
 
+5. Tools of other shapes (ours, beyond the paper): each shape of ``study.shapes`` (a bent stick, a
+   rake) handed to the robot in turn, incorporated by the same timing (step 2), not incorporated
+   with touch >= 0.5 s late (2b), its J_c learned as a function of posture (step 3,
+   ``models.posture_jacobian``) and used to reach targets only it reaches (step 4); every tool's
+   numbers as ``<metric>_by_tool``: :mod:`.study` (tools: ``embodiments.planar_arm_tools``).
+
 :func:`~.protocol.run` executes them in this order (2b right after 2, with the same swing set-up,
-before 3) on one arm that is never reset.  ``timing.visuotactile_delay_s`` applies the delay to
-step 2 itself: with a delay the stick must not be incorporated, and then no J_c is learned and the
-stick is not used in step 4.
+before 3; 5 last, on a body per tool) on one arm that is never reset.
+``timing.visuotactile_delay_s`` applies the delay to step 2 itself: with a delay the stick must not
+be incorporated, and then no J_c is learned and the stick is not used in step 4.
 
 Equation -> where it is implemented
 -----------------------------------
@@ -53,7 +59,10 @@ Equation -> where it is implemented
 * (8)-(9) planar kinematics, J_h: ``models.kinematics``; the controller's fast copy
   ``behaviour.effectors.hand_effector``.
 * (10)-(12) J_s = J_h J_c: ``models.kinematics.tool_jacobian``, ``behaviour.effectors.tool_effector``.
-* (13)-(16) J_c = Theta' Theta^+ and the perceptron that learns J_c^-1: ``models.jacobian_learner``.
+* (13)-(16) J_c = Theta' Theta^+ and the perceptron that learns J_c^-1: ``models.jacobian_learner``;
+  for a tool whose end is off the forearm's axis, J_c(theta) = J_0 + J_h^-1 sum_k phi_k(theta) C_k
+  (eq. 14's J_0 and a radial-basis network, ours): ``models.posture_jacobian``; its theory from
+  MuJoCo's ``mj_jacSite`` of the hand and the tool's end: ``grading.jc_truth``.
 * Bezier paths, internal simulation, the hand-or-stick decision: ``behaviour.paths``,
   ``behaviour.reaching``; joint babbling and stick swinging: ``behaviour.babbling``.
 * d[t] and phi[t] from the camera (Fig. 6): ``perception.approach``, ``perception.markers``.
@@ -159,6 +168,11 @@ SPEC = registry.register(
             "protocol.hits_per_delay": 2,
             "protocol.delay_swing_max_s": 30.0,
             "protocol.swing_max_s": 60.0,
+            "study.jacobian_episodes": 8,
+            "study.n_test_targets": 4,
+            "study.delays_s": [0.5],
+            "study.hits_per_delay": 1,
+            "study.eval_postures": 100,
         },
     )
 )

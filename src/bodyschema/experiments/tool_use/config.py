@@ -5,12 +5,14 @@ Every component owns its parameters, with one default, next to its code; this mo
 ============  ============================================================  ===========================
 key           what                                                          defined in
 ============  ============================================================  ===========================
-``tool``      the stick (its length)                                        here
+``tool``      the tool: shape (straight, bent, rake), length, bend          study_config
+``study``     the other tool shapes studied in the same run                 study_config
 ``timing``    control period, injected visuo-tactile delay                  here
 ``protocol``  section 5's protocol: directions, targets, counts, times      here
 ``arm``       the robot and its scene                                       embodiments.planar_arm_mjcf
 ``memory``    GNN + NNN (Table 1: ``memory.nnn.*``), rationalization        models.visuotactile_memory
 ``jacobian``  the J_c perceptron and its 500 ms sampling period             models.jacobian_learner
+``posture_jacobian``  J_c(theta) for a tool off the forearm's axis (RBF net)  models.posture_jacobian
 ``reach``     the Bezier reach planner and its internal simulation          behaviour.reaching
 ``swing``     swinging the stick                                            behaviour.babbling
 ``babbling``  one joint-babbling episode (25 s)                             behaviour.babbling
@@ -31,7 +33,9 @@ from bodyschema.behaviour.poking import PokeConfig
 from bodyschema.behaviour.reaching import ReachConfig
 from bodyschema.config import Config, param
 from bodyschema.embodiments.planar_arm import PlanarArmConfig
+from bodyschema.experiments.tool_use.study_config import StudyConfig, ToolConfig
 from bodyschema.models.jacobian_learner import JacobianLearnerConfig
+from bodyschema.models.posture_jacobian import PostureJacobianConfig
 from bodyschema.models.visuotactile_memory import MemoryConfig
 from bodyschema.perception.tracking import TrackingConfig
 from bodyschema.sensors.lens import CameraConfig
@@ -94,19 +98,6 @@ SWING_SETTINGS = (
     "tool.length",
 )
 """Settings that decide where the swing target lies and whether the stick can reach it."""
-
-
-class ToolConfig(Config):
-    """The stick."""
-
-    length: float = param(
-        0.12,
-        unit="m",
-        doc="stick length from the hand point to the tip, collinear with the forearm (paper silent; "
-        "extends the reach from 0.20 to 0.32 m)",
-        gt=0,
-        le=0.4,
-    )
 
 
 class TimingConfig(Config):
@@ -406,6 +397,8 @@ class ToolUseConfig(Config):
     arm: PlanarArmConfig = Field(default_factory=PlanarArmConfig)
     memory: MemoryConfig = Field(default_factory=MemoryConfig)
     jacobian: JacobianLearnerConfig = Field(default_factory=JacobianLearnerConfig)
+    posture_jacobian: PostureJacobianConfig = Field(default_factory=PostureJacobianConfig)
+    study: StudyConfig = Field(default_factory=StudyConfig)
     reach: ReachConfig = Field(default_factory=ReachConfig)
     swing: SwingConfig = Field(default_factory=SwingConfig)
     babbling: BabblingConfig = Field(default_factory=BabblingConfig)

@@ -2,8 +2,9 @@
 
 Robot time is the sum of the protocol's phases at their longest (every swing runs to its
 ``*_swing_max_s``, every reach to its planned duration plus its holds); the real run stops swings
-early at the first tip hit, so it takes less (measured, seed 0: quick 308 s of robot time against
-an estimate of 474 s; paper preset 1557 s against 2114 s).
+early at the first tip hit, so it takes less (measured, seed 0, with the bent stick and the rake
+studied after the straight stick: quick 854 s of robot time against an estimate of 1231 s; paper
+preset 4431 s against 5914 s).
 
 Memory: a fixed part (the MuJoCo model and data, the EGL renderer and its 320 x 240 frame
 buffers, the figures drawn at the end: peak RSS measured 183 MB above the imported package for a
@@ -48,7 +49,8 @@ def robot_time_s(cfg: ToolUseConfig) -> dict[str, float]:
         cfg: The run's configuration.
 
     Returns:
-        ``{phase: seconds}`` for calibration, hand, swing, delays, pokes, controller and tests.
+        ``{phase: seconds}`` for calibration, hand, swing, delays, pokes, controller, tests and the
+        study of the other tool shapes.
     """
     pr, dt = cfg.protocol, cfg.timing.control_period_s
     hand_reach = pr.move_s + pr.still_s + _reach_s(pr.reach_start_m, pr.reach_speed, cfg) + pr.hold_s
@@ -63,7 +65,22 @@ def robot_time_s(cfg: ToolUseConfig) -> dict[str, float]:
         "pokes": pr.poke_decoys * poke,
         "controller": pr.jacobian_episodes * (pr.move_s + cfg.babbling.duration_s),
         "tests": pr.n_test_targets * test,
+        "study": _study_s(cfg, swing, test),
     }
+
+
+def _study_s(cfg: ToolUseConfig, swing: float, test: float) -> float:
+    """The studied tools' robot time at its longest (each: swing, late swings, babbling, reaches), s."""
+    st, pr = cfg.study, cfg.protocol
+    n_tools = len([s for s in st.shapes if s != cfg.tool.shape])
+    one = (
+        swing
+        + pr.swing_max_s
+        + len(st.delays_s) * (swing + pr.delay_swing_max_s)
+        + st.jacobian_episodes * (pr.move_s + cfg.babbling.duration_s)
+        + st.n_test_targets * test
+    )
+    return n_tools * one
 
 
 def estimate(cfg: ToolUseConfig) -> registry.Estimate:

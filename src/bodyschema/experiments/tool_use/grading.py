@@ -28,14 +28,14 @@ from typing import Any
 import numpy as np
 
 from bodyschema.behaviour.calibration import calibration_grid
-from bodyschema.behaviour.paths import arm_clearance
+from bodyschema.behaviour.paths import arm_clearance, start_posture
 from bodyschema.behaviour.workspace import (
     Zones,
     boundary_distance,
-    reach_zone,
     sample_targets,
     sample_uniform,
 )
+from bodyschema.embodiments.planar_arm_tools import end_axis_turn, tool_end_offset
 from bodyschema.experiments.tool_use.config import ToolUseConfig
 from bodyschema.models import kinematics
 
@@ -51,13 +51,18 @@ __all__ = [
     "stick_pose",
     "jc_theory",
     "vision_error_survey",
+    "tool_geometry",
+    "tool_posture",
+    "tool_zone",
+    "draw_tool_targets",
+    "jc_truth",
 ]
 
 MARKERS = ("hand", "stick_tip", "target")
 """The tracked markers whose true positions are noted."""
 
-STICK_GEOMS = ("stick", "tip_marker")
-"""The geoms of the held stick (its shaft capsule, and the marker disc on its end)."""
+STICK_GEOMS = ("stick", "stick_end", "rake_head", "tip_marker")
+"""The geoms of the held tool (its shaft, the bent tool's second half, the rake's head, the end's marker)."""
 
 
 @dataclass(frozen=True)
@@ -70,12 +75,15 @@ class Truth:
         contact_geom: The arm geom pressing the target hardest in each step, shape (T,) ('' if none).
         stick_contact: Where the stick pressed the target hardest in each step (MuJoCo's contact
             point), shape (T, 2), m; NaN in steps without a stick contact.
+        end_turn_rad: Angle from the hand-to-end line to the axis of the tool's last segment, rad
+            (0 for the straight stick and the rake; ``planar_arm_tools.end_axis_turn``).
     """
 
     t: np.ndarray
     positions: dict[str, np.ndarray]
     contact_geom: np.ndarray
     stick_contact: np.ndarray
+    end_turn_rad: float = 0.0
 
 
 class Witness:
@@ -135,6 +143,7 @@ class Witness:
             positions={k: np.asarray(v[lo:], dtype=float).reshape(-1, 2) for k, v in self._pos.items()},
             contact_geom=np.asarray(self._geom[lo:], dtype=str),
             stick_contact=np.asarray(self._stick[lo:], dtype=float).reshape(-1, 2),
+            end_turn_rad=_end_turn(getattr(self._body, "config", None)),
         )
         for name, seen in record["vision"].items():
             e = np.linalg.norm(seen - truth.positions[name], axis=1)
@@ -146,17 +155,28 @@ class Witness:
         return np.concatenate(self._errors) if self._errors else np.zeros(0)
 
 
+def _end_turn(arm_cfg: Any) -> float:
+    """The body's tool's :func:`~bodyschema.embodiments.planar_arm_tools.end_axis_turn`, rad (0 for a
+    body without a tool config: the straight stick)."""
+    if arm_cfg is None:
+        return 0.0
+    return end_axis_turn(arm_cfg.tool_shape, arm_cfg.stick_length, arm_cfg.tool_bend_deg)
+
+
 def touched_with(record: dict[str, Any], truth: Truth, geom: str) -> bool:
-    """Whether a reach's switches closed and ``geom`` (``"fingertip"``, ``"stick"``) touched the target."""
-    return bool(record["touch_index"] >= 0 and geom in set(truth.contact_geom.tolist()))
+    """Whether a reach's switches closed and ``geom`` (``"fingertip"``; ``"stick"``: any part of the
+    tool, :data:`STICK_GEOMS`) touched the target."""
+    names = set(STICK_GEOMS) if geom == "stick" else {geom}
+    return bool(record["touch_index"] >= 0 and names & set(truth.contact_geom.tolist()))
 
 
 def tip_steps(truth: Truth, tol_m: float) -> np.ndarray:
     """The steps in which the stick touched the target with its tip: its last ``tol_m`` (not its shaft).
 
     A stick contact is at the tip when MuJoCo's contact point lies no more than ``tol_m`` behind the
-    stick's end point, measured along the stick (from the hand point to the tip); the rounded end
-    cap beyond the end point counts as tip.
+    stick's end point, measured along the tool's last segment (the straight stick and the rake: from
+    the hand point to the end; the bent stick: its second half); the rounded end cap beyond the end
+    point counts as tip, and so does the rake's whole head (it lies across the shaft at its end).
 
     Args:
         truth: A record's truth.
@@ -166,7 +186,8 @@ def tip_steps(truth: Truth, tol_m: float) -> np.ndarray:
         Boolean, shape (T,).
     """
     tip, hand = truth.positions["stick_tip"], truth.positions["hand"]
-    axis = tip - hand
+    c, s = np.cos(truth.end_turn_rad), np.sin(truth.end_turn_rad)
+    axis = (tip - hand) @ np.array([[c, s], [-s, c]])  # turned by end_turn_rad onto the last segment
     axis = axis / np.maximum(np.linalg.norm(axis, axis=1, keepdims=True), 1e-9)
     behind = np.einsum("ij,ij->i", tip - truth.stick_contact, axis)  # NaN without a stick contact
     with np.errstate(invalid="ignore"):
@@ -233,14 +254,13 @@ def draw_test_targets(
         Target centres, shape (N, 2), m; each one's zone (:func:`reach_zone`, the kinematic truth);
         each one's distance to the nearest point of another zone, shape (N,), m (searched to 5 cm).
     """
-    pr, arm = cfg.protocol, cfg.arm
-    l1, l2, stick = arm.l1, arm.l2, cfg.tool.length
+    pr = cfg.protocol
     lo_xy, hi_xy = np.array(pr.test_view_lo), np.array(pr.test_view_hi)
 
     def _truth(xy: np.ndarray) -> str:
         if np.any(xy < lo_xy) or np.any(xy > hi_xy):
             return "out of view"
-        return reach_zone(xy, l1, l2, stick, limits)
+        return tool_zone(xy, cfg, limits)
 
     if pr.test_targets == "zones":
         targets, names = sample_targets(z, pr.n_test_targets, rng, truth=_truth)
@@ -256,9 +276,72 @@ def draw_test_targets(
 def _clear_of_rest_pose(xy: np.ndarray, cfg: ToolUseConfig, gap_m: float = 0.015) -> bool:
     """Whether a target at ``xy`` stays ``gap_m`` (a link's half-width and some air) off the arm and the
     stick in the rest posture, where every test reach starts."""
-    theta = np.radians(cfg.arm.initial_angles_deg)
-    clearance = arm_clearance(theta, cfg.arm.l1, cfg.arm.l2 + cfg.tool.length, xy)
-    return bool(clearance > cfg.arm.target_radius + gap_m)
+    reach, turn = tool_geometry(cfg)
+    theta = np.radians(cfg.arm.initial_angles_deg) + np.array([0.0, turn])  # the forearm to the tool's end
+    clearance = arm_clearance(theta, cfg.arm.l1, reach, xy)
+    head = 0.5 * cfg.tool.rake_width if cfg.tool.shape == "rake" else 0.0
+    return bool(clearance > cfg.arm.target_radius + gap_m + head)
+
+
+def tool_geometry(cfg: ToolUseConfig) -> tuple[float, float]:
+    """The experimenter's geometry of the held tool: its working end from the elbow as a point at
+    ``reach`` m on a line turned ``turn`` rad from the forearm (0 for the straight stick and the rake).
+
+    Returns:
+        ``(reach, turn)``: m, rad.
+    """
+    along, across = tool_end_offset(cfg.tool.shape, cfg.tool.length, cfg.tool.bend_deg)
+    return float(np.hypot(cfg.arm.l2 + along, across)), float(np.arctan2(across, cfg.arm.l2 + along))
+
+
+def tool_posture(xy: Any, cfg: ToolUseConfig, limits: np.ndarray) -> np.ndarray | None:
+    """Joint angles putting the tool's working end at ``xy`` within the joint limits, or ``None``."""
+    reach, turn = tool_geometry(cfg)
+    shifted = np.asarray(limits, dtype=float) + np.array([[0.0, 0.0], [turn, turn]])
+    th = start_posture(cfg.arm.l1, reach, xy, shifted)
+    return None if th is None else th - np.array([0.0, turn])
+
+
+def tool_zone(xy: Any, cfg: ToolUseConfig, limits: np.ndarray) -> str:
+    """The kinematic truth of a target centre: ``"hand"`` if the hand point can be put on it within
+    the joint limits, else ``"stick"`` if the tool's working end can, else ``"none"``."""
+    if start_posture(cfg.arm.l1, cfg.arm.l2, xy, limits) is not None:
+        return "hand"
+    return "stick" if tool_posture(xy, cfg, limits) is not None else "none"
+
+
+def draw_tool_targets(
+    cfg: ToolUseConfig, limits: np.ndarray, rng: np.random.Generator, n: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The experimenter's targets for a studied tool: uniform over the table the camera sees where only
+    that tool reaches (:func:`tool_zone` is ``"stick"``), near the edges of its reach too.
+
+    Returns:
+        Target centres, shape (n, 2), m; each one's distance to the nearest zone boundary, shape (n,), m.
+    """
+    lo, hi = np.array(cfg.protocol.test_view_lo), np.array(cfg.protocol.test_view_hi)
+
+    def keep(p: np.ndarray) -> bool:
+        return tool_zone(p, cfg, limits) == "stick" and _clear_of_rest_pose(p, cfg)
+
+    targets = sample_uniform(n, lo, hi, rng, keep=keep)
+    margins = np.array([boundary_distance(p, lambda q: tool_zone(q, cfg, limits)) for p in targets])
+    return targets, margins
+
+
+def jc_truth(arm: Any, cfg: ToolUseConfig, rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """MuJoCo's ``J_c = J_h^-1 J_s`` (``mj_jacSite`` of the hand and the tool's end) at ``n`` postures
+    whose working end lies uniformly over the tool's zone (the postures babbling and reaching use).
+
+    Returns:
+        The postures, shape (n, 2), rad; ``J_c`` at each, shape (n, 2, 2).
+    """
+    lim = np.asarray(arm.joint_limits)
+    lo, hi = np.array(cfg.protocol.test_view_lo), np.array(cfg.protocol.test_view_hi)
+    ends = sample_uniform(n, lo, hi, rng, keep=lambda p: tool_zone(p, cfg, lim) == "stick")
+    thetas = np.array([tool_posture(p, cfg, lim) for p in ends])
+    jh, js = arm.true_jacobians(thetas)
+    return thetas, np.linalg.solve(jh, js)
 
 
 def stick_pose(arm: Any) -> tuple[np.ndarray, np.ndarray]:

@@ -16,10 +16,10 @@ from bodyschema.behaviour.calibration import calibrate_camera, calibrate_lens_wi
 from bodyschema.behaviour.hit_judge import HitJudge
 from bodyschema.behaviour.recording import concat_records, run_commands
 from bodyschema.behaviour.workspace import Zones, zones
-from bodyschema.config import apply_overrides
 from bodyschema.embodiments.planar_arm import BOARD_PATTERN, BOARD_SQUARE_M, PlanarArm
 from bodyschema.errors import ConfigError, ProtocolError, SensorError
 from bodyschema.experiments import registry
+from bodyschema.experiments.tool_use import study
 from bodyschema.experiments.tool_use.config import (
     CAMERA_SETTINGS,
     HAND_SETTINGS,
@@ -34,6 +34,7 @@ from bodyschema.experiments.tool_use.grading import (
     reach_succeeded,
     stick_contacts,
     tip_hit,
+    tool_geometry,
     touched_with,
 )
 from bodyschema.experiments.tool_use.metrics import assemble
@@ -44,9 +45,10 @@ from bodyschema.experiments.tool_use.records import (
     Swinging,
     TestReach,
 )
-from bodyschema.experiments.tool_use.rig import Rig, timed
+from bodyschema.experiments.tool_use.rig import Rig, arm_config, timed, turned_limits
 from bodyschema.models import kinematics
-from bodyschema.models.jacobian_learner import JacobianLearner, babbling_pairs
+from bodyschema.models.jacobian_learner import JacobianLearner, babbling_pairs_at
+from bodyschema.models.posture_jacobian import PostureJacobian
 from bodyschema.models.visuotactile_memory import VisuotactileMemory
 from bodyschema.perception.markers import MarkerTracker
 from bodyschema.perception.tracking import MarkerTracks
@@ -210,8 +212,10 @@ def swing_stick(
     target = rho * np.array([np.cos(ang), np.sin(ang)])
     # the experimenter puts the target in the swing's path: the shoulder turned back from the
     # posture that puts the tip on it, so swings reach it near their end, as a reach arrives
-    l_tip = cfg.arm.l2 + cfg.tool.length
-    centre = babbling.swing_centre(cfg.arm.l1, l_tip, target, rig.limits, -pr.swing_offset_rad)
+    reach, turn = tool_geometry(cfg)  # the tool's end: a point at reach on a line turned from the forearm
+    lim = turned_limits(rig.limits, turn)
+    centre = babbling.swing_centre(cfg.arm.l1, reach, target, lim, -pr.swing_offset_rad)
+    centre = None if centre is None else centre - np.array([0.0, turn])
     if centre is None:
         raise ProtocolError(
             "stick swinging",
@@ -252,6 +256,10 @@ def learn_controller(rig: Rig, rng: np.random.Generator, ctx: registry.RunContex
     cfg, pr = rig.cfg, rig.cfg.protocol
     l1, l2 = cfg.arm.l1, cfg.arm.l2
     learner = JacobianLearner(cfg.jacobian)
+    # a tool off the forearm's axis has a posture-dependent J_c: learned beside the perceptron, used to reach
+    bent = cfg.tool.shape != "straight"
+    model = PostureJacobian(rig.limits, l1, l2, cfg.posture_jacobian) if bent else None
+    reach, turn = tool_geometry(cfg)
     every = max(1, int(round(cfg.jacobian.period_s / rig.dt)))
     at = slice(every - 1, None, every)  # the sampled steps (vision exists there)
     errors: list[np.ndarray] = []
@@ -267,15 +275,17 @@ def learn_controller(rig: Rig, rng: np.random.Generator, ctx: registry.RunContex
             lo, hi = rig.zones.bounds["stick"]
             rho = rng.uniform(lo, hi)
             a = np.radians(rng.uniform(*pr.babble_centre_deg))
-            c = kinematics.inverse(np.array([rho * np.cos(a), rho * np.sin(a)]), l1, l2 + cfg.tool.length)
+            c = kinematics.inverse(np.array([rho * np.cos(a), rho * np.sin(a)]), l1, reach) - [0.0, turn]
             rig.place(np.clip(c, lo_lim, hi_lim))
             cmds = babbling.joint_babbling(
                 rig.arm.joint_angles(), rig.limits, rng, cfg.babbling, control_dt=rig.dt
             )
             rec = run_commands(rig.arm, cmds, tracker=rig.tracker, control_dt=rig.dt, vision_every=every)
             rig.grade(rec)
-            x, dth = babbling_pairs(rec["theta_cmd"][at], rec["vision"]["stick_tip"][at], l1, l2)
+            mid, x, dth = babbling_pairs_at(rec["theta_cmd"][at], rec["vision"]["stick_tip"][at], l1, l2)
             errors.append(learner.update(x, dth))
+            if model is not None:
+                errors[-1] = model.update(mid, x, dth)
             if ep == 0:
                 first = {"hand": rec["vision"]["hand"][at], "tip": rec["vision"]["stick_tip"][at]}
             ph.advance()
@@ -285,7 +295,7 @@ def learn_controller(rig: Rig, rng: np.random.Generator, ctx: registry.RunContex
             "the J_c perceptron diverged (J_c not finite)",
             ("jacobian.eta", "jacobian.normalized", "babbling.amplitude_rad"),
         )
-    return ControllerLearning(jc=learner.jc, errors=errors, hand=first["hand"], tip=first["tip"])
+    return ControllerLearning(jc=learner.jc, errors=errors, hand=first["hand"], tip=first["tip"], model=model)
 
 
 # -------------------------------------------------------- 4: reaching with hand or stick (Fig. 15)
@@ -316,6 +326,7 @@ def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effect
             speed=pr.test_reach_speed,
             phis_deg=pr.test_approach_deg,
             config=cfg.reach,
+            tool_end_first=cfg.reach.tool_plan == "end_first",
         )
     choice = {"hand": "hand", "stick_tip": "stick", None: "none"}[dec.effector]
     rec, truth = None, None
@@ -340,8 +351,16 @@ def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effect
     return out
 
 
+def _reach_jc(learned: ControllerLearning | None) -> Any:
+    """The ``J_c`` the robot reaches with: ``J_c(theta)`` for a tool off the forearm's axis, the
+    perceptron's constant one for the straight stick, ``None`` for a tool not incorporated."""
+    if learned is None:
+        return None
+    return learned.model.jc if learned.model is not None else learned.jc
+
+
 def reach_hand_or_stick(
-    rig: Rig, jc: np.ndarray | None, rng: np.random.Generator, ctx: registry.RunContext
+    rig: Rig, jc: Any, rng: np.random.Generator, ctx: registry.RunContext
 ) -> list[TestReach]:
     """Reach each test target with the hand, the stick (through the learned ``jc``) or not at all.
 
@@ -352,7 +371,8 @@ def reach_hand_or_stick(
 
     Args:
         rig: The robot.
-        jc: The learned J_c, or ``None`` if the stick was not incorporated (then it is not used).
+        jc: The learned J_c (a (2, 2) matrix or a function of the posture), or ``None`` if the stick
+            was not incorporated (then it is not used).
         rng: Draws the test targets.
         ctx: The run context.
     """
@@ -370,12 +390,29 @@ def reach_hand_or_stick(
 
 
 # ---------------------------------------------------------------------------------------- the run
+def _tracked(calibrated: MarkerTracker, arm: Any, cfg: ToolUseConfig) -> Any:
+    """The marker tracker of a tool's body: the calibrated camera, tracked on that body's clock."""
+    return MarkerTracks(calibrated, lambda: arm.time, cfg.tracking) if cfg.tracking.enabled else calibrated
+
+
 def _workspace(cfg: ToolUseConfig) -> Zones:
-    """The experimenter's zones of the hand's and the stick's reach (where swing and babbling go)."""
+    """The experimenter's zones of the hand's and the tool's reach (where swing and babbling go)."""
+    reach, turn = tool_geometry(cfg)
     try:
-        return zones(cfg.arm.l1, cfg.arm.l2, cfg.tool.length, elbow_max_deg=cfg.arm.elbow_limits_deg[1])
+        elbow_max = cfg.arm.elbow_limits_deg[1] + np.degrees(turn)
+        return zones(cfg.arm.l1, cfg.arm.l2, reach - cfg.arm.l2, elbow_max_deg=elbow_max)
     except ConfigError as exc:
         raise ProtocolError("workspace", str(exc), ("arm.l1", "arm.l2", "tool.length")) from None
+
+
+STEPS = study.Steps(
+    arm_config=arm_config,
+    workspace=_workspace,
+    swing_stick=swing_stick,
+    learn_controller=learn_controller,
+    test_reach=_test_reach,
+)
+"""The steps the study of the other tool shapes repeats (:mod:`.study`)."""
 
 
 def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
@@ -390,13 +427,14 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         The run's metrics and series; ``sim_time_s`` is the arm's clock (it is never reset).
     """
     streams = RngStreams(seed)
-    arm_cfg = apply_overrides(cfg.arm, {"stick_length": cfg.tool.length})  # the stick is tool.length
+    arm_cfg = arm_config(cfg)  # the tool is tool.*
     timings: dict[str, float] = {}
     with PlanarArm(arm_cfg, lens=cfg.camera, rng=streams["camera"]) as body:
         arm = Witness(body)
         with timed(timings, "calibration"), ctx.phase("camera calibration", total=1) as ph:
             tracker = calibrate(arm, cfg.camera.lens_calibration)
             ph.advance()
+        calibrated = tracker  # the camera's calibration: the same for every tool's body
         tracks = None
         if cfg.tracking.enabled:
             tracks = MarkerTracks(tracker, lambda: arm.time, cfg.tracking)
@@ -415,14 +453,29 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         with timed(timings, "controller_learning"):
             controller = learn_controller(rig, streams["babbling"], ctx) if swing.incorporated else None
         with timed(timings, "tool_reaching"):
-            tests = reach_hand_or_stick(rig, controller.jc if controller else None, streams["targets"], ctx)
+            tests = reach_hand_or_stick(rig, _reach_jc(controller), streams["targets"], ctx)
+        n_eval = cfg.study.eval_postures
+        jc_eval = study.evaluate_jc(arm, cfg, controller, streams["jc-eval"], n_eval) if controller else None
         sim_time = arm.time  # the arm is never reset: its clock is the run's robot time
     lens = tracker.calibration.lens
     reproj = lens.reprojection_error_px if lens is not None else None
     m, series = assemble(
-        cfg, hand, swing, delays, pokes, crossed, controller, tests, arm.vision_errors(), reproj,
+        cfg,
+        hand,
+        swing,
+        delays,
+        pokes,
+        crossed,
+        controller,
+        tests,
+        arm.vision_errors(),
+        reproj,
         tracks.counts if tracks is not None else None,
     )
+    main = study.ToolStudy(cfg.tool.shape, swing, delays, controller, tests, jc_eval, sim_time)
+    with timed(timings, "tool_study"):
+        tools = study.study_tools(STEPS, cfg, mem, lambda a: _tracked(calibrated, a, cfg), streams, ctx)
+    sim_time += study.merge(m, series, main, tools, cfg)  # the other tools' bodies' robot time
     return RunResult(
         experiment=NAME,
         seed=seed,

@@ -13,6 +13,7 @@ import numpy as np
 
 from bodyschema.behaviour.hit_judge import Judged
 from bodyschema.behaviour.reaching import Decision
+from bodyschema.models.posture_jacobian import PostureJacobian
 
 __all__ = [
     "HandReach",
@@ -84,12 +85,18 @@ class CrossedTrial:
 
 @dataclass
 class ControllerLearning:
-    """Step 3's record: the learned J_c, the learning errors per episode, the first episode's paths."""
+    """Step 3's record: the learned J_c, the learning errors per episode, the first episode's paths.
+
+    ``jc`` is the constant perceptron's (the paper's); ``model`` the posture-dependent ``J_c(theta)``
+    learned from the same pairs for a tool other than the straight stick (``None`` for it), which the
+    robot then reaches with; ``errors`` are those of the one it reaches with.
+    """
 
     jc: np.ndarray
     errors: list[np.ndarray]
     hand: np.ndarray
     tip: np.ndarray
+    model: PostureJacobian | None = None
 
 
 @dataclass

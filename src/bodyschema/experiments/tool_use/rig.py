@@ -16,13 +16,33 @@ from bodyschema.behaviour import babbling
 from bodyschema.behaviour.hit_judge import HitJudge
 from bodyschema.behaviour.recording import move_joints
 from bodyschema.behaviour.workspace import Zones
+from bodyschema.config import apply_overrides
 from bodyschema.experiments.tool_use.config import ToolUseConfig
 from bodyschema.experiments.tool_use.grading import Truth, Witness
 from bodyschema.perception.approach import distance_and_direction
 from bodyschema.perception.markers import MarkerTracker
 from bodyschema.sensors.delay import TouchDelay
 
-__all__ = ["Rig", "timed"]
+__all__ = ["Rig", "timed", "arm_config", "turned_limits"]
+
+
+def turned_limits(limits: np.ndarray, turn: float) -> np.ndarray:
+    """Joint limits of the line to the tool's end: the elbow's turned by ``turn`` rad."""
+    return np.asarray(limits, dtype=float) + np.array([[0.0, 0.0], [turn, turn]])
+
+
+def arm_config(cfg: ToolUseConfig) -> Any:
+    """The body's settings with the tool of ``cfg.tool`` in the hand."""
+    t = cfg.tool
+    return apply_overrides(
+        cfg.arm,
+        {
+            "stick_length": t.length,
+            "tool_shape": t.shape,
+            "tool_bend_deg": t.bend_deg,
+            "rake_width": t.rake_width,
+        },
+    )
 
 
 @contextlib.contextmanager
