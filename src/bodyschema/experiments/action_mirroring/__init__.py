@@ -29,10 +29,14 @@ Paper step -> function -> paper section
     codes (or random ones: action babbling),       ``protocol.execute_robot``             Table II, III
     observes itself and stores (vision code,       (``behaviour.synergies``,
     action code) pairs                             ``behaviour.target_states``)
-4   mirroring: the demonstrator acts; the robot    ``protocol.demonstrate``,              V-C, Table IV
-    detects the action from ``d_e``, codes it,     ``protocol.mirror_trials``
-    recalls the nearest stored code and executes   (``behaviour.demonstrator``,
-    it; success = the same effect on the object    ``models.mirror_memory``)
+4   mirroring: a person (or the twin) performs     ``stream.demonstration_stream``,       V-C, Table IV
+    one continuous stream of demonstrations,       ``protocol.execute_mirrored``
+    pauses and other movements; the robot finds    (``demonstrators``,
+    onsets and ends from ``d_e`` itself, codes     ``behaviour.person``,
+    each window that changed the target, recalls   ``perception.action_observer.
+    the nearest stored code and executes it from   ActionObserver.finish_stream``,
+    the demonstration's scene (grasping first if   ``models.mirror_memory``)
+    its own stored action began in hand)
 5   how far (beyond the paper): demonstrators      ``studies.how_far``                    --
     slower/faster, elsewhere, unlike; success
     with its Wilson interval and n per condition
@@ -73,12 +77,18 @@ Choices where the paper is silent (each is a config field or a named constant):
   colour in view (``config.CameraConfig``, ``config.LitSceneConfig``);
 - both arms babble, and the own body after discovery is the appearance's components that moved
   with the joints (``perception.own_body.CorrelatedBody``), not everything of the body's colour;
+- the demonstrator is a person with its own body and controller (``demonstrator.kind=person``;
+  ``twin`` keeps the robot's twin as a control); a stream's window is an action when it changed
+  the target's place (moved it, took it into the hand or set it down), so a hand passing over the
+  table or fidgeting is not one; actions back to back are separated by a 1.4 s stillness
+  (``stream.BEAT``), which the end of an action (``features.still_time``, 0.8 s) needs;
 - the near and far points are the border midpoints by default; ``features.sides=approach`` takes
   them from the direction the effector came from (``perception.action_features.approach_points``).
 
 Modules: :mod:`.config` (the nested configs), :mod:`.estimate` (robot time and memory from the
 settings), :mod:`.runner` (the steps in order), :mod:`.studies` (steps 5-6), :mod:`.session`
-(the run's state and clock), :mod:`.protocol` (steps 1-4), :mod:`.grading` (ground truth),
+(the run's state and clock), :mod:`.protocol` (steps 1-3 and the robot's executions),
+:mod:`.stream` (step 4), :mod:`.demonstrators` (twin or person), :mod:`.grading` (ground truth),
 :mod:`.metrics` (the record).
 """
 
@@ -130,14 +140,16 @@ SPEC = register(
         comparisons=(
             Comparison(
                 "mirroring_success_rate",
-                "mirroring success, human demonstrations",
+                "mirroring success, the person's stream",
                 paper=10 / 15,
-                target=(">=", 0.95),
+                target=(">=", 0.9),
             ),
             Comparison("mirroring_success_by_action.hold", "hold", paper=0.6),
             Comparison("mirroring_success_by_action.place", "place", paper=0.6),
             Comparison("mirroring_success_by_action.take", "take", paper=0.8),
             Comparison("body_mask_iou", "own-body mask IoU vs segmentation", target=(">=", 0.8)),
+            Comparison("onset_detection_rate", "demonstrations segmented in the stream", target=(">=", 0.95)),
+            Comparison("false_onsets_per_min", "false onsets", unit="1/min", target=("<=", 0.5)),
             Comparison("object_identification_rate", "object identification rate", target=(">=", 0.95)),
             Comparison(
                 "babbling_mirroring_success_rate",
