@@ -14,7 +14,10 @@ POSTURES = np.array([[0.3, 0.4], [1.0, 1.0], [2.0, 1.8], [1.4, 2.4]])
 
 
 def _equivalent_stick(shape: str, length: float = 0.12, bend_deg: float = 45.0) -> tuple[float, float]:
-    along, across = tool_end_offset(shape, length, bend_deg)
+    """The end as an angled stick from the hand, from the documented geometry (not from the code): the
+    bent tool's second half turned counter-clockwise by bend_deg at its middle, the others straight."""
+    half, b = 0.5 * length, np.radians(bend_deg)
+    along, across = (half + half * np.cos(b), half * np.sin(b)) if shape == "bent" else (length, 0.0)
     return float(np.hypot(along, across)), float(np.arctan2(across, along))
 
 
