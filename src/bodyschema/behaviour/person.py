@@ -43,7 +43,13 @@ import numpy as np
 from bodyschema.behaviour.person_phases import Close, Move, Open, PersonController, Wait
 from bodyschema.behaviour.person_reach import person_ik
 from bodyschema.config import Config, param
-from bodyschema.embodiments.humanoid_scene import DISTRACTOR_POS, OBJECT_HALF_HEIGHT, OBJECTS, TABLE_Z
+from bodyschema.embodiments.humanoid_scene import (
+    DISTRACTOR_POS,
+    OBJECT_HALF_HEIGHT,
+    OBJECTS,
+    ROBOT_ARMS,
+    TABLE_Z,
+)
 from bodyschema.embodiments.person import HANDS
 from bodyschema.errors import UnknownNameError
 
@@ -120,8 +126,6 @@ def _new(
     """A controller of ``hand`` at the trial's speed factor (drawn from ``rng``)."""
     speed = float(style.speed_scale * np.exp(rng.normal(0.0, style.speed_jitter)))
     ik = person_ik(body.person.kinematic_xml())
-    for h in HANDS:
-        ik.set_rest(h, body.person.rest_posture(h))
     return PersonController(body.person, hand, ik, style, speed, rng), speed
 
 
@@ -222,14 +226,21 @@ def person_controller(
     return ctl, speed, home
 
 
-def _free_spot(body: Any, home: np.ndarray, toward: np.ndarray) -> np.ndarray:
-    """A resting spot near ``home`` (3,) [m], towards the person, as far as it sees from every object."""
+def _free_spot(body: Any, home: np.ndarray, toward: np.ndarray, ws: np.ndarray) -> np.ndarray:
+    """A resting spot near ``home`` (3,) [m], towards the person, as far as it sees from everything.
+
+    What it keeps clear of: the objects, the mug and the robot's hands (it sees where they are);
+    it stays on its side (no nearer the workspace centre ``ws`` (2,) than ``home``).
+    """
     side = np.array([-toward[1], toward[0]])
     seen = [body.object_position(o)[:2] for o in OBJECTS] + [DISTRACTOR_POS]
+    seen += [body.grasp_point(a)[:2] for a in ROBOT_ARMS]
     best, clear = home[:2], -1.0
-    for a in (0.0, 0.06, 0.12):
-        for b in (-0.08, -0.04, 0.0, 0.04, 0.08):
+    for a in (0.0, 0.06, 0.12, 0.18, 0.24):
+        for b in (-0.12, -0.08, -0.04, 0.0, 0.04, 0.08, 0.12):
             p = home[:2] + a * toward + b * side
+            if np.linalg.norm(p - ws) < np.linalg.norm(home[:2] - ws):
+                continue
             d = min(float(np.linalg.norm(p - q)) for q in seen)
             if d > clear:
                 best, clear = p, d
@@ -278,7 +289,7 @@ def person_gesture(
         ]
         phases += [Move(lambda _: up, lift=0.04), Move(lambda _: home, lift=0.0)]
     else:
-        spot = _free_spot(body, home, toward)
+        spot = _free_spot(body, home, toward, ws)
         phases = [Move(lambda _: spot, lift=0.02)]
         t = 0.0
         while t < max(duration - 1.5, 0.3):

@@ -19,6 +19,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
 
 from bodyschema.behaviour.person_reach import (
     IK_DT,
@@ -133,12 +134,9 @@ class Move:
         n = max(2, int(math.ceil(self.duration / IK_DT)) + 1)
         s = np.linspace(0.0, 1.0, n)
         points, _ = min_jerk_via(p0, via, goal, s)
-        a0 = math.atan2(r0[1, 0], r0[0, 0])
-        aim_dir = goal[:2] - ctl.shoulder()
-        a1 = math.atan2(aim_dir[1], aim_dir[0])
-        a1 = a0 + (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
-        ang = min_jerk(np.array([a0]), np.array([a1]), s)[:, 0]
-        rots = np.stack([palm_down(np.array([math.cos(a), math.sin(a)])) for a in ang])
+        # the hand turns from how it is to palm down, fingers away from the shoulder (slerp, min-jerk phase)
+        ends = Rotation.from_matrix(np.stack([r0, palm_down(goal[:2] - ctl.shoulder())]))
+        rots = Slerp([0.0, 1.0], ends)(min_jerk(np.zeros(1), np.ones(1), s)[:, 0]).as_matrix()
         self.plan = ctl.ik.plan(ctl.hand, q0, points, rots)
         self.c0 = ctl.closure
         self.lag = ctl.person.servo_lag(ctl.hand)  # the targets lead by the servos' lag

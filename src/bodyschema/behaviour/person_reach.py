@@ -11,8 +11,9 @@ so faster movements scatter more.
 
 The joint angles come from inverse kinematics on the person's own arms (:class:`PersonIK`), with
 mink, the maintained differential IK library for MuJoCo (a quadratic programme per step: a frame
-task on the hand's grasp point, a light posture task, joint limits).  A movement is solved ahead,
-sample by sample along its path (:meth:`PersonIK.plan`), and then played to the position servos.
+task on the hand's grasp point, a light task keeping the posture it starts from, joint limits).
+A movement is solved ahead, sample by sample along its path (:meth:`PersonIK.plan`), and then
+played to the position servos.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from bodyschema._mujoco import load_model  # first: it sets MUJOCO_GL before min
 import mink
 
 # isort: on
-from bodyschema.embodiments.person_mjcf import ARM_JOINTS, HANDS
+from bodyschema.embodiments.person_mjcf import ARM_JOINTS, HANDS, REST_POSTURE
 
 __all__ = [
     "min_jerk_via",
@@ -161,11 +162,9 @@ class PersonIK:
         self.posture = mink.PostureTask(m, cost=0.02)
         self.limits = [mink.ConfigurationLimit(m, min_distance_from_limits=0.02)]
         self._site = {h: m.site(f"person_{h[0]}_grasp").id for h in HANDS}
-        self._rest = np.zeros(m.nq)
-
-    def set_rest(self, hand: str, q: np.ndarray) -> None:
-        """The posture the posture task pulls ``hand``'s arm to (7,) [rad]."""
-        self._rest[self.qadr[hand]] = q
+        self._rest = np.zeros(m.nq)  # the arm that does not move rests (its angles matter to no task)
+        for h in HANDS:
+            self._rest[self.qadr[h]] = REST_POSTURE
 
     def forward(self, hand: str, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Grasp point (3,) [m] and hand orientation (3, 3) of ``hand`` at arm angles ``q`` (7,)."""
@@ -181,12 +180,13 @@ class PersonIK:
     ) -> np.ndarray:
         """Joint angles (N, 7) [rad] along a hand path: ``points`` (N, 3) [m], orientations (N, 3, 3).
 
-        Each sample starts from the previous solution (``q0`` first) and takes ``iters`` IK steps.
+        Each sample starts from the previous solution (``q0`` first) and takes ``iters`` IK steps;
+        the posture task keeps the arm near its posture at the start (the least joint motion).
         """
         full = self._rest.copy()
         full[self.qadr[hand]] = q0
         self.config.update(full)
-        self.posture.set_target(self._rest)
+        self.posture.set_target(full)
         task = self.tasks[hand]
         out = np.zeros((len(points), 7))
         for i, (p, r) in enumerate(zip(points, rots, strict=True)):

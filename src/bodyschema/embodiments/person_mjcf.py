@@ -116,7 +116,7 @@ _THUMB = {"base": (0.022, 0.034, -0.012), "dir": (0.139, 0.990, 0.0), "lengths":
 _THUMB_R = 0.0095
 
 # A rest posture of the right arm (the left mirrors it): hand in front of the shoulder, above the table.
-REST_POSTURE = np.array([-0.12, 1.58, 0.23, 2.39, 0.01, 0.81, 0.11])
+REST_POSTURE = np.array([-1.48, 0.83, -1.42, 2.38, 1.02, 0.65, 0.48])
 
 
 def joint_name(hand: str, joint: str) -> str:

@@ -173,7 +173,10 @@ def test_take_pulls_the_object_towards_the_person(body, hand, monkeypatch):
     ("hand", "kind"), [("right", "pass"), ("left", "pass"), ("right", "fidget"), ("left", "idle")]
 )
 def test_gestures_touch_no_object(body, hand, kind, monkeypatch):
-    """A pass, a fidget or idling never touches an object and moves none."""
+    """A pass, a fidget or idling never touches an object and moves none; only a pass crosses the table.
+
+    (A pass comes within 0.15 m of the workspace centre; a fidget or idling stays 0.2 m from it,
+    out of the 0.1 m round it where the objects stand.)"""
     body.reset(
         objects={"ball": START, "box": WORKSPACE + np.array([0.0, 0.1]), "bottle": WORKSPACE - [0.0, 0.1]}
     )
@@ -185,21 +188,16 @@ def test_gestures_touch_no_object(body, hand, kind, monkeypatch):
     def watch(_t: float) -> None:
         touched.extend(c for o in before for c in body.object_contacts(o) if c.startswith("human"))
 
-    hand0 = body.person.grasp_point(hand)
+    def centre() -> float:
+        return float(np.linalg.norm(body.person.grasp_point(hand)[:2] - WORKSPACE))
+
     ctl = person_gesture(body, hand, kind, 3.0, WORKSPACE, PersonStyle(), np.random.default_rng(4))
-    moved = [0.0]
-    _run(
-        body,
-        ctl,
-        watch=lambda t: (
-            watch(t),
-            moved.append(float(np.linalg.norm(body.person.grasp_point(hand) - hand0))),
-        ),
-    )
+    near = [centre()]
+    _run(body, ctl, watch=lambda t: (watch(t), near.append(centre())))
     assert not touched
     for o, p in before.items():
         assert np.linalg.norm(body.object_position(o) - p) < 1e-3
-    assert (max(moved) > 0.15) if kind == "pass" else (max(moved) < 0.2)
+    assert (min(near) < 0.15) if kind == "pass" else (min(near) > 0.2)
 
 
 def test_bad_names_are_refused(body):
@@ -233,3 +231,25 @@ def test_a_place_with_an_empty_hand_moves_nothing(body, monkeypatch):
     )
     assert ctl.done and min(near) < 0.03
     assert np.linalg.norm(body.object_position("box") - p0) < 0.005
+
+
+@pytest.mark.parametrize(("side", "hand"), [("left", "right"), ("right", "left")])
+def test_a_fidget_beside_the_robot_keeps_off_its_arm(side, hand, monkeypatch):
+    """Standing at the robot's side, the near hand rests and fidgets without touching the robot."""
+    b = Humanoid(HeadCameraConfig(width=64, height=48), side=side, demonstrator="person")
+    try:
+        _scene(b)
+        _NoPoses(b, monkeypatch)
+        robot = {g for g in range(b.model.ngeom) if b._geom_label[g] == 1}
+        hits = [0]
+
+        def watch(_t: float) -> None:
+            for c in b.data.contact[: b.data.ncon]:
+                if {b._geom_label[c.geom1], b._geom_label[c.geom2]} == {1, 2}:
+                    hits[0] += c.geom1 in robot or c.geom2 in robot
+
+        ctl = person_gesture(b, hand, "fidget", 3.0, WORKSPACE, PersonStyle(), np.random.default_rng(6))
+        _run(b, ctl, watch=watch)
+        assert ctl.done and hits[0] == 0
+    finally:
+        b.close()

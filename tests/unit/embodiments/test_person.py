@@ -119,3 +119,30 @@ def test_unknown_demonstrator_is_a_config_error():
     """A demonstrator that is neither twin nor person is refused with one clear error."""
     with pytest.raises(ConfigError, match="demonstrator 'robot'"):
         scene_xml(160, 120, 50.0, "opposite", (0.9, 0.7, 0.5), (0.2, 0.2, 0.2), demonstrator="robot")
+
+
+@pytest.mark.parametrize("side", ["opposite", "left", "right"])
+def test_at_rest_the_person_touches_nothing(side):
+    """At rest, in every stance, the person's hands keep 2 cm from the robot, the objects and the mug."""
+    from bodyschema.embodiments.humanoid import SceneConfig
+
+    b = Humanoid(
+        HeadCameraConfig(width=64, height=48),
+        side=side,
+        demonstrator="person",
+        scene=SceneConfig(distractor=True),
+    )
+    try:
+        b.reset()
+        m, d = b.model, b.data
+        person = [g for g in range(m.ngeom) if b._geom_label[g] == 2 and m.geom_contype[g]]
+        others = [
+            g
+            for g in range(m.ngeom)
+            if (b._geom_label[g] == 1 or b._geom_label[g] >= 3) and m.geom_contype[g]
+        ]
+        others.append(m.geom("distractor").id)
+        gap = min(mujoco.mj_geomDistance(m, d, a, c, 0.5, np.zeros(6)) for a in person for c in others)
+        assert gap > 0.02
+    finally:
+        b.close()
