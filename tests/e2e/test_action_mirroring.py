@@ -24,6 +24,9 @@ KEYS = (
     "body_mask_iou_by_condition",
     "babbling_mirroring_success_rate",
     "babbling_success_by_actions",
+    "onset_detection_rate",
+    "false_onsets_per_min",
+    "onsets_by_condition",
 )
 
 
@@ -86,6 +89,8 @@ def test_quick_run_perceives_and_mirrors(quick_run):
     assert m["object_identification_rate"] >= 0.9
     assert m["object_out_of_view_rejected"] is True
     assert m["mirroring_success_rate"] >= 0.5
+    assert m["onset_detection_rate"] >= 0.8  # the robot segments the stream itself
+    assert m["false_onsets_per_min"] <= 2.0
     conf = np.asarray(m["recognition_confusion"]["matrix"])
     assert np.trace(conf[:, :3]) >= 0.5 * conf.sum()
     codes = m["visual_codes"]
