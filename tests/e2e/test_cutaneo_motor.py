@@ -190,6 +190,15 @@ def test_each_damage_readapts_with_rewiring_maps(quick_exec: tuple[Any, Path]) -
     assert after[0, 1] > before[0, 1] + 0.05 and after[1, 0] > before[1, 0] + 0.05
     assert (folder / "figures" / "rewiring_connectivity.png").is_file()
     assert (folder / "figures" / "readaptation_per_damage.png").is_file()
+    # servo traces hold the servo and its refinement (a start and max_moves moves each; linking also
+    # the still press): sized for it, so a servo that refines cannot overflow them
+    sv, moves_max = result.series["servo"], 15
+    assert np.asarray(sv["distances"]).shape[1] == 2 * moves_max + 1
+    assert (
+        np.asarray(sv["link_distances"]).shape[1]
+        == np.asarray(sv["decoy_distances"]).shape[1]
+        == 2 * moves_max + 2
+    )
     for kind in moves:
         before = np.asarray(result.series["per_damage"][kind]["correct_before"])
         assert before.shape == (3,) and np.all(before > 0.5)

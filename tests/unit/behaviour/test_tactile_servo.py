@@ -98,6 +98,9 @@ def test_restoring_the_force_ends_at_the_standard_pressure(
     run = servo_to_prototype(toucher, coord, np.array(protos), feats, start, cfg, 13.0, frames=2)
     assert run.final.force_ft == pytest.approx(13.0, abs=0.3)
     assert run.moves >= run.servo.moves and 0 <= run.first_choice < 3
+    # the servo and its refinement: at most a start and max_moves accepted moves each (the bound
+    # the protocol's recorded traces are sized by)
+    assert len(run.servo.distances) <= 2 * cfg.max_moves + 1
     start = pose_touch(toucher, 0.019, 0.05, -0.04, 17.0)
     plain = servo_to_prototype(
         toucher, coord, np.array(protos), feats, start, cfg.replace(restore_force=False), 13.0, frames=2

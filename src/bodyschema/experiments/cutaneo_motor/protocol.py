@@ -241,7 +241,7 @@ def servo_to_prototypes(
                 ctx.add_frame(setup.finger.camera_frame())
             rec["converged"].append(run.servo.converged)
             rec["moves"].append(run.moves)
-            rec["distances"].append(_trace(run.servo.distances, sv.max_moves))
+            rec["distances"].append(_trace(run.servo.distances, 2 * sv.max_moves))
             ph.advance()
     records.servo = {k: np.array(v) for k, v in rec.items()}
     records.servo["prototypes"] = protos
