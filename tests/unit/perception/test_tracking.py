@@ -107,3 +107,20 @@ def test_a_marker_gone_while_nobody_looked_is_not_predicted():
     later = t[-1] + 0.5 * np.arange(1, 6)
     assert all(np.isnan(kf.update(s, np.full(2, np.nan))).all() for s in later)
     assert kf.counts.coasted == 0 and kf.counts.lost == 5
+
+
+def test_the_run_counts_a_bridged_gap_as_an_occlusion_and_a_long_absence_not():
+    """``marker_occlusions`` counts gaps between sightings no longer than ``coast_s`` (here 0.25 s
+    hidden, and one partly hidden frame); a marker away longer (the target hidden for a trial) is lost
+    frames, not an occlusion."""
+    from bodyschema.experiments.tool_use.metrics import tracking
+
+    t, z = _walk(60)
+    kf = MarkerKalman(TrackingConfig())
+    for i in range(60):
+        gone = i in range(10, 14) or i in range(30, 50)  # 0.25 s hidden, then 1 s away
+        kf.update(t[i], np.full(2, np.nan) if gone else z[i], area=12 if i == 55 else 40)
+    m, _ = tracking({"hand": kf.counts}, coast_s=0.5)
+    assert m["marker_occlusions"] == {"hand": 2} and np.isclose(m["marker_occlusion_max_s"]["hand"], 0.25)
+    assert m["marker_unseen_frames"]["hand"] == 4 + 20 + 1 and m["marker_partial_frames"]["hand"] == 1
+    assert m["marker_lost_frames"]["hand"] > 0 and m["marker_reacquisitions"]["hand"] == 1

@@ -265,11 +265,13 @@ def vision(errors_m: np.ndarray, reprojection_px: float | None = None) -> Out:
 
 def tracking(counts: dict[str, Any] | None, coast_s: float) -> Out:
     """What the markers' tracks did over the run (:mod:`bodyschema.perception.tracking`), per marker:
-    frames it was not found in; the occlusions the track bridged (``marker_occlusions``: gaps between
-    two sightings, with at least one frame missing the marker, no longer than ``coast_s``) and the
-    longest of them, s; frames bridged by the prediction, frames reported lost (a marker absent
-    longer: the stick put away, the target hidden), measurements refused by the gate, and restarts
-    after a loss or a refused run.  None without tracking (``tracking.enabled``)."""
+    frames it was not found in (``marker_partial_frames`` of them: a blob under
+    ``tracking.partial_area`` of its usual area, partly hidden or smeared); the occlusions the track
+    bridged (``marker_occlusions``: gaps between two sightings, with at least one frame missing the
+    marker, no longer than ``coast_s``) and the longest of them, s; frames bridged by the prediction,
+    frames reported lost (a marker absent longer: the stick put away, the target hidden),
+    measurements refused by the gate, and restarts after a loss or a refused run.  None without
+    tracking (``tracking.enabled``)."""
     if counts is None:
         return {"marker_unseen_frames": None}, {}
     d = {n: c.as_dict() for n, c in counts.items()}
@@ -279,7 +281,7 @@ def tracking(counts: dict[str, Any] | None, coast_s: float) -> Out:
         "marker_occlusions": {n: len(g) for n, g in bridged.items()},
         "marker_occlusion_max_s": {n: max(g, default=0.0) for n, g in bridged.items()},
     }
-    for key in ("coasted", "lost", "gated", "reacquired"):
+    for key in ("partial", "coasted", "lost", "gated", "reacquired"):
         m[f"marker_{key}_frames" if key != "reacquired" else "marker_reacquisitions"] = {
             n: int(v[key]) for n, v in d.items()
         }
