@@ -229,12 +229,13 @@ def person_controller(
 def _free_spot(body: Any, home: np.ndarray, toward: np.ndarray, ws: np.ndarray) -> np.ndarray:
     """A resting spot near ``home`` (3,) [m], towards the person, as far as it sees from everything.
 
-    What it keeps clear of: the objects, the mug and the robot's hands (it sees where they are);
+    What it keeps clear of: the objects (it sees where they are), the mug and where the robot's
+    hands rest (the robot's home points, not the simulator's state);
     it stays on its side (no nearer the workspace centre ``ws`` (2,) than ``home``).
     """
     side = np.array([-toward[1], toward[0]])
     seen = [body.object_position(o)[:2] for o in OBJECTS] + [DISTRACTOR_POS]
-    seen += [body.grasp_point(a)[:2] for a in ROBOT_ARMS]
+    seen += [body.home_point(a)[:2] for a in ROBOT_ARMS]
     best, clear = home[:2], -1.0
     for a in (0.0, 0.06, 0.12, 0.18, 0.24):
         for b in (-0.12, -0.08, -0.04, 0.0, 0.04, 0.08, 0.12):
