@@ -73,6 +73,12 @@ class _BlindGrader:
     def scene_record(self, obj: str) -> np.ndarray:
         return np.array([-0.06, 0.0])  # not read from the scene: the robot's scene is set up blind
 
+    def track_object(self, condition: str, obj: str, t: float) -> None:
+        pass
+
+    def object_track(self, condition: str) -> dict[str, np.ndarray]:
+        return {"t": np.zeros(0), "xyz": np.zeros((0, 3))}
+
     def match_stream(self, items: list[Any], windows: list[Any], seconds: float, condition: str) -> list[Any]:
         return match_stream(items, windows)[0]  # from the script and the robot's windows alone
 

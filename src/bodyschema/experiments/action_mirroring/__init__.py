@@ -81,7 +81,10 @@ Choices where the paper is silent (each is a config field or a named constant):
   ``twin`` keeps the robot's twin as a control); a stream's window is an action when it changed
   the target's place (moved it, took it into the hand or set it down), so a hand passing over the
   table or fidgeting is not one; actions back to back are separated by a 1.4 s stillness
-  (``stream.BEAT``), which the end of an action (``features.still_time``, 0.8 s) needs;
+  (``stream.BEAT``), which the end of an action (``features.still_time``, 0.8 s) needs; every
+  other action is followed by an idle pause; a place puts the object back where the hold found
+  it, a take pulls it from there into the demonstrator's half, and the experimenter sets the scene
+  again between blocks (``stream``'s docstring says why);
 - the near and far points are the border midpoints by default; ``features.sides=approach`` takes
   them from the direction the effector came from (``perception.action_features.approach_points``).
 

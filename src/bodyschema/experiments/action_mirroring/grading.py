@@ -12,7 +12,7 @@ positions, MuJoCo contacts, which object is which) to grade:
   rests on the table, free of the actor; *take* = it rests free on the table, moved at least
   :data:`TAKE_DISTANCE` towards the actor's body (Table IV's success);
 - in a continuous stream, which windows the robot segmented were the script's demonstrations
-  (:func:`match_stream`: misses and false onsets);
+  (:func:`match_stream`: misses and false onsets), and where the object was (its track, a series);
 - with action babbling, the name of a babbled code for the confusion matrix: the effect its
   executions had (the robot stores and recalls babbled codes under their own names).
 """
@@ -179,6 +179,7 @@ class Grader:
         self.hand_err: list[float] = []
         self._babbled: dict[str, Counter[str]] = {}
         self.streams: dict[str, StreamGrade] = {}
+        self.tracks: dict[str, list[tuple[float, float, float, float]]] = {}
 
     # ------------------------------------------------------------------ perception
     def body_iou(self, mask: np.ndarray) -> None:
@@ -249,6 +250,16 @@ class Grader:
         """Where ``obj`` stands now, world (2,) [m]: the experimenter's note of a demonstration's
         initial scene, to set the robot's execution up in it (never shown to the robot)."""
         return self.s.body.object_position(obj)[:2].copy()
+
+    def track_object(self, condition: str, obj: str, t: float) -> None:
+        """Record where ``obj`` is at stream time ``t`` [s] under ``condition`` (the object's track)."""
+        x, y, z = (float(v) for v in self.s.body.object_position(obj)[:3])
+        self.tracks.setdefault(condition, []).append((float(t), x, y, z))
+
+    def object_track(self, condition: str) -> dict[str, np.ndarray]:
+        """The recorded track of ``condition``'s stream: ``t`` (n,) [s] and ``xyz`` (n, 3) world [m]."""
+        rows = np.asarray(self.tracks.get(condition, []), float).reshape(-1, 4)
+        return {"t": rows[:, 0], "xyz": rows[:, 1:]}
 
     def match_stream(
         self, items: list[ScriptItem], windows: list[tuple[float, float]], seconds: float, condition: str

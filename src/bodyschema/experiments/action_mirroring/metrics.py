@@ -292,6 +292,7 @@ def result(
         "touch_robot": vocab.touch,
         "profiles_human": human,
         "trials": _trial_series(trials),
+        "object_track": grades.object_track("default"),
         "robustness": how_far.series(),
         "identification_errors_px": ident["errors"],
     }

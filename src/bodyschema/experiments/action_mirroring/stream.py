@@ -1,16 +1,20 @@
 """Step 4 as a continuous stream: the demonstrator's demonstrations among pauses and other movements.
 
-The demonstrator performs, in one simulation without resets, a script of blocks: each block is a
-hold and a place back to back (the place starts with the object the demonstrator grasped in the
-hold and sets it down :data:`PLACE_BACK` towards the robot), then a take (which pulls it back
-towards the demonstrator, so the next block starts near the workspace centre), with idle pauses
-and movements that act on nothing (a hand passing over the table, a hand resting and fidgeting)
-before and between them.  The robot watches the whole stream with one
-observer and finds onsets and ends itself (:meth:`ActionObserver.finish_stream`); a window counts
-as an action when the robot saw it change the target's place (an action is its effect on the object).
-Each action window's vision code recalls the nearest stored code, which the robot executes from
-the scene the demonstration started from.  The script (what was demonstrated when) is handed to
-the grader only: matching windows to demonstrations, misses and false onsets are graded there.
+The demonstrator performs a script of blocks.  Each block is one stretch of simulation without
+resets, watched by one observer: a hold and a place back to back (the place starts with the object
+the demonstrator grasped in the hold and puts it back where it picked it up), then a take (which
+pulls it from there, near the workspace centre, towards the demonstrator, into its half of the
+table), with idle pauses and movements that act on nothing (a hand passing over the table, a hand
+resting and fidgeting) before the actions, and an idle pause after each action that is not
+followed back to back by another.  Between blocks the experimenter sets the scene again (the
+block's object near the workspace centre), as between the paper's trials: after a take the object
+lies in the demonstrator's half, where a stream without a reset would leave every later
+demonstration off centre or out of the robot's reach.  The robot finds onsets and ends itself
+(:meth:`ActionObserver.finish_stream`); a window counts as an action when the robot saw it change
+the target's place (an action is its effect on the object).  Each action window's vision code
+recalls the nearest stored code, which the robot executes from the scene the demonstration started
+from.  The script (what was demonstrated when) is handed to the grader only: matching windows to
+demonstrations, misses and false onsets are graded there, and so is the object's track.
 """
 
 from __future__ import annotations
@@ -29,12 +33,12 @@ from bodyschema.experiments.action_mirroring.metrics import Trial
 from bodyschema.experiments.action_mirroring.session import CONTROL_DT, Session
 from bodyschema.perception.action_observer import ActionObserver, Observation
 
-__all__ = ["demonstration_stream", "stream_script", "BEAT", "StreamRun"]
+__all__ = ["demonstration_stream", "stream_script", "BEAT", "StreamRun", "StreamObserver"]
 
 BEAT = 1.4  # stillness between two actions back to back [s] (features.still_time, 0.8 s, ends the first)
 IDLE = (1.5, 4.0)  # range of an idle pause [s]
 GESTURE_TIME = {"pass": 2.5, "fidget": 3.0}  # nominal length of a distractor movement [s]
-PLACE_BACK = 0.10  # the demonstrator sets a held object down this far towards the robot [m]
+PUT_BACK = 0.02  # a place sets the object down within this of where the hold picked it up [m]
 MOVED_PX = 6.0  # the target moved this far in the image during a window: an action on it [px]
 
 
@@ -55,26 +59,29 @@ class StreamRun:
     actions_seen: int
 
 
-def stream_script(n: int, actions: list[str], rng: np.random.Generator) -> list[str]:
+def stream_script(n: int, actions: list[str], rng: np.random.Generator) -> list[list[str]]:
     """The demonstrator's script: ``n`` blocks of the configured actions among pauses and gestures.
 
     A block is ``hold`` and ``place`` back to back, then ``take`` (those of ``actions``); before each
-    action comes an idle pause, a pass or a fidget (drawn at random), so every block holds at
-    least one movement that acts on nothing; ``"beat"`` marks the short stillness of back to back.
+    action comes an idle pause, a pass or a fidget and a pause (drawn at random), so every block
+    holds at least one movement that acts on nothing; after an action comes an idle pause, or
+    ``"beat"``, the short stillness of back to back.
 
     Returns:
-        Item kinds: actions, ``"idle"``, ``"pass"``, ``"fidget"`` and ``"beat"``.
+        One list of item kinds per block: actions, ``"idle"``, ``"pass"``, ``"fidget"``, ``"beat"``.
     """
-    out: list[str] = []
+    out: list[list[str]] = []
     for _ in range(n):
         block = [a for a in ("hold", "place", "take") if a in actions]
         gestures = list(rng.permutation(["pass", "fidget", "idle"]))
+        items: list[str] = []
         for k, a in enumerate(block):
             if a == "place" and "hold" in block:
-                out += ["beat", a]
+                items[-1:] = ["beat", a, "idle"]  # back to back: the beat replaces the hold's pause
                 continue
-            out += [str(gestures[k % 3]), "idle", a] if gestures[k % 3] != "idle" else ["idle", a]
-    out.append("idle")
+            gesture = str(gestures[k % 3])
+            items += ([gesture] if gesture != "idle" else []) + ["idle", a, "idle"]
+        out.append(items)
     return out
 
 
@@ -87,24 +94,41 @@ def demonstration_stream(
     kind); ``condition`` names it (``"default"`` or a study's condition) for the grades.
     """
     phase = "mirroring" if condition == "default" else f"how far: {condition}"
+    who = Demonstrator(style, s.body)
+    watch = StreamObserver(s.observer(), g, condition)
+    run = StreamRun([], 0.0, 0, 0)
+    with s.ctx.phase(phase, n) as ph:
+        for block in stream_script(n, s.cfg.actions, rng):
+            _block(s, g, block, (who, who.home(rng, style.start_jitter)), style, rng, watch, run)
+            ph.advance()
+    run.duration = watch.clock
+    return run
+
+
+def _block(
+    s: Session,
+    g: Grader,
+    script: list[str],
+    who: tuple[Demonstrator, np.ndarray],
+    style: DemonstratorStyle,
+    rng: np.random.Generator,
+    watch: StreamObserver,
+    run: StreamRun,
+) -> None:
+    """One block on a fresh scene: performed and watched in one stretch, segmented, then mirrored."""
     target = OBJECTS[int(rng.integers(len(OBJECTS)))]
     s.scene(target, rng)
-    who = Demonstrator(style, s.body)
-    home = who.home(rng, style.start_jitter)
-    script = stream_script(n, s.cfg.actions, rng)
-    obs = s.observer()
-    obs.begin(target, "other")
-    watch = StreamObserver(obs, g)
-    items = _perform(s, g, script, target, (who, home), style, rng, watch, phase)
-    seen = obs.finish_stream()
+    watch.obs.begin(target, "other")
+    watch.target = target
+    t0 = watch.clock
+    items = _perform(s, g, script, target, who, style, rng, watch)
+    seen = watch.obs.finish_stream()
     actions = [o for o in seen if o.target_changed(MOVED_PX)]  # the robot's judgement: it acted on the target
-    matched = g.match_stream(items, [_span(o) for o in actions], watch.clock, condition)
-    trials = []
-    with s.ctx.phase(phase + ": mirroring", len(items)) as ph:
-        for item, k in zip(items, matched, strict=True):
-            trials.append(_mirror(s, g, item, actions[k] if k is not None else None))
-            ph.advance()
-    return StreamRun(trials, watch.clock, len(seen), len(actions))
+    matched = g.match_stream(items, [_span(o) for o in actions], watch.clock - t0, watch.condition)
+    for item, k in zip(items, matched, strict=True):
+        run.trials.append(_mirror(s, g, item, actions[k] if k is not None else None))
+    run.windows += len(seen)
+    run.actions_seen += len(actions)
 
 
 def _span(o: Observation) -> tuple[float, float]:
@@ -121,25 +145,24 @@ def _perform(
     style: DemonstratorStyle,
     rng: np.random.Generator,
     watch: StreamObserver,
-    phase: str,
 ) -> list[ScriptItem]:
-    """Run the script in one simulation; the observer sees every frame; the actions' items."""
+    """Run one block's script in one simulation; the observer sees every frame; the actions' items."""
     items: list[ScriptItem] = []
     state: dict[str, Any] = {"opening": None, "picked_at": None}
-    with s.ctx.phase(phase, len(script)) as ph:
-        for kind in script:
-            item = _one_item(s, g, kind, target, who, style, rng, watch, state)
-            if item is not None:
-                items.append(item)
-            ph.advance()
+    for kind in script:
+        item = _one_item(s, g, kind, target, who, style, rng, watch, state)
+        if item is not None:
+            items.append(item)
     return items
 
 
 class StreamObserver:
-    """Hands every frame of the stream to the observer on one clock [s]; grades the body mask now and then."""
+    """Hands every frame of the stream to the observer on one clock [s]; grades the body mask now and
+    then and records where the target is (the grader's track of the object)."""
 
-    def __init__(self, obs: ActionObserver, g: Grader) -> None:
-        self.obs, self.g, self.clock, self.k = obs, g, 0.0, 0
+    def __init__(self, obs: ActionObserver, g: Grader, condition: str) -> None:
+        self.obs, self.g, self.condition, self.clock, self.k = obs, g, condition, 0.0, 0
+        self.target = ""
 
     def hook(self, offset: float) -> Any:
         """A frame hook for :meth:`Session.simulate` whose local time starts at ``offset`` [s]."""
@@ -148,6 +171,8 @@ class StreamObserver:
             self.obs.add(fr, offset + t)
             if self.k % 12 == 6 and self.obs.last_body is not None:
                 self.g.body_iou(self.obs.last_body)
+            if self.k % 5 == 0:
+                self.g.track_object(self.condition, self.target, offset + t)
             self.k += 1
 
         return on_frame
@@ -165,7 +190,6 @@ def _one_item(
     state: dict[str, Any],
 ) -> ScriptItem | None:
     """Perform one item of the script; a :class:`ScriptItem` for a demonstration, else None."""
-    body = s.body
     t0 = watch.clock
     if kind == "beat":
         watch.clock += s.simulate([], watch.hook(t0), tail=BEAT, limit=BEAT)
@@ -180,9 +204,9 @@ def _one_item(
     holding = state["opening"] is not None
     start = g.scene_record(target)  # the experimenter notes where the object stood
     judge = g.judge(target, "human")
-    base = np.asarray(body.shoulder("human")[0], float)[:2]  # the demonstrator knows where it stands
-    toward_self = (base - WORKSPACE) / np.linalg.norm(base - WORKSPACE)
-    place = WORKSPACE - PLACE_BACK * toward_self + rng.uniform(-0.02, 0.02, size=2)
+    # a place puts the object back where it stood before the hold (the experimenter's note; else the centre)
+    back = state["picked_at"] if state["picked_at"] is not None else WORKSPACE
+    place = np.asarray(back, float)[:2] + rng.uniform(-PUT_BACK, PUT_BACK, size=2)
     ctl, speed = who[0].action(kind, target, place, style, rng, who[1], state["opening"])
     watch.clock += s.simulate([ctl], watch.hook(t0), tail=CONTROL_DT, limit=30.0)
     effect = judge.effect()
