@@ -36,6 +36,7 @@ __all__ = [
     "FeatureProfile",
     "features",
     "vision_code",
+    "reach_scale",
     "observation_window",
     "stream_windows",
     "touch_profile",
@@ -47,6 +48,7 @@ SIDES: dict[str, np.ndarray] = {
     "top": np.array([0.0, -1.0]),
     "bottom": np.array([0.0, 1.0]),
 }
+REACH_RANGE = (0.4, 1.0)  # bounds of reach_scale: a window's effector range, normalised distance
 _OPPOSITE = {"left": "right", "right": "left", "top": "bottom", "bottom": "top"}
 
 
@@ -185,26 +187,44 @@ def features(
     )
 
 
+def reach_scale(d_e: np.ndarray) -> float:
+    """How far the effector came from in one window: the 90th percentile of ``d_e`` (n,), clipped to
+    [:data:`REACH_RANGE`]; 1 for an effector that comes from a corner's distance or farther."""
+    d = np.asarray(d_e, float)
+    d = d[np.isfinite(d)]
+    if len(d) == 0:
+        return 1.0
+    return float(np.clip(np.percentile(d, 90), *REACH_RANGE))
+
+
 def vision_code(
     profile: FeatureProfile,
     fraction: float = 0.1,
     effector_threshold: float = 0.5,
     side_threshold: float = 0.85,
+    effector_scale: str = "fixed",
 ) -> np.ndarray:
     """Table III's code: (initial, final) x (target-effector, target-near, target-far), shape (2, 3) uint8.
 
     Each entry is the step function of the mean over the initial / final ``fraction`` of the
-    profile (at least one sample) minus its threshold.
+    profile (at least one sample) minus its threshold.  With ``effector_scale="reach"`` the
+    target-effector threshold is ``effector_threshold`` times :func:`reach_scale` of the window
+    (the paper: "the threshold can be determined automatically"): an effector counts as away from
+    the target when it is farther than half the distance it came from, wherever its agent's hand
+    rests; ``"fixed"`` uses ``effector_threshold`` as it is.
     """
     n = len(profile)
     if n < 2:
         raise InputError(f"profile of {n} samples: expected at least 2")
+    if effector_scale not in ("fixed", "reach"):
+        raise InputError(f"effector_scale {effector_scale!r}: expected 'fixed' or 'reach'")
+    te = effector_threshold * (reach_scale(profile.d_e) if effector_scale == "reach" else 1.0)
     k = max(1, int(round(fraction * n)))
     rows = []
     for sl in (slice(0, k), slice(n - k, n)):
         rows.append(
             [
-                float(np.mean(profile.d_e[sl])) > effector_threshold,
+                float(np.mean(profile.d_e[sl])) > te,
                 float(np.mean(profile.d_n[sl])) > side_threshold,
                 float(np.mean(profile.d_f[sl])) > side_threshold,
             ]

@@ -69,6 +69,13 @@ class ObserverConfig(Config):
         gt=0,
         le=2.0,
     )
+    effector_scale: Literal["fixed", "reach"] = param(
+        "reach",
+        doc="the target-effector threshold: 'fixed', effector_threshold itself (the paper's 0.5); "
+        "'reach', effector_threshold times how far the effector came from in the window (the 90th "
+        "percentile of d_e, clipped to [0.4, 1]; the paper: 'the threshold can be determined "
+        "automatically'), so an agent whose hand rests nearer the target codes like the robot",
+    )
     side_radius: float = param(
         1.0,
         doc="distance of the near/far points from the image centre (corner distance 1); at most 2 "
@@ -287,7 +294,7 @@ class ActionObserver:
                     arm = min(comps, key=lambda c: float(np.min(np.sum((c - ref) ** 2, axis=1))))
                     sub = np.zeros(self.shape, bool)
                     sub[arm[:, 1].astype(int), arm[:, 0].astype(int)] = True
-                    tip = hand_point(sub, root="border")
+                    tip = hand_point(sub, root="border", moving=seg.points)
                     if tip is not None:
                         xe = tip
                     self._side_mask |= sub
@@ -397,7 +404,7 @@ class ActionObserver:
             )
             points = approach_points(seen, tr.nt, a, p.side_radius)
         prof = features(e.t[a:b], tr.nt[a:b], tr.ne[a:b], e.side, p.side_radius, points)
-        code = vision_code(prof, p.fraction, p.effector_threshold, p.side_threshold)
+        code = vision_code(prof, p.fraction, p.effector_threshold, p.side_threshold, p.effector_scale)
         return Observation(code, prof, "", e.side, e.t, e.target_px, e.effector_px, win, e.left_view)
 
 

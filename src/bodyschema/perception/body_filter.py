@@ -37,6 +37,8 @@ __all__ = [
     "components",
 ]
 
+MIN_MOVING = 5  # fewest moving pixels on an arm that locate its hand by themselves
+
 BASELINE = 128.0
 
 
@@ -316,7 +318,11 @@ def geodesic_distance(mask: np.ndarray, seed: np.ndarray, limit: int = 2000) -> 
 
 
 def hand_point(
-    mask: np.ndarray, near: np.ndarray | None = None, distal_fraction: float = 0.12, root: str = "lowest"
+    mask: np.ndarray,
+    near: np.ndarray | None = None,
+    distal_fraction: float = 0.12,
+    root: str = "lowest",
+    moving: np.ndarray | None = None,
 ) -> np.ndarray | None:
     """The hand's visual location: the distal end of the arm component of a body mask.
 
@@ -331,6 +337,10 @@ def hand_point(
         distal_fraction: Fraction of the distance range counted as the distal end.
         root: ``"lowest"``: the arm enters at its lowest pixel (the robot's own arm, whose body is
             below the view); ``"border"``: at its pixel nearest the image border (another agent).
+        moving: Optional pixels (M, 2) [px] that move in the current frame.  When at least
+            :data:`MIN_MOVING` of them lie on the arm, the hand is the distal end of those alone:
+            a mask accumulated over time (a motion trail) reaches as far as the hand went, not
+            where it is now, so a hand withdrawing from a target would otherwise stay on it.
 
     Returns:
         (x, y) [px], or None if the mask is empty.
@@ -357,6 +367,8 @@ def hand_point(
     dist = geodesic_distance(sub, root_px)
     ys, xs = np.nonzero(dist >= 0)
     d = dist[ys, xs].astype(float)
+    if moving is not None:
+        xs, ys, d = _moving_on_arm(dist, np.asarray(moving, float).reshape(-1, 2) - (x0, y0), (xs, ys, d))
     hi = float(d.max())
     sel = d >= hi * (1.0 - distal_fraction)
     return np.array([xs[sel].mean() + x0, ys[sel].mean() + y0])
@@ -367,3 +379,19 @@ def mask_iou(a: np.ndarray, b: np.ndarray) -> float:
     a, b = np.asarray(a, bool), np.asarray(b, bool)
     union = np.count_nonzero(a | b)
     return 1.0 if union == 0 else float(np.count_nonzero(a & b) / union)
+
+
+def _moving_on_arm(
+    dist: np.ndarray, pts: np.ndarray, whole: tuple[np.ndarray, np.ndarray, np.ndarray]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The (x, y, geodesic distance) of the moving pixels ``pts`` (M, 2) that lie on the arm whose
+    distance map is ``dist`` (-1 off the arm); ``whole`` (all the arm's pixels) if too few do."""
+    h, w = dist.shape
+    xi, yi = np.round(pts[:, 0]).astype(int), np.round(pts[:, 1]).astype(int)
+    inside = (xi >= 0) & (yi >= 0) & (xi < w) & (yi < h)
+    xi, yi = xi[inside], yi[inside]
+    d = dist[yi, xi]
+    on = d >= 0
+    if int(on.sum()) < MIN_MOVING:
+        return whole
+    return xi[on], yi[on], d[on].astype(float)
