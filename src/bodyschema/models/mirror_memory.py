@@ -4,7 +4,10 @@ Pairs are stored from the robot's *own* executed actions: the robot observes wha
 to the object (the vision code) and links it to the code it executed.  A demonstrated action is
 recognised by the stored vision code nearest in Euclidean distance to the observed one, and the
 action code coupled with it is recalled for execution.  When several stored codes are equally
-near, the action most often stored at that distance wins (ties broken by storage order).
+near and the observation says how clearly it saw each bit (its margins), the stored code whose
+differing bits the observation saw least clearly wins: the tie is broken by what was perceived.
+Without margins, or when that still ties, the action most often stored at that distance wins
+(ties broken by storage order).
 """
 
 from __future__ import annotations
@@ -60,9 +63,12 @@ class MirrorMemory:
     def __len__(self) -> int:
         return len(self.codes)
 
-    def recall(self, vision_code: np.ndarray | None) -> Recall | None:
+    def recall(self, vision_code: np.ndarray | None, margins: np.ndarray | None = None) -> Recall | None:
         """The action coupled with the nearest stored vision code, or None (not recognised).
 
+        ``margins`` (same size as the code, optional): how clearly each observed bit was seen
+        (positive for a 1, negative for a 0, near 0 for a bit barely decided).  Among equally near
+        stored codes, the one whose disagreeing bits have the smallest summed ``|margin|`` wins.
         ``None`` as input (nothing was observed) gives None; so does an empty memory.
         """
         if vision_code is None or not self.codes:
@@ -75,6 +81,8 @@ class MirrorMemory:
         if best > self.max_distance:
             return None
         near = [i for i in range(len(d)) if d[i] <= best + 1e-9]
+        if margins is not None and len(near) > 1:
+            near = _least_contradicted(near, np.stack(self.codes), v, np.asarray(margins, float).ravel())
         votes = Counter(self.actions[i][0] for i in near)
         top = max(votes.values())
         for i in near:
@@ -91,3 +99,13 @@ class MirrorMemory:
             ]
             out[label] = np.array(Counter(rows).most_common(1)[0][0])
         return out
+
+
+def _least_contradicted(near: list[int], codes: np.ndarray, v: np.ndarray, margins: np.ndarray) -> list[int]:
+    """Those of the stored codes ``near`` whose bits differing from ``v`` have the least summed |margin|."""
+    if margins.shape != v.shape:
+        raise InputError(f"margins of {margins.size} values: expected {v.size}, like the code")
+    m = np.abs(np.nan_to_num(margins, nan=0.0))  # a bit not measured was seen with no clarity
+    cost = [float(np.sum(m * (np.abs(codes[i] - v) > 0.5))) for i in near]
+    low = min(cost)
+    return [i for i, c in zip(near, cost, strict=True) if c <= low + 1e-9]

@@ -36,6 +36,7 @@ __all__ = [
     "FeatureProfile",
     "features",
     "vision_code",
+    "vision_margins",
     "reach_scale",
     "observation_window",
     "stream_windows",
@@ -197,6 +198,33 @@ def reach_scale(d_e: np.ndarray) -> float:
     return float(np.clip(np.percentile(d, 90), *REACH_RANGE))
 
 
+def vision_margins(
+    profile: FeatureProfile,
+    fraction: float = 0.1,
+    effector_threshold: float = 0.5,
+    side_threshold: float = 0.85,
+    effector_scale: str = "fixed",
+) -> np.ndarray:
+    """How clearly each bit of the vision code was seen: (mean - threshold) / threshold, shape (2, 3).
+
+    The means and thresholds are :func:`vision_code`'s; a bit is 1 where its margin is positive,
+    and a margin near 0 is a bit the observation barely decided.
+    """
+    n = len(profile)
+    if n < 2:
+        raise InputError(f"profile of {n} samples: expected at least 2")
+    if effector_scale not in ("fixed", "reach"):
+        raise InputError(f"effector_scale {effector_scale!r}: expected 'fixed' or 'reach'")
+    te = effector_threshold * (reach_scale(profile.d_e) if effector_scale == "reach" else 1.0)
+    thr = np.array([te, side_threshold, side_threshold])
+    k = max(1, int(round(fraction * n)))
+    rows = []
+    for sl in (slice(0, k), slice(n - k, n)):
+        means = np.array([np.mean(profile.d_e[sl]), np.mean(profile.d_n[sl]), np.mean(profile.d_f[sl])])
+        rows.append((means - thr) / thr)
+    return np.asarray(rows, float)
+
+
 def vision_code(
     profile: FeatureProfile,
     fraction: float = 0.1,
@@ -213,23 +241,8 @@ def vision_code(
     the target when it is farther than half the distance it came from, wherever its agent's hand
     rests; ``"fixed"`` uses ``effector_threshold`` as it is.
     """
-    n = len(profile)
-    if n < 2:
-        raise InputError(f"profile of {n} samples: expected at least 2")
-    if effector_scale not in ("fixed", "reach"):
-        raise InputError(f"effector_scale {effector_scale!r}: expected 'fixed' or 'reach'")
-    te = effector_threshold * (reach_scale(profile.d_e) if effector_scale == "reach" else 1.0)
-    k = max(1, int(round(fraction * n)))
-    rows = []
-    for sl in (slice(0, k), slice(n - k, n)):
-        rows.append(
-            [
-                float(np.mean(profile.d_e[sl])) > te,
-                float(np.mean(profile.d_n[sl])) > side_threshold,
-                float(np.mean(profile.d_f[sl])) > side_threshold,
-            ]
-        )
-    return np.asarray(rows, dtype=np.uint8)
+    m = vision_margins(profile, fraction, effector_threshold, side_threshold, effector_scale)
+    return (m > 0).astype(np.uint8)
 
 
 def observation_window(

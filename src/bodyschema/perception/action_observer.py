@@ -35,7 +35,7 @@ from bodyschema.perception.action_features import (
     normalise,
     observation_window,
     stream_windows,
-    vision_code,
+    vision_margins,
 )
 from bodyschema.perception.body_filter import BodySegmenter, components, hand_point
 from bodyschema.perception.motion import MotionConfig, MotionImage, segment_motion
@@ -160,6 +160,7 @@ class Observation:
         effector_px: Effector track (n, 2) [px] (NaN where not seen).
         window: ``(start, stop)`` sample indices of the action.
         left_view: The target left the view during the clip (see :func:`fill_target_track`).
+        margins: How clearly each bit of ``code`` was seen (2, 3) (see ``vision_margins``), or None.
     """
 
     code: np.ndarray | None
@@ -171,6 +172,7 @@ class Observation:
     effector_px: np.ndarray
     window: tuple[int, int] | None
     left_view: bool = False
+    margins: np.ndarray | None = None
 
     def target_changed(self, min_px: float = 6.0) -> bool:
         """Whether the action changed the target's place in the image (a seen effect on it).
@@ -404,8 +406,9 @@ class ActionObserver:
             )
             points = approach_points(seen, tr.nt, a, p.side_radius)
         prof = features(e.t[a:b], tr.nt[a:b], tr.ne[a:b], e.side, p.side_radius, points)
-        code = vision_code(prof, p.fraction, p.effector_threshold, p.side_threshold, p.effector_scale)
-        return Observation(code, prof, "", e.side, e.t, e.target_px, e.effector_px, win, e.left_view)
+        margins = vision_margins(prof, p.fraction, p.effector_threshold, p.side_threshold, p.effector_scale)
+        code = (margins > 0).astype(np.uint8)
+        return Observation(code, prof, "", e.side, e.t, e.target_px, e.effector_px, win, e.left_view, margins)
 
 
 @dataclass

@@ -76,3 +76,22 @@ def test_visuomotor_context_inverts_a_smooth_map():
     np.testing.assert_allclose(ctx.forward(m), a @ m + (160, 120), atol=1e-6)
     far = ctx.forward(np.array([50.0, 50.0]))  # no wild extrapolation far outside the babbled range
     assert np.all(np.abs(far - (160, 120)) < 400)
+
+
+def test_a_tie_is_broken_by_the_bit_seen_least_clearly():
+    """Of equally near stored codes, the one contradicting only the observation's faintest bit wins."""
+    mem = MirrorMemory()
+    codes = {"hold": [1, 1, 1, 0, 1, 1], "place": [0, 1, 1, 1, 1, 1], "take": [1, 1, 1, 1, 0, 1]}
+    for name, c in codes.items():
+        mem.store(np.array(c), name, action_code(name))
+    seen = np.array([1, 1, 1, 1, 1, 1])  # one bit from each: a three-way tie
+    assert mem.recall(seen).label == "hold"  # without margins: storage order
+    margins = np.array([0.05, 0.3, 0.3, 0.9, 0.4, 0.3])  # the initial d_e bit barely decided
+    assert mem.recall(seen, margins).label == "place"
+    margins[[0, 4]] = 0.9, 0.05  # now the final d_n bit is the faint one
+    assert mem.recall(seen, margins).label == "take"
+    margins[4] = np.nan  # a bit not measured counts as not seen clearly
+    assert mem.recall(seen, margins).label == "take"
+    assert mem.recall(np.array(codes["hold"]), margins).label == "hold"  # no tie: margins unused
+    with pytest.raises(InputError):
+        mem.recall(seen, np.zeros(4))

@@ -221,7 +221,7 @@ def _mirror(s: Session, g: Grader, item: ScriptItem, o: Observation | None) -> T
     from bodyschema.experiments.action_mirroring.protocol import execute_mirrored
 
     code = None if o is None or o.code is None else o.code
-    rec = s.mirror.recall(None if code is None else code.ravel())
+    rec = s.mirror.recall(None if code is None else code.ravel(), None if o is None else o.margins)
     robot_effect = "none"
     if rec is not None and code is not None:
         robot_effect = execute_mirrored(s, g, rec.code, item.target, item.scene)

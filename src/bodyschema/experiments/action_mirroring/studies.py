@@ -111,7 +111,7 @@ def _mirror_babbled(
     for k in sizes:
         n = int(sum(a <= k for a in after))
         sub = MirrorMemory(codes=mirror.codes[:n], actions=mirror.actions[:n])
-        rec = sub.recall(code)
+        rec = sub.recall(code, t.observation.margins)
         effect = "none"
         if rec is not None and code is not None:
             key = code_text(rec.code[0]) + str(rec.code[1])
