@@ -43,7 +43,8 @@ _PERFECT_FT = ForceTorqueConfig(noise_std_n=0.0, resolution_n=0.0, bias_drift_n_
 
 
 class PoseErrorConfig(Config):
-    """Repeatability of the arm that places the finger: a fresh pose error at every press."""
+    """The arm that places the finger: its repeatability (a fresh pose error at every press), its
+    travel between presses and its hold before a fresh press is read."""
 
     repeatability_mm: float = param(
         0.1,
@@ -60,6 +61,25 @@ class PoseErrorConfig(Config):
         le=2.0,
         doc="orientation repeatability (3 s.d.) of theta and alpha at each press: 0.1 mm over the "
         "wrist's ~100 mm lever is about 0.05 deg; at most 2 deg",
+    )
+    transfer_s: float = param(
+        1.0,
+        unit="s",
+        ge=0,
+        le=10.0,
+        doc="time from lifting the finger off one press to the start of the next (lift clear, travel "
+        "to the next cone height, approach), during which the pad bears no load and the polymer "
+        "relaxes; paper silent: 1 s, a PUMA moving a few cm at a safe speed near the cones; 0 = the "
+        "next press follows at once",
+    )
+    dwell_s: float = param(
+        1.0,
+        unit="s",
+        ge=0,
+        le=10.0,
+        doc="time the arm holds a fresh press still before the first reading, so that the polymer's "
+        "creep after the rising load has settled (to e^-1 of its lag at the 1 s creep time "
+        "constant); paper silent; 0 = read at once",
     )
 
 
@@ -145,6 +165,10 @@ class TouchRig:
     def start(self, radius: float, theta: float, alpha: float, force: float, frames: int = 1) -> TouchReading:
         """Touch the cone point of local ``radius`` (m) with offsets from the standard pose.
 
+        The finger is lifted off any earlier press and held clear for the arm's ``transfer_s``
+        (the array scanning the unloaded pad), pressed, and held still for ``dwell_s`` before the
+        reading.
+
         Args:
             radius: Local cone radius, m.
             theta: Offset of theta from the standard pose, rad.
@@ -166,20 +190,34 @@ class TouchRig:
         if pe.repeatability_mm > 0 or pe.repeatability_deg > 0:  # the arm places the finger imprecisely
             pose[:3] += self.rng.normal(0.0, pe.repeatability_mm * 1e-3 / 3.0, size=3)
             pose[4:6] += self.rng.normal(0.0, math.radians(pe.repeatability_deg) / 3.0, size=2)
+        if not self.array.rested:  # the load of the last press, borne until the lift
+            self.array.scan(self.finger.penetration_field(), self.robot_time)
         self.time_offset += self.finger.time
         self.finger.reset(pose)
+        if pe.transfer_s > 0:  # the arm's travel, the pad in the air
+            self.finger.move(self.finger.command(), duration_s=pe.transfer_s)
         self.ft.tare(self.robot_time)  # lifted clear of the cone: nothing touches the finger
         self.press(force)
+        if pe.dwell_s > 0:  # hold still while the polymer creeps, the scanner running
+            self.finger.move(self.finger.command(), duration_s=pe.dwell_s)
+            self.array.scan(self.finger.penetration_field(), self.robot_time)
         return self.sense(frames)
 
     def press(self, force: float) -> float:
         """Lower the wrist until the F/T sensor reads ``force`` (N), within what its noise allows.
 
+        The array is scanned at each force reading, so the polymer's state follows the rising load.
+
         Returns:
             The last reading, N.
         """
         tol = self.ft.tolerance
-        return self.finger.press(force, tol=max(0.05, tol), read_force=self.force, touch_n=max(0.05, 2 * tol))
+
+        def read() -> float:  # the scanner runs on while the force loop presses
+            self.array.scan(self.finger.penetration_field(), self.robot_time)
+            return self.force()
+
+        return self.finger.press(force, tol=max(0.05, tol), read_force=read, touch_n=max(0.05, 2 * tol))
 
     def force(self) -> float:
         """The wrist F/T sensor's reading of the normal force now, N (noise, resolution, drift)."""

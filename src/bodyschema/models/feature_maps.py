@@ -66,18 +66,20 @@ class CoordinationConfig(Config):
         1.0, gt=0, le=100.0, symbol="A", paper=1.0, doc="tuning amplitude (paper 1; at most 100)"
     )
     centroid_unit_mm: float = param(
-        0.1,
+        0.05,
         unit="mm",
         ge=0.001,
         le=5.0,
-        doc="one map unit of x^c, y^c (0.1 mm); 1 um-5 mm: from far below the array's resolution to a "
-        "sixth of its extent",
+        doc="one map unit of x^c, y^c; paper silent (it gives ranges, not units): 0.05 mm, about twice "
+        "the centroid's noise floor on the ARTS array with its faults (0.02-0.03 mm), so a unit is "
+        "the smallest shift the sensor resolves and the micro-movements' shifts (up to ~0.9 mm) span "
+        "+-18 units; 1 um-5 mm: from far below the array's resolution to a sixth of its extent",
     )
     centroid_range: float = param(
         50.0,
         ge=1.0,
         le=10000.0,
-        doc="x_sup = -x_inf, y_sup = -y_inf in map units (+-5 mm); at least one unit",
+        doc="x_sup = -x_inf, y_sup = -y_inf in map units (+-2.5 mm at 0.05 mm); at least one unit",
     )
     intensity_unit: float = param(
         0.03, ge=1e-4, le=1.0, doc="one map unit of p = log(p_t+1/p_t); 1e-4 to 1 (a factor e per unit)"

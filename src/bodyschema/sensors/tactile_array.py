@@ -18,18 +18,12 @@ central "tactile fovea" and sparser towards the periphery; 50 Hz frames; usable 
 Frames are indexed ``frame[i, j]`` with ``i`` along the finger's lateral axis x_f and ``j`` along its
 major axis y_f, as the paper's eq. (1) sums ``i T(i, j)`` for x and ``j T(i, j)`` for y.
 
-Layout: the paper gives the extent and "a resolution from 1.8 mm in the fovea to 4.4 mm in the
-periphery".  Fifteen gaps cannot range from 1.8 to 4.4 mm inside 29.2 mm (two 4.4 mm edge gaps and
-thirteen 1.8 mm gaps already need 32.2 mm), so we read the resolution as the diagonal of a cell: gaps
-grow from 1.8/sqrt(2) = 1.27 mm at the centre to 4.4/sqrt(2) = 3.11 mm at the edge as
-``g(m) = g_f + (g_p - g_f) (m / 7)^q`` (m = gaps from the centre), with ``q`` solved per axis so the
-extents are exactly 29.2 and 30.7 mm.
+Layout: :mod:`bodyschema.sensors.arts_layout`.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -39,6 +33,7 @@ from bodyschema.config import Config, param
 from bodyschema.errors import ConfigError, InputError
 from bodyschema.sensors import check_finite
 from bodyschema.sensors.arts_faults import Creep, apply_crosstalk
+from bodyschema.sensors.arts_layout import N_SITES, ArtsLayout, gap_profile
 
 __all__ = [
     "ArtsLayout",
@@ -49,91 +44,7 @@ __all__ = [
     "FRAME_RATE_HZ",
 ]
 
-N_SITES = 16
 FRAME_RATE_HZ = 50.0
-
-
-def gap_profile(extent: float, fovea: float, periphery: float, n_sites: int = N_SITES) -> np.ndarray:
-    """Gaps between adjacent sites along one axis, shape (n_sites - 1,), m.
-
-    Args:
-        extent: Distance between the first and last site, m.
-        fovea: Gap at the centre, m.
-        periphery: Gap at the edges, m.
-        n_sites: Number of sites on the axis.
-
-    Raises:
-        ConfigError: If the extent cannot be met with gaps between ``fovea`` and ``periphery``.
-    """
-    n_gaps = n_sites - 1
-    half = n_gaps // 2
-    m = np.abs(np.arange(n_gaps) - half) / half
-
-    def total(q: float) -> float:
-        return float(np.sum(fovea + (periphery - fovea) * m**q))
-
-    lo_q, hi_q = 1e-3, 60.0
-    if not total(hi_q) <= extent <= total(lo_q):
-        raise ConfigError(
-            f"array extent {extent * 1e3:.2f} mm cannot be met by {n_gaps} gaps from "
-            f"{fovea * 1e3:.2f} to {periphery * 1e3:.2f} mm (possible {total(hi_q) * 1e3:.2f}-"
-            f"{total(lo_q) * 1e3:.2f} mm)"
-        )
-    for _ in range(80):  # total(q) decreases with q
-        mid = 0.5 * (lo_q + hi_q)
-        if total(mid) > extent:
-            lo_q = mid
-        else:
-            hi_q = mid
-    q = 0.5 * (lo_q + hi_q)
-    return fovea + (periphery - fovea) * m**q
-
-
-@dataclass(frozen=True)
-class ArtsLayout:
-    """Site positions of the space-variant array on the pad (nominal, as designed).
-
-    Attributes:
-        extent_x: Extent across the finger, m (paper 2.92 cm).
-        extent_y: Extent along the finger, m (paper 3.07 cm).
-        resolution_fovea: Cell diagonal in the fovea, m (paper 1.8 mm).
-        resolution_periphery: Cell diagonal at the periphery, m (paper 4.4 mm).
-    """
-
-    extent_x: float = 0.0292
-    extent_y: float = 0.0307
-    resolution_fovea: float = 0.0018
-    resolution_periphery: float = 0.0044
-
-    def axis(self, extent: float) -> np.ndarray:
-        """Site coordinates along one axis, centred on 0, shape (16,), m."""
-        s2 = math.sqrt(2.0)
-        g = gap_profile(extent, self.resolution_fovea / s2, self.resolution_periphery / s2)
-        pos = np.concatenate([[0.0], np.cumsum(g)])
-        return pos - pos[-1] / 2.0
-
-    @property
-    def x(self) -> np.ndarray:
-        """Site x coordinates (lateral), shape (16,), m."""
-        return self.axis(self.extent_x)
-
-    @property
-    def y(self) -> np.ndarray:
-        """Site y coordinates (along the finger), shape (16,), m."""
-        return self.axis(self.extent_y)
-
-    @staticmethod
-    def _cell(pos: np.ndarray) -> np.ndarray:
-        gaps = np.diff(pos)
-        return 0.5 * (np.concatenate([[gaps[0]], gaps]) + np.concatenate([gaps, [gaps[-1]]]))
-
-    def cell_areas(self) -> np.ndarray:
-        """Area of the pad each site stands for (its Voronoi cell), shape (16, 16) [i, j], m^2."""
-        return np.outer(self._cell(self.x), self._cell(self.y))
-
-    def grid(self) -> tuple[np.ndarray, np.ndarray]:
-        """Site coordinates as two (16, 16) arrays indexed [i, j] (i along x, j along y), m."""
-        return np.meshgrid(self.x, self.y, indexing="ij")
 
 
 class TactileArrayConfig(Config):
@@ -379,6 +290,11 @@ class TactileArray:
         other.calibrate(self.modulus)
         return other
 
+    @property
+    def rested(self) -> bool:
+        """Whether the polymer has no load history (a new array, or one just :meth:`reset_state`)."""
+        return self._last_time is None
+
     def reset_state(self) -> None:
         """Forget the polymer's load history (a fresh episode: the array rested long)."""
         self._creep.state[:] = 0.0
@@ -431,12 +347,7 @@ class TactileArray:
         frames of a still press tends to it (up to the converter's rounding).  For grading a change
         against what the sensor could have resolved; no noise is drawn and no frame is counted.
         """
-        p = self.site_pressure(penetration)
-        r = np.where(p >= self.p_min, 1.0 - np.exp(-p / self.p_sat), 0.0) * self.gain
-        r = np.where(self.dead, 0.0, r)
-        if self.config.crosstalk > 0:
-            r = np.where(self.dead, 0.0, apply_crosstalk(r, self.config.crosstalk))
-        r = np.clip(r, 0.0, 1.0)
+        r = np.clip(self._static(penetration), 0.0, 1.0)
         if self.config.prefilter_sigma > 0:
             r = self._prefilter @ r @ self._prefilter.T
         return r
@@ -458,17 +369,10 @@ class TactileArray:
         if n < 1:
             raise InputError(f"n={n}: read at least one frame")
         cfg = self.config
-        p = self.site_pressure(penetration)
-        r = np.where(p >= self.p_min, 1.0 - np.exp(-p / self.p_sat), 0.0) * self.gain
-        r = np.where(self.dead, 0.0, r)
-        if cfg.crosstalk > 0:  # a dead crossing conducts nothing; the grid's sneak paths come next
-            r = np.where(self.dead, 0.0, apply_crosstalk(r, cfg.crosstalk))  # (and a dead channel reads 0)
+        r = self._static(penetration)
         out = np.broadcast_to(r, (n, N_SITES, N_SITES))
         if cfg.hysteresis > 0 and time_s is not None:  # a live reading: the polymer remembers its load
-            period = 1.0 / FRAME_RATE_HZ
-            first = period if self._last_time is None else time_s - self._last_time
-            out = np.stack([self._creep.read(r, first if k == 0 else period) for k in range(n)])
-            self._last_time = time_s + (n - 1) * period
+            out = np.stack([self._creep.read(r, self._elapsed(time_s, k)) for k in range(n)])
         if cfg.noise_std > 0:
             out = out + cfg.noise_std * self.rng.standard_normal(out.shape)
             out = np.where(self.dead, 0.0, out)
@@ -478,6 +382,31 @@ class TactileArray:
             out = self._prefilter @ out @ self._prefilter.T
         self.frames_read += n
         return out
+
+    def _static(self, penetration: np.ndarray) -> np.ndarray:
+        """The sites' static response (saturation, gains, dead sites, the grid's crosstalk), (16, 16)."""
+        p = self.site_pressure(penetration)
+        r = np.where(p >= self.p_min, 1.0 - np.exp(-p / self.p_sat), 0.0) * self.gain
+        r = np.where(self.dead, 0.0, r)
+        if self.config.crosstalk > 0:  # a dead crossing conducts nothing; then the sneak paths
+            r = np.where(self.dead, 0.0, apply_crosstalk(r, self.config.crosstalk))  # a dead channel reads 0
+        return r
+
+    def _elapsed(self, time_s: float, k: int) -> float:
+        """Seconds the polymer held its load before frame ``k`` of a read starting at ``time_s``."""
+        period = 1.0 / FRAME_RATE_HZ
+        last, self._last_time = self._last_time, time_s + k * period
+        return period if last is None or k > 0 else time_s - last
+
+    def scan(self, penetration: np.ndarray, time_s: float) -> None:
+        """The scanner's pass at ``time_s`` (s) that nobody keeps: the polymer feels the load.
+
+        The array is scanned at 50 Hz whether or not a frame is used; between the frames a body
+        reads, e.g. while the arm lifts the finger clear and presses it again, the polymer's state
+        follows the load it bears (relaxing towards 0 unloaded).  No noise is drawn, no frame counted.
+        """
+        if self.config.hysteresis > 0:
+            self._creep.read(self._static(penetration), self._elapsed(time_s, 0))
 
 
 def fit_modulus(overlap_volumes: np.ndarray, forces: np.ndarray) -> float:

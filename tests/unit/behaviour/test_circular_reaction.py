@@ -72,14 +72,14 @@ def test_the_encoders_teach_the_commanded_direction(toucher: Toucher) -> None:
 
 
 def test_learning_lowers_the_rotation_errors(toucher: Toucher) -> None:
-    """300 movements of eq. (6) lower the learning curve's errors for theta and alpha (Fig. 11)."""
+    """400 movements of eq. (6) lower the learning curve's errors for theta and alpha (Fig. 11)."""
     coord = CutaneoMotorCoordination.from_config(CoordinationConfig(), np.random.default_rng(0))
     cfg = CircularReactionConfig()
     test = collect_movements(toucher, np.random.default_rng(5), 60, cfg, RADII)
     curve = train_coordination(
-        coord, toucher, np.random.default_rng(6), 300, test, cfg, RADII, eval_every=100
+        coord, toucher, np.random.default_rng(6), 400, test, cfg, RADII, eval_every=100
     )
-    assert curve["iteration"].tolist() == [0, 100, 200, 300]
+    assert curve["iteration"].tolist() == [0, 100, 200, 300, 400]
     assert np.all(curve["errors"][-1, :2] < 0.2) and np.all(curve["errors"][0, :2] > 0.3)
 
 

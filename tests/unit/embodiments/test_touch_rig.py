@@ -80,3 +80,55 @@ def test_the_arm_places_each_press_within_its_repeatability() -> None:
         assert np.all(spread > 0.3e-3 / 3 * 0.4) and np.all(spread < 0.3e-3 / 3 * 2.5)
     finally:
         finger.close()
+
+
+def _memory_of_the_last_press(transfer_s: float) -> float:
+    """y-centroid (sites) of a press at theta 0 after a long press at theta +6 deg, less the same
+    press on a rested array: what the polymer remembers of the earlier contact's place."""
+    finger = Fingertip()
+    cfg = TactileArrayConfig(noise_std=0.0)
+    array = TactileArray(finger.grid_u, finger.grid_v, cfg, np.random.default_rng(0))
+    array.calibrate(finger.pad.modulus)
+    arm = PoseErrorConfig(repeatability_mm=0.0, repeatability_deg=0.0, transfer_s=transfer_s, dwell_s=0.0)
+    rig = TouchRig(finger, array, pose_error=arm)
+
+    def centroid_y(pattern: np.ndarray) -> float:
+        return float(pattern.sum(axis=0) @ np.arange(16) / pattern.sum())
+
+    array.reset_state()
+    rested = centroid_y(rig.start(0.02, 0.0, 0.0, 10.0).pattern)
+    rig.start(0.02, np.radians(6.0), 0.0, 16.0)
+    rig.sense(100)  # two seconds: the polymer settles on the tilted contact
+    return centroid_y(rig.start(0.02, 0.0, 0.0, 10.0).pattern) - rested
+
+
+def test_the_polymer_forgets_a_press_while_the_arm_carries_the_finger_to_the_next() -> None:
+    """With hysteresis on, a press right after another remembers the earlier contact's place; the
+    arm's 1 s transfer (the pad unloaded, the array scanning) relaxes that memory to under half."""
+    at_once, carried = _memory_of_the_last_press(0.0), _memory_of_the_last_press(1.0)
+    assert abs(at_once) > 0.03
+    assert abs(carried) < 0.5 * abs(at_once)
+
+
+def _first_over_settled(dwell_s: float) -> float:
+    """Intensity of a fresh press's first frame over the same press's after 3 s (three creep tau)."""
+    finger = Fingertip()
+    cfg = TactileArrayConfig(noise_std=0.0)
+    array = TactileArray(finger.grid_u, finger.grid_v, cfg, np.random.default_rng(0))
+    array.calibrate(finger.pad.modulus)
+    arm = PoseErrorConfig(repeatability_mm=0.0, repeatability_deg=0.0, dwell_s=dwell_s)
+    rig = TouchRig(finger, array, pose_error=arm)
+    rig.start(0.02, 0.0, 0.0, 10.0)
+    rig.sense(150)
+    first = rig.start(0.02, 0.0, 0.0, 10.0).pattern.sum()
+    rig.sense(150)
+    return float(first / rig.sense().pattern.sum())
+
+
+def test_a_fresh_press_reads_low_until_the_polymer_catches_up_with_the_rising_load() -> None:
+    """The array is scanned through the transfer (unloaded) and the force loop (loading), so a press
+    read at once lags its settled reading by the polymer's hysteresis (h = 0.1 of the state); the
+    arm's 1 s hold before the first reading leaves under half of that lag."""
+    at_once, held = _first_over_settled(0.0), _first_over_settled(1.0)
+    assert 0.9 < at_once < 0.98
+    assert 1.0 - held < 0.5 * (1.0 - at_once)

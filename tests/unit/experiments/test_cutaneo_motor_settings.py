@@ -55,9 +55,9 @@ def test_estimate_grows_with_the_work_and_bounds_the_measured_runs() -> None:
     longer = estimate(_cfg(training={"iterations": 40000}))
     assert longer.robot_time_s > base.robot_time_s + 36000 * 0.08
     assert longer.memory_bytes > base.memory_bytes
-    # measured: the paper preset (step 7 on) took 4358 s of robot time on seed 0; an upper estimate,
-    # within 2x
-    assert 4358 <= base.robot_time_s <= 2 * 4358
+    # measured: the paper preset (step 7 on, the arm's 1 s transfer and 1 s hold at every press) took
+    # 14587 s of robot time on seed 0; an upper estimate, within 2x
+    assert 14587 <= base.robot_time_s <= 2 * 14587
     assert "training.iterations" in base.drivers
 
 

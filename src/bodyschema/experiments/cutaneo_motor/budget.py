@@ -1,10 +1,12 @@
 """What a cutaneo-motor run needs, from its settings, before it starts: robot time and peak memory.
 
 Robot time counts the protocol's movements (each ``finger.settle_s`` plus one 50 Hz frame) and presses
-(a press settles about eight times: measured 0.38-0.68 s at the default 0.06 s settle), each step at
+(the arm's ``pose.transfer_s`` from the last press, about eight settles: measured 0.38-0.68 s at
+the default 0.06 s settle, and the hold ``pose.dwell_s``), each step at
 its most expensive (every servo run and its refinement to ``max_moves`` in every round, every
 rotation to ``max_steps``), so it is an upper estimate: measured against seed 0, the paper preset
-estimates 6284 s for its 4358 s of robot time (1.4x; the servo and the rotations stop early).
+estimates 15016 s for its 14587 s of robot time (1.03x; the servo and the rotations stop early, the
+walks restart more often than every ``movement.walk`` movements).
 
 Memory counts what the protocol keeps: the penetration fields of the curvature presses and of the
 robustness movements (``nv x nu`` float64 each, 17.7 kB on the default 0.7 mm grid), their
@@ -40,7 +42,7 @@ _VIDEO_FRAME = 240 * 320 * 3  # bytes
 def _robot_time(cfg: CutaneoMotorConfig) -> float:
     frame = 1.0 / FRAME_RATE_HZ
     move = cfg.finger.settle_s + frame
-    press = PRESS_SETTLES * cfg.finger.settle_s + frame
+    press = cfg.pose.transfer_s + PRESS_SETTLES * cfg.finger.settle_s + cfg.pose.dwell_s + frame
     tr, cv, sv, es, ad = cfg.training, cfg.curvature, cfg.servo, cfg.estimation, cfg.adaptation
     walk = cfg.movement.walk
 

@@ -36,7 +36,7 @@ from bodyschema.models.rewiring import RewiringCoordination
 from bodyschema.perception.tactile_features import feature_change
 from bodyschema.sensors.tactile_array import TactileArray
 
-__all__ = ["DAMAGES", "readapt_each_damage", "readaptation_movements", "resensed_changes"]
+__all__ = ["DAMAGES", "readapt_each_damage", "readaptation_movements", "resense_still", "resensed_changes"]
 
 DAMAGES: tuple[str, ...] = ("dead_sites", "remount_180", "remount_90", "gain_drift")
 
@@ -49,6 +49,11 @@ def _damage(kind: str, cfg: Any) -> dict[str, float]:
         "remount_90": {"mount_rotation_deg": 90.0},
         "gain_drift": {"gain_drift": dm.gain_drift},
     }[kind]
+
+
+def resense_still(array: TactileArray, fields: np.ndarray, frames: int) -> np.ndarray:
+    """Still presses sensed again: the mean of ``frames`` frames of each recorded field, (B, 16, 16)."""
+    return np.array([array.still_pattern(f, frames) for f in fields])
 
 
 def resensed_changes(

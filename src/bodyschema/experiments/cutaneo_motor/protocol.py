@@ -32,7 +32,7 @@ from bodyschema.experiments.cutaneo_motor.config import (
     CALIBRATION_RADII,
     CutaneoMotorConfig,
 )
-from bodyschema.experiments.cutaneo_motor.damage import readapt_each_damage, resensed_changes
+from bodyschema.experiments.cutaneo_motor.damage import readapt_each_damage, resense_still, resensed_changes
 from bodyschema.experiments.cutaneo_motor.failures import step_failures
 from bodyschema.experiments.cutaneo_motor.records import Records
 from bodyschema.experiments.registry import RunContext
@@ -168,25 +168,28 @@ def standard_patterns(setup: Setup, stream: str, per_class: int) -> dict[str, np
     """Step 2a: still presses at the standard conditions at random heights within each class.
 
     The standard conditions (section 5): major axis perpendicular to the cone's, the pad inclined by
-    the 3 degree generatrix, 13 N; each pattern the mean of ``curvature.frames_per_pattern`` frames.
-    ``labels`` are the classes of the heights the experimenter chose.
+    the 3 degree generatrix, 13 N; each pattern the mean of ``curvature.frames_per_pattern`` frames,
+    ``single`` the first of them.  ``labels`` are the classes of the heights the experimenter chose.
     """
     cfg = setup.cfg
     rng = setup.streams[stream]
     edges = class_edges(*cfg.radius_range, cfg.curvature.n_classes)
-    pats, labels, radii, fields, forces = [], [], [], [], []
+    pats, single, labels, radii, fields, forces = [], [], [], [], [], []
+    n = cfg.curvature.frames_per_pattern
     for k in range(len(edges) - 1):
         lo, hi = edges[k], edges[k + 1]
         for _ in range(per_class):
             r = float(rng.uniform(lo + 1e-6, hi - 1e-6))
-            t = setup.toucher.start(r, 0.0, 0.0, cfg.contact.force_n, cfg.curvature.frames_per_pattern)
-            pats.append(t.pattern)
+            t = setup.toucher.start(r, 0.0, 0.0, cfg.contact.force_n)  # the press's first frame, live
+            single.append(t.pattern)
+            pats.append((t.pattern + (n - 1) * setup.toucher.sense(max(n - 1, 1)).pattern) / n)
             labels.append(k)
             radii.append(r)
             fields.append(setup.finger.penetration_field())
             forces.append(t.force_ft)
     return {
         "patterns": np.array(pats),
+        "single": np.array(single),
         "labels": np.array(labels),
         "radii": np.array(radii),
         "forces": np.array(forces),
@@ -204,8 +207,8 @@ def classify_curvature(setup: Setup, ctx: RunContext, records: Records) -> Curva
     clf = CurvatureClassifier(setup.cfg.classifier, seed=int(setup.streams["classifier"].integers(2**31 - 1)))
     clf.fit(train["patterns"], train["labels"])
     records.curvature = {"train": train, "test": test, "predicted": clf.predict(test["patterns"])}
-    # the same held-out presses read from one frame each (the patterns above average several)
-    records.curvature["predicted_single"] = clf.predict(_resense(setup.array, test["fields"], 1))
+    # the same held-out presses from their first frame alone (the patterns above average several)
+    records.curvature["predicted_single"] = clf.predict(test["single"])
     records.curvature["attempts"] = int(clf.attempts)
     return clf
 
@@ -346,9 +349,9 @@ def resense_degraded(
                 key = "noise_std" if kind == "noise" else "dead_taxel_fraction"
                 deg = setup.array.another(setup.streams.fresh("sensor"), **{key: lev})
                 scores = _resensed_scores(setup, deg, coord, rec)
-                predicted = clf.predict(_resense(deg, test["fields"], n_avg))
-                adapted = clf.adapted(_resense(deg, train["fields"], n_avg), train["labels"])
-                predicted_adapted = adapted.predict(_resense(deg, test["fields"], n_avg))
+                predicted = clf.predict(resense_still(deg, test["fields"], n_avg))
+                adapted = clf.adapted(resense_still(deg, train["fields"], n_avg), train["labels"])
+                predicted_adapted = adapted.predict(resense_still(deg, test["fields"], n_avg))
                 rows.append((0 if kind == "noise" else 1, lev, scores, predicted, predicted_adapted))
         records.robustness = {"rows": rows}
         ph.advance()
@@ -480,11 +483,6 @@ def _rotate(
 
 def _rotation_and_shift(results: list[RotationResult]) -> tuple[np.ndarray, np.ndarray]:
     return np.array([m.rotation for m in results]), np.array([m.shift for m in results])
-
-
-def _resense(array: TactileArray, fields: np.ndarray, frames: int) -> np.ndarray:
-    """Still presses sensed again: the mean of ``frames`` frames of each recorded field."""
-    return np.array([array.still_pattern(f, frames) for f in fields])
 
 
 def _resensed_scores(
