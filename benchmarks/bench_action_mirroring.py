@@ -8,26 +8,17 @@ time / wall time.
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
 import time
 
 import numpy as np
+from benchtools import median_time
 
 from bodyschema.embodiments.humanoid import HeadCameraConfig, Humanoid
 from bodyschema.perception.body_filter import BodyAppearance
 from bodyschema.perception.motion import segment_motion
 from bodyschema.perception.objects import cue_channels
 from bodyschema.runs import execute
-
-
-def _median_time(fn, repeats: int = 30) -> float:
-    out = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return statistics.median(out)
 
 
 def main() -> None:
@@ -38,7 +29,7 @@ def main() -> None:
         with Humanoid(HeadCameraConfig(width=w, height=h)) as body:
             body.reset(objects={"ball": (-0.06, 0.0)})
             body.camera_frame()
-            t = _median_time(body.camera_frame)
+            t = median_time(body.camera_frame)
             a = body.camera_frame()
             body.set_arm_target("left", body.posture_at("left", np.array([-0.06, 0.0, 0.1])))
             body.step(25)
@@ -46,9 +37,9 @@ def main() -> None:
             rng = np.random.default_rng(0)
             app = BodyAppearance()
             app.add(a, body.segmentation() == 1)
-            t_cue = _median_time(lambda a=a, b=b: cue_channels(b))
-            t_mot = _median_time(lambda a=a, b=b, rng=rng: segment_motion(b, a, rng))
-            t_app = _median_time(lambda b=b, app=app: app.segment(b))
+            t_cue = median_time(lambda a=a, b=b: cue_channels(b))
+            t_mot = median_time(lambda a=a, b=b, rng=rng: segment_motion(b, a, rng))
+            t_app = median_time(lambda b=b, app=app: app.segment(b))
             print(
                 f"{w}x{h}: render {1e3 * t:.2f} ms/frame ({1 / t:.0f} frames/s), "
                 f"cue channels {1e3 * t_cue:.2f} ms, motion segmentation {1e3 * t_mot:.2f} ms, "

@@ -15,10 +15,10 @@ Wilson 95 % intervals.
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
 
 import numpy as np
+from benchtools import median_time
 
 from bodyschema.behaviour.demonstrator import DemonstratorStyle, demonstrator_controller
 from bodyschema.behaviour.person import PersonStyle, person_controller
@@ -28,15 +28,6 @@ from bodyschema.experiments.action_mirroring.metrics import wilson_interval
 
 CONTROL_DT = 0.02  # the session's control tick [s]
 START = WORKSPACE + np.array([0.01, -0.02])
-
-
-def _median(fn, repeats: int = 20) -> float:
-    out = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return statistics.median(out)
 
 
 def _act(body: Humanoid, kind: str) -> tuple[float, float]:
@@ -117,10 +108,10 @@ def main() -> None:
             m = body.model
             body.reset(objects={"ball": START})
             body.camera_frame()
-            render = _median(body.camera_frame)
-            rest = _median(lambda body=body: body.step(100)) / 100
+            render = median_time(body.camera_frame)
+            rest = median_time(lambda body=body: body.step(100)) / 100
             wall, robot = _act(body, kind)
-            held = _median(lambda body=body: body.step(100)) / 100
+            held = median_time(lambda body=body: body.step(100)) / 100
             ncon = body.data.ncon
             print(
                 f"{kind:6s}: nv {m.nv}, nu {m.nu}, ngeom {m.ngeom}; step {1e6 * rest:.0f} us at rest, "

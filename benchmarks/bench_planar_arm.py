@@ -8,10 +8,9 @@ time on a 2-core machine without GPU; a reach records vision at every 50 ms cont
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
 import numpy as np
+from benchtools import median_time
 
 from bodyschema.behaviour import babbling, effectors, paths, reaching
 from bodyschema.behaviour.calibration import calibrate_camera, marker_tracker
@@ -20,15 +19,6 @@ from bodyschema.embodiments.planar_arm import PlanarArm
 from bodyschema.rng import RngStreams
 
 DT = 0.05  # s, control period
-
-
-def _median(fn, repeats: int) -> float:
-    out = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t)
-    return statistics.median(out)
 
 
 def main() -> None:
@@ -43,13 +33,13 @@ def main() -> None:
         for k in range(200):
             arm.move(q + 0.001 * np.sin(k), DT)
 
-    wall = _median(physics, args.repeats)
+    wall = median_time(physics, args.repeats)
     n_sub = arm.steps_for(DT)
     print(f"physics: {200 * n_sub / wall:,.0f} steps/s ({200 * 0.05 / wall:,.0f}x robot time)")
     frame = arm.camera_frame()
-    wall = _median(lambda: [arm.camera_frame() for _ in range(200)], args.repeats)
+    wall = median_time(lambda: [arm.camera_frame() for _ in range(200)], args.repeats)
     print(f"render 320x240: {200 / wall:,.0f} fps")
-    wall = _median(lambda: [tracker.positions(frame) for _ in range(200)], args.repeats)
+    wall = median_time(lambda: [tracker.positions(frame) for _ in range(200)], args.repeats)
     print(f"marker tracking: {wall / 200 * 1e3:.2f} ms/frame")
 
     c = arm.config
@@ -76,7 +66,7 @@ def main() -> None:
         return float(log["t"][-1])
 
     robot = reach()
-    wall = _median(reach, args.repeats)
+    wall = median_time(reach, args.repeats)
     print(
         f"hand reach (4 paths simulated, 1 executed, vision every step): robot {robot:.2f} s, "
         f"wall {wall * 1e3:.0f} ms -> {robot / wall:.1f}x robot time"
@@ -89,7 +79,7 @@ def main() -> None:
             cmds = babbling.joint_babbling(arm.joint_angles(), arm.joint_limits, rng, control_dt=DT)
             run_commands(arm, cmds, tracker=tracker, control_dt=DT, vision_every=every)
 
-        wall = _median(babble, args.repeats)
+        wall = median_time(babble, args.repeats)
         print(f"25 s babbling episode, vision every {every} step(s): {25.0 / wall:.1f}x robot time")
     arm.close()
 

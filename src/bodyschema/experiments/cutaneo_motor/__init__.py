@@ -62,6 +62,7 @@ Equations -> where they are implemented::
     Fig. 15 rotation per shift against 1/R                   models.active_curvature
     elastic-foundation pressure of the array (Fig. 8)        sensors.tactile_array.TactileArray
     the strip grid's crosstalk, the polymer's hysteresis     sensors.arts_faults (in TactileArray.frames)
+    ... and creep, the load followed between kept frames     TactileArray.scan (TouchRig.start, press)
     the force from the 256 sites (the check that can fail)   perception.tactile_force
     the pad's elastic-foundation contact                     embodiments.fingertip_pad.PadConfig, Fingertip
 
