@@ -39,6 +39,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from bodyschema.behaviour.arrival import end_first
 from bodyschema.behaviour.effectors import Effector
 from bodyschema.behaviour.paths import PAPER_PHIS_DEG, bezier_path, path_length
 from bodyschema.behaviour.profiles import min_jerk
@@ -101,13 +102,22 @@ class ReachConfig(Config):
         gt=0,
         le=0.01,
     )
-    tool_plan: Literal["least_travel", "end_first"] = param(
-        "end_first",
-        doc="which executable path a held tool takes: 'end_first', the one arriving most squarely along "
-        "the line from the elbow to the tool's end (read from the learned Jacobian), so the end and not "
-        "the shaft meets the target (ours: a bent stick's knee or shaft otherwise touches first); "
-        "'least_travel', the least joint travel (the hand's rule, and the tool's before tools of other "
-        "shapes)",
+    tool_plan: Literal["least_travel", "end_first", "staged"] = param(
+        "staged",
+        doc="which executable path a held tool takes: 'staged', a joint move to a posture backed off "
+        "from the target, a look, and a straight approach tool_arrival_deg off the line from the hand "
+        "to the tool's end (read from the learned Jacobian; behaviour.staging); 'end_first', the direct "
+        "path arriving most squarely along that line (ours: a bent stick's knee or shaft otherwise "
+        "touches first); 'least_travel', the least joint travel (the hand's rule)",
+    )
+    tool_arrival_deg: float = param(
+        30.0,
+        unit="deg",
+        doc="with tool_plan='staged', the angle from the hand-to-end line at which a held tool's reach "
+        "aims to arrive (ours: along the line the wrist's switches get no lever torque, beyond "
+        "90 deg - bend/2 a bent stick's shaft leads); 0-90 deg",
+        ge=0,
+        le=90,
     )
     tol_m: float = param(
         0.003,
@@ -330,37 +340,22 @@ def plan_paths(
     return plans
 
 
-def end_first(plan: PathPlan, effector: Effector) -> float:
-    """How squarely a plan arrives end-first: the cosine between the direction of its last 2 cm and
-    the line from the elbow to the effector's end at the final posture.
-
-    The line is read from the effector's (learned) Jacobian: its elbow column ``dr / dtheta2`` is the
-    elbow-to-end vector turned by 90 deg.  Arriving along that line, the end leads the tool (nothing
-    of a straight stick, a rake's shaft, or a bent stick's knee is further forward), so the end and
-    not the shaft meets the target.  No tool geometry is used beyond the Jacobian.
-    """
-    pred = plan.predicted
-    back = np.linalg.norm(pred - pred[-1], axis=1)
-    before = pred[np.flatnonzero(back >= 0.02)[-1]] if np.any(back >= 0.02) else pred[0]
-    arrive = pred[-1] - before
-    col = effector.jacobian(plan.theta[-1])[:, 1]
-    line = np.array([col[1], -col[0]])  # elbow -> end
-    denom = float(np.linalg.norm(arrive) * np.linalg.norm(line))
-    return float(arrive @ line) / denom if denom > 0 else -1.0
-
-
 def choose_plan(
-    plans: Sequence[PathPlan], rng: np.random.Generator | None = None, effector: Effector | None = None
+    plans: Sequence[PathPlan],
+    rng: np.random.Generator | None = None,
+    effector: Effector | None = None,
+    hand: Effector | None = None,
 ) -> PathPlan | None:
     """Pick one executable plan: the least joint travel, or a random one when ``rng`` is given; with
-    ``effector`` (a held tool), the one arriving most squarely end-first (:func:`end_first`)."""
+    ``effector`` (a held tool), the one arriving most squarely end-first
+    (:func:`~bodyschema.behaviour.arrival.end_first`, along the hand-to-end line when ``hand`` is given)."""
     ok = [p for p in plans if p.feasible]
     if not ok:
         return None
     if rng is not None:
         return ok[int(rng.integers(len(ok)))]
     if effector is not None:
-        return max(ok, key=lambda p: end_first(p, effector))
+        return max(ok, key=lambda p: end_first(p, effector, hand))
     return min(ok, key=lambda p: p.joint_travel)
 
 
@@ -395,6 +390,8 @@ def decide(
     config: ReachConfig | None = None,
     rng: np.random.Generator | None = None,
     tool_end_first: bool = False,
+    staging: Callable[[Effector, np.ndarray, list[PathPlan]], tuple[list[PathPlan], PathPlan | None]]
+    | None = None,
 ) -> Decision:
     """Simulate reaches with each candidate effector in order and take the first that can.
 
@@ -408,7 +405,10 @@ def decide(
         config: The planner's parameters.
         rng: If given, a random executable path is chosen instead of the shortest.
         tool_end_first: For an effector without a forward model (a held tool), choose the path
-            arriving most squarely end-first (:func:`end_first`) instead of the shortest.
+            arriving most squarely end-first (:func:`end_first`, along the line from the first
+            candidate with a forward model, the hand, to the tool's end) instead of the shortest.
+        staging: With ``tool_end_first``, ``(tool, seen start, its direct plans) -> (more plans, the
+            plan to take)`` for the tool (:func:`~bodyschema.behaviour.staging.staged_plans`).
 
     Returns:
         The decision; ``effector is None`` when no effector reaches the target.
@@ -416,6 +416,7 @@ def decide(
     plans: dict[str, list[PathPlan]] = {}
     chosen: PathPlan | None = None
     name: str | None = None
+    hand = next((e for e, _ in candidates if e.forward is not None), None)
     for eff, start in candidates:
         if not np.all(np.isfinite(np.asarray(start, dtype=float))):
             plans[eff.name] = []
@@ -423,10 +424,14 @@ def decide(
         ps = plan_paths(
             eff, theta0, start, target_xy, limits=limits, speed=speed, phis_deg=phis_deg, config=config
         )
+        tool = eff if tool_end_first and eff.forward is None else None
+        if tool is not None and staging is not None:
+            extra, pick = staging(tool, np.asarray(start, dtype=float), ps)
+            ps = ps + extra
+        else:
+            pick = choose_plan(ps, rng, tool, hand)
         plans[eff.name] = ps
         if chosen is None:
-            tool = eff if tool_end_first and eff.forward is None else None
-            pick = choose_plan(ps, rng, tool)
             if pick is not None:
                 chosen, name = pick, eff.name
     return Decision(effector=name, plans=plans, chosen=chosen)

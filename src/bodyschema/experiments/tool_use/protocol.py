@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.behaviour import babbling, effectors, paths, reaching
+from bodyschema.behaviour import babbling, effectors, paths, reaching, staging
 from bodyschema.behaviour.calibration import calibrate_camera, calibrate_lens_with_board, marker_tracker
 from bodyschema.behaviour.hit_judge import HitJudge
 from bodyschema.behaviour.recording import concat_records, run_commands
@@ -314,7 +314,7 @@ def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effect
     cands = [(effectors.hand_effector(cfg.arm.l1, cfg.arm.l2), seen["hand"])]
     if stick is not None:
         cands.append((stick, seen["stick_tip"]))
-    visible = bool(np.all(np.isfinite(seen["target"])))
+    visible, staged = bool(np.all(np.isfinite(seen["target"]))), cfg.reach.tool_plan == "staged"
     if not visible:  # a target the camera cannot see is not reached
         dec = reaching.Decision(effector=None, plans={}, chosen=None)
     else:
@@ -326,21 +326,20 @@ def _test_reach(rig: Rig, target: np.ndarray, zone: str, stick: effectors.Effect
             speed=pr.test_reach_speed,
             phis_deg=pr.test_approach_deg,
             config=cfg.reach,
-            tool_end_first=cfg.reach.tool_plan == "end_first",
+            tool_end_first=cfg.reach.tool_plan != "least_travel",
+            staging=staging.stager(cands[0][0], rig, seen["target"]) if staged else None,
         )
     choice = {"hand": "hand", "stick_tip": "stick", None: "none"}[dec.effector]
     rec, truth = None, None
     if dec.chosen is not None:
         arm.hold_stick(choice == "stick")
-        rec = reaching.execute(
-            arm,
-            dec.chosen,
-            rig.tracker,
-            control_dt=rig.dt,
-            hold_s=pr.test_hold_s,
-            stop_after_touch_s=pr.test_stop_after_touch_s,
-            frame_sink=rig.sink,
-        )
+        kw = dict(control_dt=rig.dt, hold_s=pr.test_hold_s, stop_after_touch_s=pr.test_stop_after_touch_s)
+        kw["frame_sink"] = rig.sink
+        if "stage_s" in dec.chosen.extra and stick is not None:
+            plan_kw = dict(limits=rig.limits, speed=pr.test_reach_speed, config=cfg.reach)
+            rec = staging.execute_staged(arm, dec.chosen, stick, rig.see, plan_kw, tracker=rig.tracker, **kw)
+        else:
+            rec = reaching.execute(arm, dec.chosen, rig.tracker, **kw)
         truth = rig.grade(rec)
     ok = reach_succeeded(choice, zone, rec, truth)
     out = TestReach(target, zone, visible, dec, choice, rec, ok)
