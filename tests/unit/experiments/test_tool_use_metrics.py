@@ -31,3 +31,28 @@ def test_a_shaft_hit_that_incorporated_the_stick_is_reported():
     assert m["incorporation_tip_precision"] == 0.0 and m["incorporating_hit_at_tip"] is False
     m, _ = tip_precision(_swing(["hand"], [True]), [])
     assert m["incorporation_tip_precision"] is None and m["incorporating_hit_at_tip"] is None
+
+
+def test_a_studied_tools_judged_hits_keep_each_hits_verdict_in_order():
+    """A studied tool's series holds every judged hit, the swing's first and then each late-touch
+    swing's, with its delay, whether it was taken, its grade and the stick tip's rationalization."""
+    from bodyschema.experiments.tool_use.study import HIT_COLUMNS, ToolStudy, judged_hits
+    from bodyschema.models.rationalization import CandidateScore
+
+    far = CandidateScore(0.8, 0.1, 0.046, 0.033, 20.0, False, "distance at touch 0.046 m > ...")
+    ok = CandidateScore(0.9, 0.05, 0.021, 0.033, 10.0, True, "consistent")
+    judged = [
+        (0, SimpleNamespace(source=None, details={"stick_tip": far}), {}),
+        (1, SimpleNamespace(source="stick_tip", details={"stick_tip": ok}), {}),
+    ]
+    swing = Swinging(np.zeros(2), np.zeros(2), 0.0, [0.0, 1.0], judged, [False, True])
+    late = [DelayTrial(0.5, [False], [True], [False], [ok]), DelayTrial(1.0, [True], [True])]
+    study = ToolStudy("rake", swing, late, None, [], None, 0.0)
+    hits, reasons = judged_hits(study)
+    assert hits.shape == (4, len(HIT_COLUMNS))
+    assert hits[:, 0].tolist() == [0.0, 0.0, 0.5, 1.0]  # delays
+    assert hits[:, 1].tolist() == [0.0, 1.0, 0.0, 1.0]  # taken
+    assert hits[:, 2].tolist() == [0.0, 1.0, 1.0, 1.0]  # at the tip
+    assert hits[0, 5] == 0.046 and hits[1, 5] == 0.021 and hits[0, 6] == 0.033
+    assert np.isnan(hits[3, 3:]).all()  # a trial without stored details
+    assert reasons.tolist() == [far.reason, "consistent", "consistent", ""]

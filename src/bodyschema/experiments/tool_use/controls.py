@@ -65,6 +65,7 @@ def delay_touch(
                     to_tip=[dec.source == "stick_tip" for _, dec, _ in judge.decisions],
                     at_tip=[tip_hit(truth, on - lag, pr.tip_contact_tol_m) for on, _, _ in judge.decisions],
                     by_direction=[dec.rejected_by_direction("stick_tip") for _, dec, _ in judge.decisions],
+                    details=[dec.details.get("stick_tip") for _, dec, _ in judge.decisions],
                 )
             )
             ph.advance()

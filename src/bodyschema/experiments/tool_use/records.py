@@ -72,6 +72,7 @@ class DelayTrial:
     to_tip: list[bool]
     at_tip: list[bool]  # graded: the physical contact was at the stick's tip
     by_direction: list[bool] = field(default_factory=list)  # the GNN's direction alone rejected it
+    details: list[Any] = field(default_factory=list)  # each hit's CandidateScore of the stick tip (or None)
 
 
 @dataclass

@@ -207,6 +207,38 @@ def _entry(s: ToolStudy, cfg: ToolUseConfig) -> dict[str, Any]:
     }
 
 
+HIT_COLUMNS = ("delay_s", "taken", "at_tip", "r", "lag_s", "contact_m", "recalled_contact_m", "phi_error_deg")
+"""Columns of a tool's ``judged_hits`` series: the touch's injected delay (0 for the step-2 swing), s;
+taken as a tool hit; graded at the tip; the stick tip's rationalization: Pearson r, best lag (s), seen
+distance at touch and recalled contact distance (m), approach-direction error (deg)."""
+
+
+def judged_hits(s: ToolStudy) -> tuple[np.ndarray, np.ndarray]:
+    """Every judged hit of a tool (its swing, then its late-touch swings): shape (N, 8) by
+    :data:`HIT_COLUMNS`, and each hit's rationalization verdict for the stick tip, shape (N,)."""
+    rows: list[tuple[float, bool, bool, Any]] = [
+        (0.0, dec.source == "stick_tip", tip, dec.details.get("stick_tip"))
+        for (_, dec, _), tip in zip(s.swing.judged, s.swing.at_tip, strict=True)
+    ]
+    for t in s.late:
+        details = t.details or [None] * len(t.to_tip)
+        rows += list(zip([t.delay_s] * len(t.to_tip), t.to_tip, t.at_tip, details, strict=True))
+    nan = float("nan")
+    out = np.array(
+        [
+            (d, ok, tip)
+            + (
+                (c.score, c.lag_s, c.contact_distance_m, c.recalled_contact_m, c.phi_error_deg)
+                if c
+                else (nan,) * 5
+            )
+            for d, ok, tip, c in rows
+        ],
+        dtype=float,
+    ).reshape(-1, len(HIT_COLUMNS))
+    return out, np.array([c.reason if c else "" for *_, c in rows], dtype=str)
+
+
 def _series(s: ToolStudy) -> dict[str, Any]:
     """One tool's figure data: its first reach (planned and executed end paths) and J_c over postures."""
     first = next((t for t in s.tests if t.decision.chosen is not None), s.tests[0] if s.tests else None)
@@ -221,6 +253,7 @@ def _series(s: ToolStudy) -> dict[str, Any]:
         test_tip_touched=np.array([t.tip_touched for t in s.tests], bool),
         test_margin_m=np.array([t.margin_m for t in s.tests], float),
     )
+    out["judged_hits"], out["judged_reasons"] = judged_hits(s)
     return out
 
 
