@@ -59,7 +59,6 @@ ACTIONS = ("hold", "place", "take", "pick")
 GESTURES = ("pass", "fidget", "idle")
 PASS_HEIGHT = 0.21  # grasp-point height of a pass over the table [m]: the open hand clears 0.12 m
 REST_HEIGHT = 0.085  # grasp-point height of a hand resting on the table's edge [m]
-GRASP_BELOW_TOP = 0.025  # a tall object is grasped this far below its top [m]
 RELEASE = 0.3  # closure a release opens by before the hand lifts off (fingers just leave the object)
 
 
@@ -137,9 +136,13 @@ def _home(ctl: PersonController, style: PersonStyle, rng: np.random.Generator) -
 
 
 def _grasp_height(obj: str, centre: np.ndarray) -> float:
-    """Grasp-point height [m] for ``obj`` standing with its centre at ``centre``: mid or near its top."""
-    h = OBJECT_HALF_HEIGHT[obj]
-    return float(max(centre[2], centre[2] + h - GRASP_BELOW_TOP) + 0.004)
+    """Grasp-point height [m] for ``obj`` standing with its centre at ``centre``: its middle.
+
+    A tall object held nearer its top hangs tilted from the grip (the bottle by 14-26 degrees) and
+    falls when set down so, then rolls: in 30 of the person's own hold-and-put-back trials it stood
+    4 times held 0.025 m below its top, 17 times held round its middle (tilted grips remain).
+    """
+    return float(centre[2] + 0.004)
 
 
 def _grasp(body: Any, ctl: PersonController, target: str) -> list[Any]:

@@ -253,3 +253,19 @@ def test_a_fidget_beside_the_robot_keeps_off_its_arm(side, hand, monkeypatch):
         assert ctl.done and hits[0] == 0
     finally:
         b.close()
+
+
+def test_a_bottle_held_round_its_middle_is_set_down_standing_at_least_half_the_time(body, monkeypatch):
+    """Hold then put back, ten times: the bottle stands (its centre above its radius) in at least half."""
+    rng = np.random.default_rng(0)
+    standing = 0
+    for _ in range(10):
+        at = WORKSPACE + rng.uniform(-0.03, 0.03, size=2)
+        _scene(body, "bottle", at)
+        hold, _, _ = person_controller(body, "right", "hold", "bottle", at, WORKSPACE, PersonStyle(), rng)
+        _run(body, hold)
+        back = at + rng.uniform(-0.02, 0.02, size=2)
+        place, _, _ = person_controller(body, "right", "place", "bottle", back, WORKSPACE, PersonStyle(), rng)
+        _run(body, place)
+        standing += int(body.object_position("bottle")[2] > 0.03)  # lying, its centre is 0.02 up
+    assert standing >= 5, standing  # held 0.025 m below its top: 3 of these 10
