@@ -46,7 +46,8 @@ def test_a_studied_tools_judged_hits_keep_each_hits_verdict_in_order():
         (1, SimpleNamespace(source="stick_tip", details={"stick_tip": ok}), {}),
     ]
     swing = Swinging(np.zeros(2), np.zeros(2), 0.0, [0.0, 1.0], judged, [False, True])
-    late = [DelayTrial(0.5, [False], [True], [False], [ok]), DelayTrial(1.0, [True], [True])]
+    lag = CandidateScore(0.9, -0.5, 0.021, 0.033, 10.0, False, "best-matching lag -0.50 s beyond ±0.25 s")
+    late = [DelayTrial(0.5, [False], [True], [False], [lag]), DelayTrial(1.0, [True], [True])]
     study = ToolStudy("rake", swing, late, None, [], None, 0.0)
     hits, reasons = judged_hits(study)
     assert hits.shape == (4, len(HIT_COLUMNS))
@@ -55,4 +56,5 @@ def test_a_studied_tools_judged_hits_keep_each_hits_verdict_in_order():
     assert hits[:, 2].tolist() == [0.0, 1.0, 1.0, 1.0]  # at the tip
     assert hits[0, 5] == 0.046 and hits[1, 5] == 0.021 and hits[0, 6] == 0.033
     assert np.isnan(hits[3, 3:]).all()  # a trial without stored details
-    assert reasons.tolist() == [far.reason, "consistent", "consistent", ""]
+    assert reasons.tolist() == [far.reason, "consistent", "best-matching lag -0.50 s beyond +-0.25 s", ""]
+    reasons.astype("S")  # the series file's strings are ASCII

@@ -210,7 +210,8 @@ def _entry(s: ToolStudy, cfg: ToolUseConfig) -> dict[str, Any]:
 HIT_COLUMNS = ("delay_s", "taken", "at_tip", "r", "lag_s", "contact_m", "recalled_contact_m", "phi_error_deg")
 """Columns of a tool's ``judged_hits`` series: the touch's injected delay (0 for the step-2 swing), s;
 taken as a tool hit; graded at the tip; the stick tip's rationalization: Pearson r, best lag (s), seen
-distance at touch and recalled contact distance (m), approach-direction error (deg)."""
+distance at touch and recalled contact distance (m), approach-direction error (deg).  ``judged_reasons``
+holds each verdict in ASCII."""
 
 
 def judged_hits(s: ToolStudy) -> tuple[np.ndarray, np.ndarray]:
@@ -236,7 +237,12 @@ def judged_hits(s: ToolStudy) -> tuple[np.ndarray, np.ndarray]:
         ],
         dtype=float,
     ).reshape(-1, len(HIT_COLUMNS))
-    return out, np.array([c.reason if c else "" for *_, c in rows], dtype=str)
+    return out, np.array([_ascii(c.reason) if c else "" for *_, c in rows], dtype=str)
+
+
+def _ascii(text: str) -> str:
+    """``text`` as the series file stores strings (ASCII: "±" becomes "+-")."""
+    return text.replace("±", "+-").encode("ascii", "replace").decode("ascii")
 
 
 def _series(s: ToolStudy) -> dict[str, Any]:
