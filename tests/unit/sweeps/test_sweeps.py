@@ -379,6 +379,26 @@ def _wait_for_cells(proc: subprocess.Popen[str], out: Path, n: int) -> None:
         time.sleep(0.05)
 
 
+def _group_alive(pgid: int) -> bool:
+    """Whether a running (not zombie) process of process group ``pgid`` is left (Linux /proc)."""
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:  # the process ended while we looked
+            continue
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            return True
+    return False
+
+
+def _wait_for_group_to_end(pgid: int, limit_s: float = 15.0) -> None:
+    """Wait until no process of the driver's session is left (its workers stopped), at most limit_s."""
+    deadline = time.monotonic() + limit_s
+    while _group_alive(pgid):
+        assert time.monotonic() < deadline, "the driver's workers kept running after it was killed"
+        time.sleep(0.05)
+
+
 def test_ctrl_c_keeps_complete_cells_and_leaves_no_partial_files(tmp_path: Path) -> None:
     """Ctrl-C (SIGINT to the terminal's process group) exits 130, keeps finished cells, no half files."""
     out = tmp_path / "sw"
@@ -409,7 +429,7 @@ def test_killed_driver_then_rerun_completes_without_redoing(tmp_path: Path) -> N
     finally:
         if proc.poll() is None:
             proc.kill()
-    time.sleep(1.0)  # the orphaned worker notices its driver is gone within 0.2 s
+    _wait_for_group_to_end(proc.pid)  # the orphaned worker notices its driver is gone and stops
     done = {p.parent: p.stat().st_mtime_ns for p in out.rglob("metrics.json")}
     time.sleep(0.8)
     assert {p.parent: p.stat().st_mtime_ns for p in out.rglob("metrics.json")} == done, "a worker kept going"
