@@ -64,10 +64,18 @@ def test_a_place_point_inside_a_wide_image_is_accepted():
 def test_estimate_grows_with_the_settings_that_drive_it():
     off = "babbling.actions=0"
     quick = estimate(apply_overrides(build_config(SPEC.name, (), True), [off]))
+    blocks = estimate(
+        apply_overrides(build_config(SPEC.name, (), True), [off, "demonstrator.trials_per_action=6"])
+    )
     full = estimate(_cfg(off))
-    # measured without the babbling study: quick 237 s, full 2080 s of robot time; upper-ish, not wild
-    assert 237 <= quick.robot_time_s <= 1.5 * 237
-    assert 2080 <= full.robot_time_s <= 1.5 * 2080
+    # measured without the babbling study, seed 1, the person's stream of blocks (commit 16643cb):
+    # quick 265.5 s, quick with 6 blocks 477.9 s of robot time; the estimate upper-ish, not wild
+    assert 265.5 <= quick.robot_time_s <= 1.5 * 265.5
+    assert 477.9 <= blocks.robot_time_s <= 1.5 * 477.9
+    # the full preset was last measured (2080 s) with the twin's clips, fewer conditions and no grasp
+    # before a mirrored place, all of which the stream adds; not re-measured (over an hour a seed
+    # here), so that measurement is kept as a floor only
+    assert full.robot_time_s >= 2080
     assert estimate(ActionMirroringConfig()).robot_time_s > full.robot_time_s + 30 * 7.0
     more = estimate(_cfg("demonstrator.trials_per_action=40"))
     assert more.robot_time_s > full.robot_time_s + 20 * 3 * 10

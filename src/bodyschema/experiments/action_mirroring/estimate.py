@@ -9,7 +9,9 @@ Robot time is the sum of the protocol's steps (see :mod:`.protocol`):
 - the vocabulary: ``robot.trials_per_action`` self-executed actions per action (or
   ``robot.babbling_codes`` babbled codes);
 - mirroring and the study of conditions: per demonstration, the demonstrator's action (slower by
-  ``1 / demonstrator.speed_scale``) and the robot's mirrored execution;
+  ``1 / demonstrator.speed_scale``) and the robot's mirrored execution, and per block the robot's
+  grasp before a mirrored place; a block's stream (three demonstrations with their pauses and
+  gestures, measured 26-29 s of robot time with the person) fits in its three actions' allowance;
 - the babbling study: ``babbling.actions`` babbled actions, then at most one execution per default
   demonstration and vocabulary size (``babbling.checkpoints``; executions are reused when the same
   code is recalled again).
@@ -18,10 +20,12 @@ An action's time is :data:`SELF_ACTION_S` (a take, hold or place of the robot, 0
 included) scaled by how much slower than the default synergies move (``robot.speed``), capped by
 the protocol's clip limits (20 s for the robot, 30 s for a demonstration).  Measured on seed 0 at
 the default timing: a self action 7.05 s on average (7.9 s at most), a demonstration with the
-robot's execution 13.8 s (15.0 s at most), a poke 7.7 s, a babbled move 2.21 s; the estimate is
-1.2-1.35x the measured total without the babbling study (quick: 293 s estimated vs 237 s run;
-full: 2784 s vs 2080 s); the study's bound (an execution per demonstration and size) is loose:
-with it the full run took 2936 s (seed 100), 4779 s estimated.
+robot's execution 13.8 s (15.0 s at most), a poke 7.7 s, a babbled move 2.21 s.  With the
+person's stream of blocks (seed 1, commit 16643cb, without the babbling study) the estimate is
+1.17-1.21x the measured total: quick 312 s estimated vs 265.5 s run, quick with 6 blocks 578 s vs
+477.9 s.  The full preset was measured only before the stream (twin clips, fewer conditions, no
+grasp before a mirrored place: 2080 s run, 2784 s then estimated); the study's bound (an
+execution per demonstration and size) is loose: with it that full run took 2936 s (seed 100).
 
 Memory: the body (MuJoCo model and data, the EGL renderer and its buffers: 97 MB measured at
 160x120, 12 MB more at 640x480), the perception maps (about forty float64 images: motion image,
@@ -49,17 +53,22 @@ DEFAULT_SPEED = 0.25  # the synergies' default speed, robot.speed [m/s]
 
 
 def _conditions(cfg: ActionMirroringConfig) -> list[float]:
-    """The demonstrator speed of every condition of the study (one entry per condition)."""
+    """The demonstrator speed of every condition of the study (one entry per condition): speeds,
+    sides, appearances and, with the person, its other hand and the twin (``studies._conditions``)."""
     r, d = cfg.robustness, cfg.demonstrator
-    return [*r.speeds, *([d.speed_scale] * (len(r.sides) + len(r.rgbas)))]
+    n = len(r.sides) + len(r.rgbas)
+    if d.kind == "person":
+        n += sum(h != d.hand for h in r.hands) + int(r.twin)
+    return [*r.speeds, *([d.speed_scale] * n)]
 
 
 def estimate(cfg: ActionMirroringConfig) -> Estimate:
     """Robot time and peak memory of a run with ``cfg``.
 
-    Measured against seed 0: quick 237 s of robot time run, 293 s estimated; full 2080 s run
-    (20133 frames), 2784 s estimated; memory estimated 0.33 GB (quick) and 1.77 GB (full), almost
-    all of it the frames a ``--video`` run keeps (1.16 GB for the full run's 20133 frames).
+    Measured against seed 1 (the stream of blocks): quick 265.5 s of robot time run, 312 s
+    estimated; before the stream, seed 0's full run took 2080 s (20133 frames); memory estimated
+    0.33 GB (quick) and 1.77 GB (full, then), almost all of it the frames a ``--video`` run keeps
+    (1.16 GB for that full run's 20133 frames).
     """
     b, o, r, d = cfg.body, cfg.objects, cfg.robot, cfg.demonstrator
     slow = max(1.0, DEFAULT_SPEED / r.speed)
@@ -71,9 +80,11 @@ def estimate(cfg: ActionMirroringConfig) -> Estimate:
     jobs = r.trials_per_action * n_actions if r.vocabulary == "manual" else r.babbling_codes
     vocab = jobs * robot_action
 
+    grasps = int("place" in cfg.actions)  # a mirrored place may first grasp (one robot action)
+
     def demos(n: int, speed: float) -> float:
         demo = min(DEMO_LIMIT_S, SELF_ACTION_S * slow / speed) + SETUP_S
-        return n * n_actions * (demo + robot_action)
+        return n * (n_actions * (demo + robot_action) + grasps * robot_action)
 
     mirroring = demos(d.trials_per_action, d.speed_scale)
     study = sum(demos(cfg.robustness.trials_per_action, v) for v in _conditions(cfg))
