@@ -18,7 +18,7 @@ from bodyschema.models.rationalization import Decision
 from bodyschema.models.visuotactile_memory import VisuotactileMemory
 from bodyschema.perception.approach import distance_and_direction
 
-__all__ = ["HitJudge", "Judged"]
+__all__ = ["HitJudge", "Judged", "own_lag"]
 
 Judged = tuple[int, Decision, dict[str, Any]]
 """One judged hit: ``(onset step, the memory's decision, the window shown to it for Fig. 12)``."""
@@ -106,3 +106,33 @@ class HitJudge:
             window["d_recalled"] = decision.recalled.d_hat
             window["phi_recalled"] = decision.recalled.phi_hat
         return decision, window
+
+
+def own_lag(
+    mem: VisuotactileMemory,
+    reaches: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]],
+    dt: float,
+    before_s: float,
+    after_s: float,
+) -> float:
+    """The median best lag of the memory's recall on the robot's own on-time touches, s.
+
+    Each reach ``(t, d, phi, touch)`` (times s, (T,); the hand's distance m and approach direction
+    rad, (T,); switches, (T, 2)) is judged as :class:`HitJudge` judges a hit: the window from
+    ``before_s`` before its first touch to ``after_s`` after it, the hand the only candidate.  The
+    hand made these touches, so their lag is the recall's own timing offset (0 if none is defined).
+    """
+    lags = []
+    n_before, n_after = int(round(before_s / dt)), int(round(after_s / dt))
+    for t, d, phi, touch in reaches:
+        closed = np.asarray(touch, float).reshape(len(t), -1)
+        on = np.flatnonzero(closed.any(axis=1))
+        if len(on) == 0:
+            continue
+        lo, hi = max(0, int(on[0]) - n_before), min(len(t), int(on[0]) + n_after + 1)
+        window = closed[lo:hi].copy()
+        window[: int(on[0]) - lo] = 0.0
+        dec = mem.rationalize(t[lo:hi], window, {"hand": (d[lo:hi], phi[lo:hi])})
+        lags.append(dec.details["hand"].lag_s)
+    lags = [x for x in lags if np.isfinite(x)]
+    return float(np.median(lags)) if lags else 0.0

@@ -14,14 +14,15 @@ consistent when all of these hold (:class:`RationalizationConfig` holds the thre
 1. time-correlation: Pearson ``r`` of recalled and observed ``d`` over the recall window
    ``>= r_min`` (this ``r`` is the candidate's score, :func:`recall_correlation`);
 2. timing: the lag that best matches the recalled approach to the observation is within
-   ``lag_tol_s`` of zero (:func:`best_lag`).  For every lag ``tau`` in ``[-max_lag, max_lag]`` the
-   observation over the shifted window, measured from the candidate's closest approach ``m``, is
-   fitted by a non-negative multiple of the recalled approach measured from its contact value
-   (``d_c(t + tau) - m ~ g (d_hat(t) - d_hat(t_on))``: a free speed ratio ``g``, a fixed zero at
-   contact); the lag with the smallest relative residual wins.  Fixing the zero at contact is what
-   makes a touch that comes after the visual contact (an injected delay, a touch not caused by the
-   point) lose: a pure shape or Pearson comparison cannot tell a shifted straight approach from the
-   true one;
+   ``lag_tol_s`` of zero (:func:`best_lag`), or of the recall's own lag on the robot's own on-time
+   touches (``lag_zero``, :func:`~bodyschema.behaviour.hit_judge.own_lag`). For every lag ``tau`` in
+   ``[-max_lag, max_lag]`` the observation over the shifted window, measured from the candidate's
+   closest approach ``m``, is fitted by a non-negative multiple of the recalled approach measured
+   from its contact value (``d_c(t + tau) - m ~ g (d_hat(t) - d_hat(t_on))``: a free speed ratio
+   ``g``, a fixed zero at contact); the lag with the smallest relative residual wins. Fixing the
+   zero at contact is what makes a touch that comes after the visual contact (an injected delay, a
+   touch not caused by the point) lose: a pure shape or Pearson comparison cannot tell a shifted
+   straight approach from the true one;
 3. contact: the observed distance at the touch onset is no more than the recalled contact
    distance plus ``level_tol_m`` (a touch while the point is far from the target is rejected);
 4. direction (``phi_tol_deg``, None switches it off): the GNN's recalled approach direction within
@@ -36,6 +37,7 @@ so ``lag_tol_s = 0.25`` separates them; delays of 0.25 s and less are accepted.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -81,6 +83,13 @@ class RationalizationConfig(Config):
         le=5,
     )
     max_lag_s: float = param(1.0, unit="s", doc="lags searched on each side of zero; at most 5 s", gt=0, le=5)
+    lag_zero: Literal["own_reaches", "zero"] = param(
+        "own_reaches",
+        doc="where the timing test's zero lies: 'own_reaches', the median best lag of the bare hand on "
+        "the memory's own training reaches, whose touch it knows was on time (ours: the recall's timing "
+        "is off by 0.10-0.35 s by seed, measured alike on the hand's reaches and on the stick's on-time "
+        "hits, and 0.5 s-late hits then passed at -0.15 s); 'zero', the lag itself",
+    )
     fit_window_s: float = param(
         0.6,
         unit="s",
@@ -277,7 +286,7 @@ def best_lag(recalled: FloatArray, d: FloatArray, w: np.ndarray, kmax: int) -> t
 
 
 def compare(
-    rec: RecalledPattern, d: FloatArray, phi: FloatArray, rc: RationalizationConfig
+    rec: RecalledPattern, d: FloatArray, phi: FloatArray, rc: RationalizationConfig, lag_zero_s: float = 0.0
 ) -> CandidateScore:
     """Hold one candidate's observation against the recalled pattern (tests 1-4 of the module docstring).
 
@@ -286,6 +295,8 @@ def compare(
         d: The candidate's observed distance to the target [m], shape (T,) on ``rec.t``.
         phi: The candidate's observed approach direction [rad], shape (T,).
         rc: The thresholds.
+        lag_zero_s: Where the timing test's zero lies, s (``rc.lag_zero``: the memory's own reaches'
+            best lag; the lag is accepted within ``rc.lag_tol_s`` of it).
 
     Returns:
         The candidate's score, each test's measurement, and whether (or why not) it is consistent.
@@ -313,8 +324,8 @@ def compare(
     phi_err = float(np.rad2deg(dphi)) if np.isfinite(dphi) else nan
     if not np.isfinite(r0) or r0 < rc.r_min:
         reason = f"time-correlation r={r0:.2f} < {rc.r_min}"
-    elif not np.isfinite(lag) or abs(lag) > rc.lag_tol_s + 1e-9:
-        reason = f"best-matching lag {lag:+.2f} s beyond ±{rc.lag_tol_s} s"
+    elif not np.isfinite(lag) or abs(lag - lag_zero_s) > rc.lag_tol_s + 1e-9:
+        reason = f"best-matching lag {lag:+.2f} s beyond {lag_zero_s:+.2f} ± {rc.lag_tol_s} s"
     elif not contact_obs <= contact_rec + rc.level_tol_m:
         reason = (
             f"distance at touch {contact_obs:.3f} m > recalled contact {contact_rec:.3f} m + {rc.level_tol_m}"

@@ -190,6 +190,8 @@ class VisuotactileMemory:
         self.nnn = NonmonotoneNetwork(cfg.n_d + cfg.n_p, cfg.nnn)
         self._episodes: list[tuple[FloatArray, FloatArray]] = []  # (delayed d, p) of learned samples
         self._dirty = False
+        self.lag_zero_s = 0.0
+        """Zero of the rationalization's timing test, s (set by the experiment from its own reaches)."""
         self.d_code: GaussianCode | None = None
         self.p_code: GaussianCode | None = None
 
@@ -375,7 +377,7 @@ class VisuotactileMemory:
                 raise InputError(f"candidate {name!r}: expected a (d, phi) pair of arrays")
             dc = self._series(f"candidate {name!r} d", pair[0], n)
             pc = self._series(f"candidate {name!r} phi", pair[1], n)
-            details[name] = compare(rec, dc, pc, rc)
+            details[name] = compare(rec, dc, pc, rc, self.lag_zero_s)
         scores = {k: v.score for k, v in details.items()}
         ok = [k for k, v in details.items() if v.consistent]
         source = max(ok, key=lambda k: scores[k]) if ok else None
@@ -387,4 +389,5 @@ class VisuotactileMemory:
         self.nnn.reset()
         self._episodes.clear()
         self._dirty = False
+        self.lag_zero_s = 0.0
         self.d_code = self.p_code = None

@@ -460,3 +460,31 @@ def test_gnn_rejects_a_hit_whose_approach_direction_disagrees(memory):
     assert blind.rationalize(t, touch, {"stick_tip": (d_tip, np.full(len(t), np.deg2rad(270.0)))}).source == (
         "stick_tip"
     )
+
+
+def test_the_timing_tests_zero_is_the_recalls_lag_on_its_own_touches():
+    """own_lag is the best lag the hit judge would measure on the robot's own touches (about zero on
+    the memory's own on-time episodes), and the timing test is centred on the memory's lag_zero_s: a
+    0.5 s-late hit's lag is accepted only within lag_tol_s of the zero, an on-time hit's likewise."""
+    from bodyschema.behaviour.hit_judge import own_lag
+
+    mem, episodes = learned_memory()
+    tol = mem.config.rationalization.lag_tol_s
+    assert abs(own_lag(mem, episodes, DT, 3.0, 1.5)) <= 0.1
+    t, d_tip = approach(5.0, 2.2, 0.3, 0.02, shape=1.0, rng=np.random.default_rng(4))
+    phi = np.full(len(t), np.deg2rad(90.0))
+
+    def hit(t_on, zero):
+        mem.lag_zero_s = zero
+        try:
+            return mem.rationalize(t, touch_at(t, t_on, (1, 0), duration=0.2), {"stick_tip": (d_tip, phi)})
+        finally:
+            mem.lag_zero_s = 0.0
+
+    for t_on in (2.2, 2.7):  # on time, 0.5 s late
+        lag = own_lag(mem, [(t, d_tip, phi, touch_at(t, t_on, (1, 0), duration=0.2))], DT, 3.0, 1.5)
+        assert lag == pytest.approx(hit(t_on, 0.0).details["stick_tip"].lag_s, abs=1e-9)
+        assert hit(t_on, lag).details["stick_tip"].consistent  # centred on its own lag
+        assert not hit(t_on, lag + tol + 0.1).details["stick_tip"].consistent
+        assert not hit(t_on, lag - tol - 0.1).details["stick_tip"].consistent
+    assert hit(2.2, 0.0).source == "stick_tip" and hit(2.7, 0.0).source is None

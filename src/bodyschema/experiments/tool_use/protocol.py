@@ -13,7 +13,7 @@ import numpy as np
 
 from bodyschema.behaviour import babbling, effectors, paths, reaching, staging
 from bodyschema.behaviour.calibration import calibrate_camera, calibrate_lens_with_board, marker_tracker
-from bodyschema.behaviour.hit_judge import HitJudge
+from bodyschema.behaviour.hit_judge import HitJudge, own_lag
 from bodyschema.behaviour.recording import concat_records, run_commands
 from bodyschema.behaviour.workspace import Zones, zones
 from bodyschema.embodiments.planar_arm import BOARD_PATTERN, BOARD_SQUARE_M, PlanarArm
@@ -443,6 +443,9 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         mem = VisuotactileMemory(cfg.memory)
         with timed(timings, "hand_reaching"):
             hand = learn_bare_hand(rig, mem, streams["protocol"], ctx)
+            if cfg.memory.rationalization.lag_zero == "own_reaches":  # the test's zero: its own touches
+                own = [(r.t, r.d, r.phi, r.touch) for r in hand.reaches if r.stored]
+                mem.lag_zero_s = own_lag(mem, own, rig.dt, cfg.protocol.window_before_s, cfg.memory.delay_s)
         with timed(timings, "swinging"):
             swing = swing_stick(rig, mem, streams["swing"], ctx)
         with timed(timings, "timing_control"):
@@ -471,6 +474,7 @@ def run(cfg: ToolUseConfig, seed: int, ctx: registry.RunContext) -> RunResult:
         reproj,
         tracks.counts if tracks is not None else None,
     )
+    m["rationalization_lag_zero_s"] = mem.lag_zero_s
     main = study.ToolStudy(cfg.tool.shape, swing, delays, controller, tests, jc_eval, sim_time)
     with timed(timings, "tool_study"):
         tools = study.study_tools(STEPS, cfg, mem, lambda a: _tracked(calibrated, a, cfg), streams, ctx)
