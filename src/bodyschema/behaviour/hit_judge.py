@@ -130,9 +130,7 @@ def own_lag(
         if len(on) == 0:
             continue
         lo, hi = max(0, int(on[0]) - n_before), min(len(t), int(on[0]) + n_after + 1)
-        window = closed[lo:hi].copy()
-        window[: int(on[0]) - lo] = 0.0
-        dec = mem.rationalize(t[lo:hi], window, {"hand": (d[lo:hi], phi[lo:hi])})
+        dec = mem.rationalize(t[lo:hi], closed[lo:hi], {"hand": (d[lo:hi], phi[lo:hi])})
         lags.append(dec.details["hand"].lag_s)
     lags = [x for x in lags if np.isfinite(x)]
     return float(np.median(lags)) if lags else 0.0
