@@ -10,13 +10,14 @@ the visuo-tactile memory which candidate point (hand or stick tip) the touch cam
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from bodyschema.models.rationalization import Decision
 from bodyschema.models.visuotactile_memory import VisuotactileMemory
-from bodyschema.perception.approach import distance_and_direction
+from bodyschema.perception.approach import distance_and_direction, nearest_on_bar
 
 __all__ = ["HitJudge", "Judged", "own_lag"]
 
@@ -40,6 +41,12 @@ class HitJudge:
         after_s: Time after the onset to wait before deciding, s (the memory's visual delay).
         max_judged: Stop after this many decisions (``None``: no limit).
         stop_on_tip: Stop at the first hit attributed to the stick tip.
+        tip_bar: For a tool whose end is a bar (the rake's crossbar, painted with a bar marker):
+            reads the seen bar from a frame, ``frame -> (2,)`` the vector from the tip marker's
+            centre to one end, m (:meth:`~bodyschema.perception.markers.MarkerTracker.bar`; NaN
+            unseen).  The stick tip's seen point is then the point of the bar nearest the target
+            (:func:`~bodyschema.perception.approach.nearest_on_bar`): the tracked centre plus the
+            bar last seen, kept through frames that miss it.  ``None``: the tip marker's centre.
     """
 
     def __init__(
@@ -50,6 +57,7 @@ class HitJudge:
         after_s: float,
         max_judged: int | None = None,
         stop_on_tip: bool = False,
+        tip_bar: Callable[[np.ndarray], np.ndarray] | None = None,
     ) -> None:
         self.mem, self.dt = mem, dt
         self.n_before = int(round(before_s / dt))
@@ -62,6 +70,10 @@ class HitJudge:
         self.decisions: list[Judged] = []
         """Every judged hit, in order: ``(onset step, decision, window)``."""
         self.open_since = 0
+        self.tip_bar = tip_bar
+        self.bar: list[np.ndarray] = []
+        """The tip's seen bar at each step (centre to one end, m; zero without ``tip_bar``)."""
+        self._bar_seen = np.zeros(2)
 
     def __call__(self, k: int, sample: dict[str, Any], frame: np.ndarray | None) -> bool:
         sw = np.asarray(sample["switches"], bool)
@@ -69,6 +81,11 @@ class HitJudge:
         self.sw.append(sw)
         for name in self.vis:
             self.vis[name].append(np.asarray(sample["vision"][name], float))
+        if self.tip_bar is not None and frame is not None:
+            half = np.asarray(self.tip_bar(frame), float)
+            if np.all(np.isfinite(half)):
+                self._bar_seen = half
+        self.bar.append(self._bar_seen.copy())
         if sw.any() and k > 0 and not self.sw[-2].any() and self.open_since >= 2:
             self.pending.append(k)
         self.open_since = 0 if sw.any() else self.open_since + 1
@@ -92,7 +109,10 @@ class HitJudge:
         target = np.asarray(self.vis["target"][sl])
         cands: dict[str, Any] = {}
         for name in ("hand", "stick_tip"):
-            d, phi = distance_and_direction(np.asarray(self.vis[name][sl]), target)
+            seen = np.asarray(self.vis[name][sl])
+            if name == "stick_tip" and self.tip_bar is not None:
+                seen = nearest_on_bar(seen, np.asarray(self.bar[sl]), target)
+            d, phi = distance_and_direction(seen, target)
             cands[name] = (d, phi)
         decision = self.mem.rationalize(t, touch, cands)
         window = {

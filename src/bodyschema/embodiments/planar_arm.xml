@@ -101,11 +101,11 @@ $lights    <camera name="overhead" mode="fixed" pos="$cam_x $cam_y $cam_z" xyaxe
 
           <!-- the tool (tool_shape): a straight stick collinear with the forearm, a stick bent
                part-way, or a rake (a shaft with a crossbar head); its working end is the site
-               stick_tip and carries the tip marker -->
+               stick_tip and carries the tip marker (a disc; on the rake a bar along its crossbar) -->
 $tool_geoms
           <site name="stick_tip" pos="$tip_x $tip_y 0" size="0.002"/>
           <geom name="tip_marker" class="marker" pos="$tip_x $tip_y $marker_dz"
-                size="$tip_marker_radius 0.0005" rgba="$tip_rgba"/>
+                $tip_marker_shape rgba="$tip_rgba"/>
         </body>
       </body>
     </body>

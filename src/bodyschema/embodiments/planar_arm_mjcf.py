@@ -386,6 +386,18 @@ def _tool(cfg: PlanarArmConfig) -> dict[str, object]:
     return {"tool_geoms": xml, "tip_x": f"{tip_x:.6f}", "tip_y": f"{tip_y:.6f}"}
 
 
+TIP_MARKER_RADIUS = 0.005  # m: the disc on the stick's tip, and the half-width of the rake's bar
+
+
+def _tip_marker(cfg: PlanarArmConfig) -> str:
+    """The tip marker's type and size: a disc on the working end; on the rake a bar painted along
+    its whole crossbar, so the camera sees where the head reaches, not only its centre (the bar's
+    centroid is still the head's centre, the working end)."""
+    if cfg.tool_shape != "rake":
+        return f'type="cylinder" size="{TIP_MARKER_RADIUS} 0.0005"'
+    return f'type="box" size="{TIP_MARKER_RADIUS} {0.5 * cfg.rake_width:.6f} 0.0005"'
+
+
 def fill_template(cfg: PlanarArmConfig) -> str:
     """The MJCF of the robot and its scene: ``planar_arm.xml`` with ``cfg``'s values filled in.
 
@@ -444,7 +456,7 @@ def fill_template(cfg: PlanarArmConfig) -> str:
         "hand_marker_radius": 0.7 * cfg.hand_radius,
         "hand_rgba": _rgba("hand"),
         **_tool(cfg),
-        "tip_marker_radius": 0.005,
+        "tip_marker_shape": _tip_marker(cfg),
         "tip_rgba": _rgba("stick_tip"),
         "target_x": cfg.target_xy[0],
         "target_y": cfg.target_xy[1],

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["approach_direction", "distance_and_direction"]
+__all__ = ["approach_direction", "distance_and_direction", "nearest_on_bar"]
 
 
 def approach_direction(effector_xy: ArrayLike, target_xy: ArrayLike) -> NDArray[np.float64]:
@@ -51,3 +51,28 @@ def distance_and_direction(
     d = np.linalg.norm(target - point, axis=1)
     phi = np.radians(approach_direction(point, target))
     return d, phi
+
+
+def nearest_on_bar(centre: np.ndarray, half: np.ndarray, target: np.ndarray) -> NDArray[np.float64]:
+    """The point of a seen bar nearest the target: the seen point of a tool whose end is a bar.
+
+    A rake's head touches with any part of its crossbar; the camera sees the crossbar as a bar
+    (:meth:`~bodyschema.perception.markers.MarkerTracker.bar`), and the point of it that approaches
+    the target is the one nearest it.
+
+    Args:
+        centre: Seen centres of the bar, shape (T, 2), m (NaN where unseen).
+        half: Vectors from the centre to one end, shape (T, 2), m (zero: a point).
+        target: Seen positions of the target, shape (T, 2), m.
+
+    Returns:
+        The nearest points, shape (T, 2), m; NaN where the centre, half or target is NaN.
+    """
+    c, h, q = (np.asarray(a, dtype=float) for a in (centre, half, target))
+    hh = np.sum(h * h, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = np.where(hh > 0, np.sum((q - c) * h, axis=1) / np.where(hh > 0, hh, 1.0), 0.0)
+    s = np.clip(s, -1.0, 1.0)
+    out = c + s[:, None] * h
+    out[~np.all(np.isfinite(np.c_[c, h, q]), axis=1)] = np.nan
+    return out

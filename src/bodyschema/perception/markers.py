@@ -45,6 +45,7 @@ __all__ = [
     "marker_specs",
     "find_marker",
     "find_marker_blob",
+    "find_marker_axis",
     "Calibration",
     "calibrate",
     "MarkerTracker",
@@ -160,6 +161,51 @@ def find_marker_blob(
     if areas[best] < spec.min_area_px:
         return none
     return np.asarray(centroids[1 + best], dtype=float) + (x, y), int(areas[best])
+
+
+def find_marker_axis(
+    frame: np.ndarray, spec: MarkerSpec, *, hsv: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Pixel centroid and half-extent of a marker's blob along its long axis: the seen bar.
+
+    For a bar of length ``L`` and width ``W`` the blob's second central moments are ``L^2 / 12``
+    along it and ``W^2 / 12`` across, so ``sqrt(3 (l1 - l2))`` of the two principal moments
+    ``l1 >= l2`` is ``sqrt(L^2 - W^2) / 2``: half the bar's length for a long bar (a little short of
+    it, never beyond its ends), and zero for a disc, whose centre is then its whole extent.  The
+    blob is the largest 8-connected one, as in :func:`find_marker_blob`.
+
+    Args:
+        frame: RGB image, shape (H, W, 3), uint8.
+        spec: The marker's colour bands.
+        hsv: The frame already converted to HSV.
+
+    Returns:
+        ``(centroid, half)`` in pixels: the centroid ``(u, v)``, shape (2,), and the vector from it
+        to one end of the bar, shape (2,) (the other end is ``centroid - half``); both NaN when the
+        marker is not seen.
+    """
+    img = _check_frame(frame)
+    if hsv is None:
+        hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
+    mask = _mask(hsv, spec)
+    none = (np.full(2, np.nan), np.full(2, np.nan))
+    pts = cv2.findNonZero(mask)
+    if pts is None or len(pts) < spec.min_area_px:
+        return none
+    x, y, w, h = cv2.boundingRect(pts)
+    roi = mask[y : y + h, x : x + w]
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(roi, connectivity=8)
+    if n <= 1:
+        return none
+    best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    if stats[best, cv2.CC_STAT_AREA] < spec.min_area_px:
+        return none
+    rows, cols = np.nonzero(labels == best)
+    uv = np.c_[cols + x, rows + y].astype(float)
+    centre = uv.mean(axis=0)
+    vals, vecs = np.linalg.eigh(np.cov(uv, rowvar=False, bias=True))  # ascending
+    half = np.sqrt(3.0 * max(0.0, float(vals[1] - vals[0]))) * vecs[:, 1]
+    return centre, half
 
 
 @dataclass
@@ -319,3 +365,16 @@ class MarkerTracker:
         """Positions in ``names`` order, shape (len(names), 2), m; NaN rows for unseen markers."""
         pos = self.positions(frame)
         return np.stack([pos[n] for n in self.names])
+
+    def bar(self, frame: np.ndarray, name: str) -> np.ndarray:
+        """The seen bar of marker ``name`` on the table: from its centre to one end, shape (2,), m.
+
+        The ends :func:`find_marker_axis` finds in the image, mapped to the table (undistorted
+        first, with a lens calibration); half the vector between them.  Zero for a disc; NaN when
+        the marker is not seen.
+        """
+        c, h = find_marker_axis(_check_frame(frame), self.specs[name])
+        if not np.all(np.isfinite(c)):
+            return np.full(2, np.nan)
+        ends = self.calibration.to_body(np.stack([c + h, c - h]))
+        return 0.5 * (ends[0] - ends[1])

@@ -50,3 +50,25 @@ def test_stops_on_tip_and_ignores_a_held_press() -> None:
     judge = HitJudge(_Memory(), dt=0.05, before_s=0.5, after_s=0.5, stop_on_tip=True)  # type: ignore[arg-type]
     stops = [judge(k, _sample(k, k >= 5), None) for k in range(30)]
     assert stops.index(True) == 5 + 10 and len(judge.decisions) == 1
+
+
+def test_a_bar_tip_is_judged_by_its_point_nearest_the_target() -> None:
+    """With tip_bar, the tip's distance is from the seen bar's nearest point (here the crossbar's end,
+    2.5 cm from its centre, touching the target), held through frames that miss the bar."""
+    mem = _Memory()
+    seen = iter([np.array([0.025, 0.0])] * 25 + [np.full(2, np.nan)] * 100)
+    judge = HitJudge(mem, 0.05, 0.5, 0.5, tip_bar=lambda frame: next(seen))  # type: ignore[arg-type]
+    frame = np.zeros((2, 2, 3), np.uint8)
+    for k in range(40):
+        s = _sample(k, 20 <= k < 30)
+        s["vision"]["target"] = np.array([0.025, 0.2])  # beside the centre, at the bar's end
+        judge(k, s, frame)
+    d_tip, d_hand = mem.calls[0][2]["stick_tip"][0], mem.calls[0][2]["hand"][0]
+    assert np.isclose(d_tip[-1], 0.0) and np.isclose(d_hand[-1], np.hypot(0.025, 0.12))
+    plain = _Memory()
+    judge = HitJudge(plain, 0.05, 0.5, 0.5)  # type: ignore[arg-type]
+    for k in range(40):
+        s = _sample(k, 20 <= k < 30)
+        s["vision"]["target"] = np.array([0.025, 0.2])
+        judge(k, s, frame)
+    assert np.isclose(plain.calls[0][2]["stick_tip"][0][-1], 0.025)  # the marker's centre

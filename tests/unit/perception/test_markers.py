@@ -2,12 +2,20 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import pytest
 
 from bodyschema.errors import InputError, SensorError
-from bodyschema.perception.approach import approach_direction, distance_and_direction
-from bodyschema.perception.markers import MarkerTracker, calibrate, find_marker, marker_spec, marker_specs
+from bodyschema.perception.approach import approach_direction, distance_and_direction, nearest_on_bar
+from bodyschema.perception.markers import (
+    MarkerTracker,
+    calibrate,
+    find_marker,
+    find_marker_axis,
+    marker_spec,
+    marker_specs,
+)
 
 GREEN = (0.0, 0.85, 0.0)
 RED = (1.0, 0.0, 0.0)
@@ -81,3 +89,28 @@ def test_approach_direction_and_distance():
     assert np.allclose(phi[:4], [0.0, 90.0, 180.0, 270.0]) and np.isnan(phi[4])
     d, phi_rad = distance_and_direction(pts, np.tile(target, (5, 1)))
     assert np.allclose(d[:4], 0.1) and np.allclose(phi_rad[:4], np.radians(phi[:4]))
+
+
+def test_a_bar_marker_is_seen_with_its_extent_and_a_disc_as_a_point():
+    """The blob's long axis gives a bar's half-length (sqrt(L^2 - W^2) / 2) along it; a disc, ~0."""
+    spec = marker_spec("stick_tip", (0.0, 0.25, 1.0))
+    frame = np.zeros((120, 160, 3), np.uint8)
+    box = cv2.boxPoints(((80.0, 60.0), (50.0, 8.0), 30.0)).astype(np.int32)  # 50 x 8 px at 30 deg
+    cv2.fillPoly(frame, [box], (0, 64, 255))
+    centre, half = find_marker_axis(frame, spec)
+    assert np.allclose(centre, (80, 60), atol=0.5)
+    assert abs(np.linalg.norm(half) - np.sqrt(50**2 - 8**2) / 2) < 1.0
+    assert abs(abs(np.degrees(np.arctan2(half[1], half[0])) % 180 - 30)) < 2.0
+    disc = np.zeros_like(frame)
+    cv2.circle(disc, (40, 40), 6, (0, 64, 255), -1)
+    assert np.linalg.norm(find_marker_axis(disc, spec)[1]) < 1.0
+    assert np.isnan(find_marker_axis(np.zeros_like(frame), spec)[1]).all()
+
+
+def test_the_nearest_point_of_a_bar():
+    """Beside the bar: the foot of the perpendicular; beyond an end: that end; a zero bar: its centre."""
+    c = np.zeros((4, 2))
+    half = np.array([[0.0, 0.025], [0.0, 0.025], [0.0, 0.0], [np.nan, np.nan]])
+    q = np.array([[0.02, 0.01], [0.01, -0.05], [0.01, 0.05], [0.0, 0.0]])
+    near = nearest_on_bar(c, half, q)
+    assert np.allclose(near[:3], [[0.0, 0.01], [0.0, -0.025], [0.0, 0.0]]) and np.isnan(near[3]).all()

@@ -52,7 +52,12 @@ def delay_touch(
     with ctx.phase("5 timing control (delays)", total=len(delays)) as ph:
         for k, delay in enumerate(delays):
             judge = HitJudge(
-                mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, max_judged=pr.hits_per_delay
+                mem,
+                rig.dt,
+                pr.window_before_s,
+                cfg.memory.delay_s,
+                max_judged=pr.hits_per_delay,
+                tip_bar=rig.tip_bar(),
             )
             rng = streams.fresh(f"delay-{k}")
             rec, _, lag = rig.swing(
@@ -107,7 +112,9 @@ def poke_decoys(
             path = poking.poke_path(
                 tip, hand, rng, cfg.poke, stick_length=cfg.tool.length, contact_m=contact, control_dt=rig.dt
             )
-            judge = HitJudge(mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, max_judged=1)
+            judge = HitJudge(
+                mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, max_judged=1, tip_bar=rig.tip_bar()
+            )
             rec = poking.push_target(
                 rig.arm,
                 path,
@@ -142,7 +149,14 @@ def cross_wires(
         Each judged hit's decision and whether the direction alone rejected it.
     """
     pr = rig.cfg.protocol
-    judge = HitJudge(mem, rig.dt, pr.window_before_s, rig.cfg.memory.delay_s, max_judged=pr.crossed_hits)
+    judge = HitJudge(
+        mem,
+        rig.dt,
+        pr.window_before_s,
+        rig.cfg.memory.delay_s,
+        max_judged=pr.crossed_hits,
+        tip_bar=rig.tip_bar(),
+    )
     with ctx.phase("5 timing control (crossed switches)", total=1) as ph:
         if pr.crossed_hits > 0:
             rec, _, _ = rig.swing(

@@ -225,7 +225,9 @@ def swing_stick(
     setup = Swinging(target=target, centre=centre, start_s=0.0, times=[], judged=[])
     with ctx.phase("2 stick swinging", total=1) as ph:
         rig.arm.hold_stick(True)
-        judge = HitJudge(mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, stop_on_tip=True)
+        judge = HitJudge(
+            mem, rig.dt, pr.window_before_s, cfg.memory.delay_s, stop_on_tip=True, tip_bar=rig.tip_bar()
+        )
         delay_s = cfg.timing.visuotactile_delay_s
         rec, setup.start_s, lag = rig.swing(target, centre, delay_s, rng, judge, pr.swing_max_s)
         truth = rig.grade(rec)

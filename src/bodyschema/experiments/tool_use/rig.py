@@ -89,6 +89,19 @@ class Rig:
         """The simulator's truth of a record just made (its vision errors are kept for the metrics)."""
         return self.arm.grade(rec)
 
+    def tip_bar(self) -> Callable[[np.ndarray], np.ndarray] | None:
+        """How the robot reads its tool's end from a frame when the end is a bar, else ``None``.
+
+        The rake's head touches with its whole crossbar, and its tip marker is painted along the
+        crossbar (``embodiments.planar_arm_mjcf``): a judge of its hits takes the seen bar's point
+        nearest the target (:class:`~bodyschema.behaviour.hit_judge.HitJudge`, ``tip_bar``).  The
+        straight and bent sticks' markers are discs on their working end, judged by the centre.
+        """
+        if self.cfg.tool.shape != "rake":
+            return None
+        frames = getattr(self.tracker, "tracker", self.tracker)  # the frame-by-frame finder under a track
+        return lambda frame: frames.bar(frame, "stick_tip")
+
     def see(self) -> dict[str, np.ndarray]:
         """The marker positions in the current camera frame, ``{name: (2,)}`` m."""
         return self.tracker.positions(self.arm.camera_frame())
