@@ -24,6 +24,7 @@ from typing import Literal
 
 import cv2
 import numpy as np
+from pydantic import model_validator
 
 from bodyschema.config import Config, param
 from bodyschema.errors import InputError
@@ -37,8 +38,8 @@ from bodyschema.perception.action_features import (
     stream_windows,
     vision_margins,
 )
-from bodyschema.perception.body_filter import BodySegmenter, components, hand_point
-from bodyschema.perception.motion import MotionConfig, MotionImage, segment_motion
+from bodyschema.perception.body_filter import MIN_MOVING, BodySegmenter, components, hand_point
+from bodyschema.perception.motion import MotionConfig, MotionImage, MotionSegments, segment_motion
 from bodyschema.perception.objects import ObjectMemory, cue_channels
 
 __all__ = ["ObserverConfig", "Observation", "ActionObserver", "fill_target_track"]
@@ -144,6 +145,63 @@ class ObserverConfig(Config):
         ge=1,
         le=307200,
     )
+    effector_motion: Literal["flicker", "foreground"] = param(
+        "foreground",
+        doc="which moving pixels place the other's hand on its arm: 'flicker', every bright pixel of "
+        "the flicker image (eq. 1), which also covers the place the hand has just left and the "
+        "table where its shadow falls or has just been; 'foreground', those left after dropping, "
+        "against a background model (a running average updated where nothing flickers, "
+        "background_rate), the pixels the current frame shows nearer the background than the "
+        "previous frame did (the hand has just left them) and the pixels that are the background "
+        "darkened without a change of chromaticity (shadow suppression in background subtraction: "
+        "Cucchiara et al. 2003, 'Detecting moving objects, ghosts, and shadows in video streams', "
+        "IEEE TPAMI 25(10); OpenCV's MOG2 detectShadows); the hand not seen in a frame that "
+        "leaves fewer than body_filter.MIN_MOVING of them on the arm",
+    )
+    stream_activity: Literal["anywhere", "at_target"] = param(
+        "at_target",
+        doc="what keeps a window of a stream open (finish_stream): 'anywhere', motion anywhere in "
+        "view outside the own body, so a hand fidgeting on a free spot of the table, or the other "
+        "hand moving, keeps the last action's window from ending; 'at_target', motion while the "
+        "effector is within start_distance of the target (d_e as filled over a still spell), or "
+        "the target itself moving: an action ends when it has been still where it acts",
+    )
+    background_rate: float = param(
+        0.03,
+        doc="per-frame weight of the current frame in the background model where nothing flickers "
+        "(effector_motion=foreground): a time constant of 3.3 s at 10 frames/s, so an arm that lay "
+        "still for 1.6 s is less than 40 % absorbed when it leaves, and the hand's rest place, left "
+        "for 2.5 s, is more than half table when the hand returns (measured: a reach, grasp and "
+        "withdrawal of the person take 2.5-5 s)",
+        gt=0,
+        lt=1,
+    )
+    shadow_ratio: tuple[float, float] = param(
+        (0.2, 0.74),
+        doc="range of current / background intensity (red and green channels, 3x3 means) of a "
+        "shadow (effector_motion=foreground). Measured in the lit scene (seed 5, 60 frames of the "
+        "person's arm moving at random, pixels the MuJoCo segmentation labels table): the 5-95 % "
+        "range of the ratio in the arm's shadow is 0.44-0.79 (red) and 0.45-0.81 (green), "
+        "the median 0.53-0.57; the person's skin is brighter than the table (ratio above 1)",
+    )
+    shadow_chroma: float = param(
+        0.2,
+        doc="largest difference of the red and green log ratios (current over background) of a "
+        "shadow: a shadow darkens every channel alike. With shadow_ratio, 82 % of the shadow's "
+        "pixels are dropped in the measurement above and none of the person's skin (of its dark "
+        "grey sleeve, 54 % of the pixels that differ from the table)",
+        gt=0,
+        le=2.0,
+    )
+
+    @model_validator(mode="after")
+    def _shadow_range(self) -> ObserverConfig:
+        lo, hi = self.shadow_ratio
+        if not 0.0 < lo < hi < 1.0:
+            raise ValueError(
+                f"shadow_ratio={self.shadow_ratio}: expected 0 < low < high < 1 (a shadow darkens)"
+            )
+        return self
 
 
 @dataclass
@@ -238,10 +296,12 @@ class ActionObserver:
         self.memory.template(target)
         self.target, self.agent = target, agent
         self._prev: np.ndarray | None = None
+        self._bg: np.ndarray | None = None  # the background model (effector_motion=foreground)
         self._t: list[float] = []
         self._xt: list[np.ndarray] = []
         self._xe: list[np.ndarray] = []
         self._act: list[bool] = []
+        self._tmove: list[bool] = []  # the target moved since the previous frame
         self._side_mask = np.zeros(self.shape, bool)
         self._other = MotionImage((int(self.shape[0]), int(self.shape[1])), self.motion)
         self.last_body: np.ndarray | None = None
@@ -273,6 +333,8 @@ class ActionObserver:
             hide[max(0, y0 - 2) : max(0, y1 + 2), max(0, x0 - 2) : max(0, x1 + 2)] = True
         xe = np.full(2, np.nan)
         moving = False
+        if self.agent == "other" and self.params.effector_motion == "foreground":
+            self._smooth = cv2.blur(f.astype(np.float32), (3, 3))
         if self._prev is not None:
             seg = segment_motion(f, self._prev, self.rng, self.motion, mask=~hide)
             moving = seg.count > 0
@@ -296,20 +358,70 @@ class ActionObserver:
                     arm = min(comps, key=lambda c: float(np.min(np.sum((c - ref) ** 2, axis=1))))
                     sub = np.zeros(self.shape, bool)
                     sub[arm[:, 1].astype(int), arm[:, 0].astype(int)] = True
-                    tip = hand_point(sub, root="border", moving=seg.points)
+                    now = self._now_moving(f, seg, sub)
+                    tip = None if now is None else hand_point(sub, root="border", moving=now)
                     if tip is not None:
                         xe = tip
                     self._side_mask |= sub
         if self.agent == "self" and own_hand is not None:
             xe = self._refine_hand(body, np.asarray(own_hand, float))
             moving = moving or joint_speed > 0.05
+        tmove = False
         if len(self._xt) and det is not None and np.all(np.isfinite(self._xt[-1])):
-            moving = moving or float(np.linalg.norm(xt - self._xt[-1])) > p.target_move
+            tmove = float(np.linalg.norm(xt - self._xt[-1])) > p.target_move
+            moving = moving or tmove
+        self._tmove.append(tmove)
+        self._update_background(f, None if self._prev is None else seg.flicker)
         self._prev = f
         self._t.append(float(t))
         self._xt.append(xt)
         self._xe.append(xe)
         self._act.append(bool(moving))
+
+    def _now_moving(self, frame: np.ndarray, seg: MotionSegments, arm: np.ndarray) -> np.ndarray | None:
+        """The moving pixels (M, 2) [px] that place the other's hand (``effector_motion``), or None.
+
+        With ``foreground``, the flicker image's bright pixels less those the current frame shows
+        nearer the background than the previous frame did (the hand has just left them) and those
+        that are the background darkened alike in red and green by a shadow's ratio; None (the hand
+        not seen in this frame) when fewer than :data:`MIN_MOVING` are left on the arm ``arm``
+        (H, W) bool: what moved there is a shadow or a place the arm left, not the hand.
+        """
+        p = self.params
+        pts = seg.points
+        if p.effector_motion == "flicker" or self._bg is None or self._prev is None or len(pts) == 0:
+            return pts
+        xi, yi = pts[:, 0].astype(int), pts[:, 1].astype(int)
+        bg = self._bg[yi, xi]
+        now = np.abs(frame[yi, xi].astype(np.float32) - bg).sum(axis=1)
+        before = np.abs(self._prev[yi, xi].astype(np.float32) - bg).sum(axis=1)
+        left = now < before
+        shadow = self._shadow()[yi, xi]
+        keep = pts[~(left | shadow)]
+        if np.count_nonzero(arm[keep[:, 1].astype(int), keep[:, 0].astype(int)]) < MIN_MOVING:
+            return None
+        return keep
+
+    def _shadow(self) -> np.ndarray:
+        """(H, W) bool: where the current frame is the background in shadow (``shadow_ratio`` and
+        ``shadow_chroma`` on 3x3 means), grown by a pixel to take in the blurred rim of a shadow."""
+        p = self.params
+        lr = np.log(self._smooth[..., :2] + 2.0) - np.log(self._bg_smooth[..., :2] + 2.0)
+        lo, hi = np.log(p.shadow_ratio[0]), np.log(p.shadow_ratio[1])
+        dark = np.all((lr >= lo) & (lr <= hi), axis=2) & (np.abs(lr[..., 0] - lr[..., 1]) < p.shadow_chroma)
+        return cv2.dilate(dark.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+
+    def _update_background(self, frame: np.ndarray, flicker: np.ndarray | None) -> None:
+        """The background model: the first frame, then a running average where nothing flickers."""
+        if self.agent != "other" or self.params.effector_motion == "flicker":
+            return
+        f = frame.astype(np.float32)
+        if self._bg is None or flicker is None:
+            self._bg = f
+        else:
+            still = flicker <= self.motion.flicker_threshold
+            self._bg[still] += self.params.background_rate * (f[still] - self._bg[still])
+        self._bg_smooth = cv2.blur(self._bg, (3, 3))
 
     def _last_target(self) -> np.ndarray | None:
         """The target's last found location (x, y) [px], or None if it was never found."""
@@ -361,7 +473,11 @@ class ActionObserver:
         tr = self._tracks()
         if isinstance(tr, Observation):
             return []
-        wins = stream_windows(tr.de, tr.act, self.params.start_distance, tr.still, tr.valid)
+        p = self.params
+        act = tr.act
+        if p.stream_activity == "at_target":
+            act = (act & (tr.de < p.start_distance)) | np.asarray(self._tmove, bool)
+        wins = stream_windows(tr.de, act, p.start_distance, tr.still, tr.valid)
         return [self._code(tr, w) for w in wins]
 
     def _tracks(self) -> _Tracks | Observation:

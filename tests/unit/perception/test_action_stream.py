@@ -8,7 +8,7 @@ import pytest
 
 from bodyschema.errors import InputError
 from bodyschema.perception.action_features import stream_windows
-from bodyschema.perception.action_observer import ActionObserver, Observation
+from bodyschema.perception.action_observer import ActionObserver, Observation, ObserverConfig
 from bodyschema.perception.body_filter import BodyAppearance
 from bodyschema.perception.objects import ObjectMemory, cue_channels
 
@@ -66,8 +66,8 @@ def _script() -> list[tuple[tuple[float, float], tuple[float, float] | None]]:
     return out
 
 
-def test_observer_segments_a_stream_with_pauses_and_a_pass():
-    """Of a synthetic stream the windows whose target moved are the two pushes; the pass moves nothing."""
+def _observer(params: ObserverConfig | None = None) -> ActionObserver:
+    """An observer of the ball on the synthetic table (own body out of view)."""
     img = _frame((80, 80), None)
     ch = cue_channels(img)
     mem = ObjectMemory()
@@ -81,7 +81,12 @@ def test_observer_segments_a_stream_with_pauses_and_a_pass():
     body = np.zeros((H, W), bool)
     cv2.circle(body.view(np.uint8), (12, 108), 8, 1, -1)
     app.add(own, body)
-    obs = ActionObserver(mem, app, (H, W), np.random.default_rng(1))
+    return ActionObserver(mem, app, (H, W), np.random.default_rng(1), params=params or ObserverConfig())
+
+
+def test_observer_segments_a_stream_with_pauses_and_a_pass():
+    """Of a synthetic stream the windows whose target moved are the two pushes; the pass moves nothing."""
+    obs = _observer()
     obs.begin("ball", "other")
     frames = _script()
     for k, (ball, hand) in enumerate(frames):
@@ -115,3 +120,71 @@ def test_target_changed_by_hiding_moving_or_reappearing_but_not_by_a_pass():
     }
     assert seen == {"pass": False, "taken": True, "placed": True, "shifted": True}
     assert not Observation(code, None, "", "top", t, still, still.copy(), (2, 12)).target_changed(6.0)
+
+
+SHADOW = (9, 11)  # offset of the arm's shadow on the table [px]: down and right, away from its root
+
+
+def _lit_frame(ball: tuple[float, float], hand: tuple[float, float]) -> np.ndarray:
+    """``_frame`` with the arm's shadow on the table (the table darkened to 0.5, its colour kept)."""
+    img = _frame(ball, None)
+    shade = np.zeros((H, W), np.uint8)
+    x, y = int(round(hand[0])) + SHADOW[0], int(round(hand[1])) + SHADOW[1]
+    cv2.line(shade, (x, 0), (x, y), 1, 9)
+    cv2.circle(shade, (x, y), 7, 1, -1)
+    table = np.all(img == TABLE, axis=2) & (shade > 0)
+    img[table] = (np.asarray(TABLE) * 0.5).astype(np.uint8)
+    hx, hy = int(round(hand[0])), int(round(hand[1]))
+    cv2.line(img, (hx, 0), (hx, hy), SKIN, 9)
+    cv2.circle(img, (hx, hy), 7, SKIN, -1)
+    return img
+
+
+@pytest.mark.parametrize("mode", ["foreground", "flicker"])
+def test_the_other_hand_is_found_off_its_shadow_and_off_the_place_it_left(mode: str):
+    """The other's hand, moving over the table with its shadow beside it, is placed on the hand by
+    the foreground pixels (the shadow and the place the hand left dropped), on the shadow or behind
+    the hand by every flicker pixel."""
+    obs = _observer(ObserverConfig(effector_motion=mode))
+    obs.begin("ball", "other")
+    ball = (80.0, 100.0)
+    path = [(60.0, 12.0)] * 6 + [(60.0 + 0.5 * float(y), float(y)) for y in np.linspace(12, 80, 8)]
+    path += [(100.0, 80.0)] * 6 + [
+        (60.0 + (float(y) - 12.0) * 40.0 / 68.0, float(y)) for y in np.linspace(80, 12, 4)
+    ]
+    errors = []
+    for k, hand in enumerate(path):
+        obs.add(_lit_frame(ball, hand), 0.1 * k)
+        if k > 6 and np.all(np.isfinite(obs.last_effector)) and hand != path[k - 1]:
+            errors.append(float(np.linalg.norm(obs.last_effector - hand)))
+    err = float(np.mean(errors))
+    if mode == "foreground":
+        assert len(errors) >= 9 and err <= 6.0, errors
+    else:
+        assert err >= 9.0, errors
+
+
+@pytest.mark.parametrize("activity", ["at_target", "anywhere"])
+def test_a_window_ends_while_the_other_hand_fidgets_far_from_the_target(activity: str):
+    """After a push, a hand fidgeting in a corner farther than start_distance from the ball does not
+    keep the push's window open (``at_target``); with motion anywhere (``anywhere``) it runs on."""
+    obs = _observer(ObserverConfig(stream_activity=activity))
+    obs.begin("ball", "other")
+    ball = np.array([120.0, 90.0])
+    frames: list[tuple[tuple[float, float], tuple[float, float] | None]] = [(tuple(ball), (120.0, 12.0))] * 8
+    for y in np.linspace(12, 78, 8):
+        frames.append((tuple(ball), (120.0, float(y))))
+    for _ in range(8):
+        ball = ball + [0.0, -2.5]
+        frames.append((tuple(ball), (120.0, float(ball[1] - 12))))
+    for k in range(30):  # the hand goes to the far top-left corner and fidgets there
+        frames.append((tuple(ball), (10.0 + 4.0 * (k % 2), 14.0 + 3.0 * (k % 3))))
+    for k, (b, hand) in enumerate(frames):
+        obs.add(_frame(b, hand), 0.1 * k)
+    acted = [o for o in obs.finish_stream() if o.target_moved(6.0)]
+    assert len(acted) == 1
+    end = acted[0].window[1]
+    if activity == "at_target":
+        assert end <= 24 + 12, end  # the push ends at frame 24; eight still frames and a few more
+    else:
+        assert end >= len(frames) - 2, end
