@@ -166,6 +166,14 @@ class ObserverConfig(Config):
         "effector is within start_distance of the target (d_e as filled over a still spell), or "
         "the target itself moving: an action ends when it has been still where it acts",
     )
+    hidden_target: Literal["stays", "in_hand"] = param(
+        "in_hand",
+        doc="where a target hidden from view is while the other acts: 'stays', where it was last "
+        "seen (a person who lifts the object towards itself in a hold is then seen with its hand "
+        "away from the object: final target-effector 1); 'in_hand', at the effector while it stays "
+        "hidden, when it vanished with the effector within hand_radius of it then or a frame later "
+        "(taken into the hand, it goes where the hand goes)",
+    )
     background_rate: float = param(
         0.03,
         doc="per-frame weight of the current frame in the background model where nothing flickers "
@@ -498,6 +506,8 @@ class ActionObserver:
         still = max(1, int(round(p.still_time / max(dt, 1e-6))))
         # an effector unseen for longer than a still spell is at rest away from view: not filled
         xe_f = _fill_forward(xe, still if self.agent == "other" else None)
+        if self.agent == "other" and p.hidden_target == "in_hand":
+            xt_f = _carried(xt, xt_f, xe_f, p.hand_radius)
         valid = np.all(np.isfinite(xt_f), axis=1) & np.all(np.isfinite(xe_f), axis=1)
         if not valid.any():
             empty.reason = (
@@ -575,6 +585,29 @@ def fill_target_track(xt: np.ndarray, shape: tuple[int, int], band: float = 6.0)
         at[1] = 0.0 if edge == "top" else h - 1.0
     out[found[-1] + 1 :] = at
     return out, True
+
+
+def _carried(xt: np.ndarray, xt_f: np.ndarray, xe_f: np.ndarray, radius: float) -> np.ndarray:
+    """The filled target track with each gap where the target vanished at the effector (within
+    ``radius`` px of its last sighting then or a frame later) following the effector (n, 2) [px]."""
+    out = xt_f.copy()
+    found = np.all(np.isfinite(xt), axis=1)
+    n = len(xt)
+    i = 0
+    while i < n:
+        if found[i] or i == 0 or not found[i - 1]:
+            i += 1
+            continue
+        j = i
+        while j < n and not found[j]:
+            j += 1
+        gap = np.linalg.norm(xe_f[i - 1 : i + 1] - xt[i - 1], axis=1)  # as it vanished, and just after
+        if np.any(gap <= radius):
+            seg = xe_f[i:j]
+            ok = np.all(np.isfinite(seg), axis=1)
+            out[i:j][ok] = seg[ok]
+        i = j
+    return out
 
 
 def _fill_forward(x: np.ndarray, max_gap: int | None = None) -> np.ndarray:

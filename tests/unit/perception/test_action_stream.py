@@ -188,3 +188,27 @@ def test_a_window_ends_while_the_other_hand_fidgets_far_from_the_target(activity
         assert end <= 24 + 12, end  # the push ends at frame 24; eight still frames and a few more
     else:
         assert end >= len(frames) - 2, end
+
+
+@pytest.mark.parametrize("hidden", ["in_hand", "stays"])
+def test_a_target_taken_into_the_hand_goes_where_the_hand_goes(hidden: str):
+    """A ball that vanishes under the other's hand and is carried off hidden ends at the hand
+    (``in_hand``: the final target-effector bit 0, a hold); left where it was last seen
+    (``stays``), the hand that carried it looks away from it (bit 1)."""
+    obs = _observer(ObserverConfig(hidden_target=hidden))
+    obs.begin("ball", "other")
+    ball = (80.0, 80.0)
+    frames = [_frame(ball, (80.0, 12.0))] * 8
+    frames += [_frame(ball, (80.0, float(y))) for y in np.linspace(12, 78, 8)]
+    carried = [(80.0, float(y)) for y in [80.0] * 4 + list(np.linspace(80, 40, 8))] + [(80.0, 40.0)] * 12
+    for hand in carried:  # the ball in the hand: hidden under it
+        img = np.full((H, W, 3), TABLE, np.uint8)
+        x, y = int(hand[0]), int(hand[1])
+        cv2.line(img, (x, 0), (x, y), SKIN, 9)
+        cv2.circle(img, (x, y), 9, SKIN, -1)
+        frames.append(img)
+    for k, img in enumerate(frames):
+        obs.add(img, 0.1 * k)
+    acted = [o for o in obs.finish_stream() if o.target_changed(6.0)]
+    assert len(acted) == 1 and acted[0].code is not None
+    assert acted[0].code[1, 0] == (0 if hidden == "in_hand" else 1), acted[0].code
