@@ -8,9 +8,14 @@ The observer assembles the perception parts for one observed action (section IV-
 - the *other's effector* is what moves towards the target: of the accumulated motion area
   (flicker, disks, merging, eq. 4-5) outside the own body and the target, the part nearest to the
   target is the other's arm, and its distal end (farthest along the arm from where it enters the
-  image) is the effector position;
+  image) of the pixels that moved in this frame and are foreground now (not the place the hand
+  has just left, not its shadow on the table: against a running background model) is the
+  effector position;
+- a target that vanishes at the other's effector is in its hand and goes where the hand goes
+  until it is seen again; one that vanishes elsewhere keeps its last location;
 - the action starts when an effector is within ``start_distance`` of the target (detected from
-  ``d_e``, not given) and ends when the scene has been still for ``still_time``;
+  ``d_e``, not given) and ends when the scene has been still for ``still_time`` (in a stream:
+  still where it acts, the effector within ``start_distance`` of the target, or the target);
 - the near side is the robot's own side when the robot acts (it knows its own body) and the image
   border where the other's moving arm enters when someone else acts.
 
