@@ -97,6 +97,17 @@ class CircularReactionConfig(Config):
         doc="offset of theta or alpha from the start pose that ends a walk; at most 20 deg, where the "
         "pad's edge would touch",
     )
+    frames_per_reading: int = param(
+        1,
+        ge=1,
+        le=50,
+        doc="50 Hz frames averaged into each reading of a walk (its start and the touch after every "
+        "micro-movement), the finger held still meanwhile; paper silent: 1, one frame per reading. "
+        "More frames lower only the array's own noise, which does not set the centroid's noise "
+        "floor (theta's stayed 21 um with 4 frames): on dev seeds 0-4, 4 frames gave theta "
+        "0.943 / 0.0026 wrong against 0.937 / 0.0042, but alpha 0.957 against 0.961 and a slower "
+        "180-degree re-adaptation (seed 4 not recovered in 3000 movements); at most 50 (1 s)",
+    )
     force_low_n: float = param(
         1.5,
         unit="N",
@@ -174,7 +185,7 @@ class _Walker:
             th, al = self.rng.uniform(-self.angle, self.angle, size=2)
             f = self.rng.uniform(c.start_force_min_n, c.start_force_max_n)
             self.ref = self.toucher.finger.standard_pose(r)
-            touch = self.toucher.start(r, th, al, f)
+            touch = self.toucher.start(r, th, al, f, c.frames_per_reading)
             if touch.features is not None:
                 self.touch, self.left = touch, c.walk
                 return
@@ -190,7 +201,7 @@ class _Walker:
         before = self.touch
         f_before = finger.penetration_field() if fields is not None else None
         delta = sample_micro_movement(self.rng, self.config)
-        after = self.toucher.micro_move(delta)
+        after = self.toucher.micro_move(delta, self.config.frames_per_reading)
         if fields is not None:
             assert f_before is not None
             fields[:] = [f_before, finger.penetration_field()]

@@ -97,6 +97,6 @@ class Toucher:
         """Press the cone point of ``radius`` (m) with offsets (rad) at ``force`` (N) and feel it."""
         return self.feel(self.rig.start(radius, theta, alpha, force, frames))
 
-    def micro_move(self, delta: np.ndarray) -> Touch:
-        """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and feel one frame."""
-        return self.feel(self.rig.micro_move(delta))
+    def micro_move(self, delta: np.ndarray, frames: int = 1) -> Touch:
+        """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and feel the mean of ``frames``."""
+        return self.feel(self.rig.micro_move(delta, frames))

@@ -223,13 +223,13 @@ class TouchRig:
         """The wrist F/T sensor's reading of the normal force now, N (noise, resolution, drift)."""
         return self.ft.read(self.finger.normal_force(), self.robot_time)
 
-    def micro_move(self, delta: np.ndarray) -> TouchReading:
-        """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and sense one frame."""
+    def micro_move(self, delta: np.ndarray, frames: int = 1) -> TouchReading:
+        """Move by ``delta`` = (d_alpha, d_theta, d_z) (rad, rad, m) and sense ``frames`` frames."""
         cmd = self.finger.command()
         for k, joint in enumerate(MICRO_MOVEMENT_JOINTS):
             cmd[joint] += float(delta[k])
         self.finger.move(cmd)
-        return self.sense()
+        return self.sense(frames)
 
     def close(self) -> None:
         """Close the finger (and the array attached to it)."""

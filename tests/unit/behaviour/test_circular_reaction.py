@@ -87,3 +87,19 @@ def test_bad_start_radii_are_refused(toucher: Toucher) -> None:
     """An empty or negative radius range is an InputError."""
     with pytest.raises(InputError, match="radii"):
         collect_movements(toucher, np.random.default_rng(0), 1, CircularReactionConfig(), (0.02, 0.01))
+
+
+def test_frames_per_reading_averages_that_many_frames(finger: Fingertip) -> None:
+    """Each reading of a walk (its start and every movement's touch) is the mean of
+    ``frames_per_reading`` frames: the array counts them, and the robot holds still for them."""
+    counts = {}
+    for frames in (1, 3):
+        t = toucher_of(finger)
+        t0 = t.rig.robot_time
+        collect_movements(
+            t, np.random.default_rng(3), 4, CircularReactionConfig(frames_per_reading=frames), RADII
+        )
+        counts[frames] = (t.rig.array.frames_read, t.rig.robot_time - t0)
+    (n1, s1), (n3, s3) = counts[1], counts[3]
+    assert n3 == 3 * n1  # the same readings (starts, movements), three frames each
+    assert s3 - s1 == pytest.approx(2 * n1 / 50.0, abs=1e-6)  # two frame periods more each

@@ -62,6 +62,7 @@ def resensed_changes(
     before: np.ndarray,
     after: np.ndarray,
     read: Callable[[np.ndarray], np.ndarray] | None = None,
+    frames: int = 1,
 ) -> np.ndarray:
     """Recorded movements sensed again through ``array``: eq. (2) per movement, shape (B, 3).
 
@@ -70,13 +71,20 @@ def resensed_changes(
         features: The robot's eq. (1) (:class:`~bodyschema.perception.tactile_features.ArrayFeatures`).
         before: Penetration fields before each movement, shape (B, nv, nu), m.
         after: Penetration fields after, same shape.
-        read: How a field becomes a frame (default ``array.frame``; ``array.expected_frame``: without
-            the noise).
+        read: How a field becomes a frame (default: the mean of ``frames`` frames, as the walks
+            read each touch; ``array.expected_frame``: without the noise).
+        frames: Frames averaged into each reading (``movement.frames_per_reading``) when ``read``
+            is not given.
 
     Returns:
         Changes (dx m, dy m, dp) in DOFS order; NaN rows where a frame has no contact.
     """
-    frame = array.frame if read is None else read
+    if read is not None:
+        frame = read
+    elif frames > 1:
+        frame = lambda field: array.still_pattern(field, frames)  # noqa: E731
+    else:
+        frame = array.frame
     out = np.full((len(before), 3), np.nan)
     for n, (fb, fa) in enumerate(zip(before, after, strict=True)):
         c = feature_change(features(frame(fb)), features(frame(fa)))
@@ -101,13 +109,14 @@ def readapt_each_damage(
     assert records.sensor_intact is not None and records.table1_fields is not None
     intact = copy.deepcopy(records.sensor_intact)
     intact.rng = setup.streams.fresh("sensor_resensed")
-    base = resensed_changes(intact, setup.toucher.features, *records.table1_fields)
+    n = cfg.movement.frames_per_reading
+    base = resensed_changes(intact, setup.toucher.features, *records.table1_fields, frames=n)
     out: dict[str, Any] = {}
     for kind in DAMAGES:
         array = copy.deepcopy(records.sensor_intact)
         array.rng = setup.streams.fresh(f"sensor_{kind}")
         array.damage(**_damage(kind, cfg))
-        test = _paired_test(array, setup.toucher.features, records, base)
+        test = _paired_test(array, setup.toucher.features, records, base, n)
         rig = TouchRig(main.finger, array, main.ft, cfg.pose, setup.streams[f"pose_{kind}"])
         rig.time_offset = main.time_offset
         model = RewiringCoordination.from_pathways(learned)
@@ -138,11 +147,11 @@ def readapt_each_damage(
 
 
 def _paired_test(
-    array: TactileArray, features: Any, records: Records, base: np.ndarray
+    array: TactileArray, features: Any, records: Records, base: np.ndarray, frames: int
 ) -> dict[str, np.ndarray]:
     """Table I's movements through ``array`` and through the intact array, where both have contact."""
     assert records.table1_fields is not None
-    damaged = resensed_changes(array, features, *records.table1_fields)
+    damaged = resensed_changes(array, features, *records.table1_fields, frames=frames)
     ok = np.all(np.isfinite(damaged), axis=1) & np.all(np.isfinite(base), axis=1)
     return {"change": damaged[ok], "teacher": records.table1["teacher"][ok], "intact": base[ok]}
 

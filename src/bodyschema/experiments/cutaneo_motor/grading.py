@@ -112,13 +112,25 @@ def noise_free_changes(
 
 
 def noise_floor(measured: np.ndarray, noise_free: np.ndarray) -> np.ndarray:
-    """Standard deviation of the sensed feature changes about their noise-free values, shape (3,).
+    """Scatter of the sensed feature changes about their noise-free values, shape (3,).
 
-    The sensor's noise floor for each pathway's feature (dx m, dy m, dp): what the noise alone adds
-    to a change, over the recorded movements (NaN rows ignored).
+    The sensor's noise floor for each pathway's feature (dx m, dy m, dp): what the noise adds to a
+    change, over the recorded movements (rows with a NaN ignored).  A live reading sees every change
+    through the polymer's lag, attenuated by a common gain (about ``1 - hysteresis``); a gain keeps
+    every change's sign and size order, so it is fitted out (least squares through the origin, per
+    feature) and the floor is the standard deviation about ``gain * noise_free``.  Without the fit
+    the gain's share, proportional to the change, would count as noise (about 9 % of a typical
+    change at the default hysteresis) and make the smallest "resolvable" change twice too large.
     """
-    diff = np.asarray(measured, dtype=float) - np.asarray(noise_free, dtype=float)
-    return np.nanstd(diff, axis=0)
+    m = np.asarray(measured, dtype=float)
+    ideal = np.asarray(noise_free, dtype=float)
+    ok = np.all(np.isfinite(m), axis=1) & np.all(np.isfinite(ideal), axis=1)
+    if not np.any(ok):
+        return np.full(m.shape[1], np.nan)
+    m, ideal = m[ok], ideal[ok]
+    power = np.sum(ideal**2, axis=0)
+    gain = np.divide(np.sum(m * ideal, axis=0), power, out=np.ones(m.shape[1]), where=power > 0)
+    return np.std(m - gain * ideal, axis=0)
 
 
 def thin_layer_contact(force: float, modulus: float, r_u: float, r_v: float) -> tuple[float, float, float]:
