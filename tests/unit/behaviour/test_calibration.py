@@ -46,3 +46,25 @@ def test_calibration_grid_covers_the_workspace():
     assert g.shape == (9, 2) and np.allclose(g[0], (-0.3, 0.0)) and np.allclose(g[-1], (0.3, 0.2))
     with pytest.raises(ConfigError):
         calibration_grid(1)
+
+
+def test_the_rake_head_is_seen_as_a_bar_across_the_shaft():
+    """The rake's tip marker, painted along its crossbar, is seen as a bar: its centre on the head's
+    centre, its half-extent (from the blob alone) near half the crossbar and across the forearm; the
+    straight stick's disc has next to none."""
+    for shape, half_len in (("rake", 0.025), ("straight", 0.0)):
+        arm = PlanarArm(tool_shape=shape)
+        try:
+            tracker = marker_tracker(arm, calibrate_camera(arm))
+            arm.hold_stick(True)
+            arm.move(np.array([0.6, 0.9]), 1.0)
+            frame = arm.camera_frame()
+            half = tracker.bar(frame, "stick_tip")
+            truth = arm.true_positions()
+            assert np.allclose(tracker.positions(frame)["stick_tip"], truth["stick_tip"], atol=0.003)
+            assert abs(np.linalg.norm(half) - half_len) < 0.003, (shape, half)
+            if shape == "rake":
+                forearm = truth["stick_tip"] - truth["hand"]
+                assert abs(forearm @ half) / np.linalg.norm(forearm) / np.linalg.norm(half) < 0.1
+        finally:
+            arm.close()
