@@ -489,13 +489,8 @@ def _resensed_scores(
     setup: Setup, array: TactileArray, coord: CutaneoMotorCoordination, rec: dict[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
     """Table I for recorded movements sensed again through ``array``; no contact = undetermined."""
-    change = resensed_changes(
-        array,
-        setup.toucher.features,
-        rec["field_before"],
-        rec["field_after"],
-        frames=setup.cfg.movement.frames_per_reading,
-    )
+    n, feats = setup.cfg.movement.frames_per_reading, setup.toucher.features
+    change = resensed_changes(array, feats, rec["field_before"], rec["field_after"], frames=n)
     est = np.zeros_like(rec["teacher"])
     ok = np.all(np.isfinite(change), axis=1)
     if np.any(ok):
