@@ -143,24 +143,35 @@ def find_marker_blob(
         when no blob of at least ``spec.min_area_px`` pixels has the marker's colour; and the blob's
         area, px (0 when none).
     """
+    blob = _largest_blob(frame, spec, hsv)
+    if blob is None:
+        return np.full(2, np.nan), 0
+    return blob[3], blob[4]
+
+
+def _largest_blob(
+    frame: np.ndarray, spec: MarkerSpec, hsv: np.ndarray | None
+) -> tuple[np.ndarray, int, tuple[int, int], np.ndarray, int] | None:
+    """The largest 8-connected blob of the marker's colour, searched inside the bounding box of the
+    colour's pixels: ``(labels in the box, the blob's label, (x, y) of the box, centroid (u, v) px,
+    area px)``, or ``None`` when no blob has ``spec.min_area_px`` pixels."""
     img = _check_frame(frame)
     if hsv is None:
         hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
     mask = _mask(hsv, spec)
     pts = cv2.findNonZero(mask)
-    none = (np.full(2, np.nan), 0)
     if pts is None or len(pts) < spec.min_area_px:
-        return none
+        return None
     x, y, w, h = cv2.boundingRect(pts)
     roi = mask[y : y + h, x : x + w]
-    n, _, stats, centroids = cv2.connectedComponentsWithStats(roi, connectivity=8)
+    n, labels, stats, centroids = cv2.connectedComponentsWithStats(roi, connectivity=8)
     if n <= 1:
-        return none
-    areas = stats[1:, cv2.CC_STAT_AREA]
-    best = int(np.argmax(areas))
-    if areas[best] < spec.min_area_px:
-        return none
-    return np.asarray(centroids[1 + best], dtype=float) + (x, y), int(areas[best])
+        return None
+    best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    area = int(stats[best, cv2.CC_STAT_AREA])
+    if area < spec.min_area_px:
+        return None
+    return labels, best, (x, y), np.asarray(centroids[best], dtype=float) + (x, y), area
 
 
 def find_marker_axis(
@@ -184,22 +195,10 @@ def find_marker_axis(
         to one end of the bar, shape (2,) (the other end is ``centroid - half``); both NaN when the
         marker is not seen.
     """
-    img = _check_frame(frame)
-    if hsv is None:
-        hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
-    mask = _mask(hsv, spec)
-    none = (np.full(2, np.nan), np.full(2, np.nan))
-    pts = cv2.findNonZero(mask)
-    if pts is None or len(pts) < spec.min_area_px:
-        return none
-    x, y, w, h = cv2.boundingRect(pts)
-    roi = mask[y : y + h, x : x + w]
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(roi, connectivity=8)
-    if n <= 1:
-        return none
-    best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    if stats[best, cv2.CC_STAT_AREA] < spec.min_area_px:
-        return none
+    blob = _largest_blob(frame, spec, hsv)
+    if blob is None:
+        return np.full(2, np.nan), np.full(2, np.nan)
+    labels, best, (x, y), _, _ = blob
     rows, cols = np.nonzero(labels == best)
     uv = np.c_[cols + x, rows + y].astype(float)
     centre = uv.mean(axis=0)
