@@ -35,12 +35,16 @@ __all__ = [
     "CutaneoMotorCoordination",
     "CoordinationConfig",
     "DOFS",
+    "ERROR_WINDOW",
     "direction_scores",
     "direction_scores_where",
     "uncertain_over_wrong",
 ]
 
 DOFS: tuple[str, ...] = ("alpha", "theta", "z")  # output units, fed by F^x, F^y, F^p
+# movements the running error of a coordination averages over (an exponential mean): long enough
+# that the error of the intact maps is known to about 10 %, short against the 4000 of training
+ERROR_WINDOW = 200
 
 
 class CoordinationConfig(Config):
@@ -316,6 +320,10 @@ class CutaneoMotorCoordination:
         self.motor = tuple(
             MotorMap(fm, rng.uniform(-init_scale, init_scale, fm.n_units), tau=tau) for fm in maps
         )
+        # the robot's own running estimate of how well its maps predict its movements: the mean
+        # squared error of eq. (6) per output over about ERROR_WINDOW movements (it changes no
+        # weight; re-adaptation compares its own error with it)
+        self.error_ms = np.ones(3)
 
     @classmethod
     def from_config(cls, config: CoordinationConfig, rng: np.random.Generator) -> CutaneoMotorCoordination:
@@ -340,7 +348,9 @@ class CutaneoMotorCoordination:
         """Eq. (6) on all three pathways; ``teacher`` is S(delta alpha, delta theta, delta z)."""
         c = np.asarray(change, dtype=float)
         s = np.asarray(teacher, dtype=float)
-        return np.array([m.learn(float(c[k]), float(s[k]), self.epsilon) for k, m in enumerate(self.motor)])
+        u = np.array([m.learn(float(c[k]), float(s[k]), self.epsilon) for k, m in enumerate(self.motor)])
+        self.error_ms += ((s - u) ** 2 - self.error_ms) / ERROR_WINDOW
+        return u
 
     def score(self, change: np.ndarray, teacher: np.ndarray) -> dict[str, np.ndarray]:
         """Fractions correct / uncertain / wrong per degree of freedom on a batch.

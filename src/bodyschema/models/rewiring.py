@@ -12,6 +12,18 @@ Here every output unit o sums every map m through its own weights (3 x 3 x N)::
 
 so the delta rule itself discovers which feature follows which movement: a map whose feature is
 unrelated to a movement's sign averages to no weight, one that follows it grows.
+
+Error-modulated plasticity (ours; ``plasticity_gain``): each output's learning rate rises with its
+own running squared error against the error the intact maps made at the end of development,
+
+    epsilon_o = epsilon * clip(E_o / E_o^0, 1, plasticity_gain)
+
+so a coordination that suddenly predicts its movements badly (a damage) learns faster, and one
+back to its usual error learns at the paper's epsilon.  It is the learning rate of a learner that
+tracks a changing world (it rises with the surprise, as the adaptive step sizes of Sutton 1992,
+IDBD, and the learning rates of Behrens et al. 2007, Nat. Neurosci. 10:1214, do); both errors
+are the robot's own (its answers against its encoders).  ``plasticity_gain=1`` is eq. (6) at a
+fixed epsilon.
 :meth:`RewiringCoordination.connectivity` is the learned wiring, the sign-structured part of the
 weights of each (output, map) pair, shape (3, 3).  Pure NumPy.
 """
@@ -22,6 +34,7 @@ import numpy as np
 
 from bodyschema.errors import ConfigError
 from bodyschema.models.feature_maps import (
+    ERROR_WINDOW,
     CoordinationConfig,
     CutaneoMotorCoordination,
     GaussianFeatureMap,
@@ -40,6 +53,8 @@ class RewiringCoordination:
         init_scale: Half range of the uniform random initial weights.
         tau: Output threshold.
         epsilon: Learning rate of eq. (6).
+        plasticity_gain: Largest factor the running error may raise ``epsilon`` by (module
+            docstring); 1: a fixed learning rate.
     """
 
     def __init__(
@@ -50,9 +65,16 @@ class RewiringCoordination:
         init_scale: float,
         tau: float,
         epsilon: float,
+        plasticity_gain: float = 1.0,
     ) -> None:
         if not 0 < epsilon <= 1:
             raise ConfigError(f"epsilon={epsilon}: expected 0 < epsilon <= 1 (paper 0.05)")
+        if not 1 <= plasticity_gain <= 100:
+            raise ConfigError(f"plasticity_gain={plasticity_gain}: expected 1 <= gain <= 100")
+        self.plasticity_gain = float(plasticity_gain)
+        # running squared error per output and the level it is compared with (module docstring)
+        self.error_ms = np.ones(3)
+        self.error_baseline = np.ones(3)
         n = {m.n_units for m in maps}
         if len(n) != 1:
             raise ConfigError(f"rewiring maps need equal unit counts; got {sorted(n)}")
@@ -69,16 +91,30 @@ class RewiringCoordination:
         return cls(config.maps(), rng, init_scale=config.init_scale, tau=config.tau, epsilon=config.epsilon)
 
     @classmethod
-    def from_pathways(cls, coord: CutaneoMotorCoordination) -> RewiringCoordination:
+    def from_pathways(
+        cls, coord: CutaneoMotorCoordination, plasticity_gain: float = 1.0
+    ) -> RewiringCoordination:
         """The paper's learned pathways, now free to rewire: F^x -> alpha, F^y -> theta and F^p -> z
-        keep their learned weights, every other connection starts at zero."""
+        keep their learned weights, every other connection starts at zero; the running error the
+        pathways had at the end of their learning is the baseline of the plasticity."""
         maps = tuple(m.fmap for m in coord.motor)
         out = cls(
-            maps, np.random.default_rng(0), init_scale=0.0, tau=coord.motor[0].tau, epsilon=coord.epsilon
-        )  # type: ignore[arg-type]
+            maps,  # type: ignore[arg-type]
+            np.random.default_rng(0),
+            init_scale=0.0,
+            tau=coord.motor[0].tau,
+            epsilon=coord.epsilon,
+            plasticity_gain=plasticity_gain,
+        )
         for k, m in enumerate(coord.motor):
             out.w[k, k] = m.weights
+        out.error_baseline = np.maximum(coord.error_ms, 1e-6)
+        out.error_ms = out.error_baseline.copy()
         return out
+
+    def plasticity(self) -> np.ndarray:
+        """The factor on each output's learning rate now, shape (3,)."""
+        return np.clip(self.error_ms / self.error_baseline, 1.0, self.plasticity_gain)
 
     def _activations(self, change: np.ndarray) -> np.ndarray:
         c = np.asarray(change, dtype=float)
@@ -95,11 +131,14 @@ class RewiringCoordination:
         return np.where(np.abs(u) > self.tau, np.sign(u), 0.0)
 
     def learn(self, change: np.ndarray, teacher: np.ndarray) -> np.ndarray:
-        """One delta-rule step on every connection; returns the outputs before it, shape (3,)."""
+        """One delta-rule step on every connection, at each output's rate after its running error
+        (module docstring); returns the outputs before it, shape (3,)."""
         act = self._activations(change)  # (3, N)
         u = np.einsum("mk,omk->o", act, self.w) / self.norm
         err = np.asarray(teacher, dtype=float) - u
-        self.w += self.epsilon * err[:, None, None] * act[None, :, :]
+        self.error_ms += (err**2 - self.error_ms) / ERROR_WINDOW
+        rate = self.epsilon * self.plasticity()
+        self.w += (rate * err)[:, None, None] * act[None, :, :]
         return u
 
     def score(self, change: np.ndarray, teacher: np.ndarray) -> dict[str, np.ndarray]:

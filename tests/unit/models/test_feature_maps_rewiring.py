@@ -49,3 +49,53 @@ def test_connectivity_has_one_row_per_output_and_one_column_per_map() -> None:
     m = RewiringCoordination.from_config(CoordinationConfig(n_units=20), np.random.default_rng(1))
     assert m.connectivity().shape == (3, 3)
     assert m.outputs(np.zeros((5, 3))).shape == (5, 3)
+
+
+def _sample_180(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
+    change, sign = _sample(rng, n, remount_90=False)
+    change[:, :2] *= -1.0  # the array turned by 180 deg: both centroid shifts change sign
+    return change, sign
+
+
+def _movements_to_recover(model: RewiringCoordination, seed: int, level: float) -> int:
+    rng, test = np.random.default_rng(seed), _sample_180(np.random.default_rng(seed + 1), 500)
+    for n in range(1, 61):
+        for c, s in zip(*_sample_180(rng, 50), strict=True):
+            model.learn(c, s)
+        if np.all(model.score(*test)["correct"][:2] >= level):
+            return 50 * n
+    return 10**6
+
+
+def test_error_modulated_plasticity_relearns_a_180_degree_remount_faster() -> None:
+    rng = np.random.default_rng(3)
+    learned = CutaneoMotorCoordination.from_config(CoordinationConfig(), rng)
+    _train(learned, rng, 3000, rot=False)
+    assert learned.error_ms[0] < 0.5  # the intact maps predict well: their running error is low
+    fixed = RewiringCoordination.from_pathways(learned, plasticity_gain=1.0)
+    plastic = RewiringCoordination.from_pathways(learned, plasticity_gain=4.0)
+    n_fixed = _movements_to_recover(fixed, 7, 0.9)
+    n_plastic = _movements_to_recover(plastic, 7, 0.9)
+    assert n_plastic < 3000 and n_plastic * 1.5 <= n_fixed
+    assert plastic.plasticity()[2] < 1.5  # z's sign did not change: no surprise, about the paper's rate
+    for c, s in zip(*_sample_180(np.random.default_rng(8), 3000), strict=True):
+        plastic.learn(c, s)
+    assert np.all(plastic.plasticity() < 1.5)  # re-adapted: back to about the paper's rate
+
+
+def test_plasticity_gain_one_is_the_fixed_rate_delta_rule_and_intact_maps_stay_near_it() -> None:
+    rng = np.random.default_rng(4)
+    learned = CutaneoMotorCoordination.from_config(CoordinationConfig(), rng)
+    _train(learned, rng, 3000, rot=False)
+    fixed = RewiringCoordination.from_pathways(learned, plasticity_gain=1.0)
+    plastic = RewiringCoordination.from_pathways(learned, plasticity_gain=4.0)
+    c, s = _sample(np.random.default_rng(5), 1, False)
+    act = fixed._activations(c[0])
+    expect = fixed.w + fixed.epsilon * (s[0] - fixed.outputs(c[0]))[:, None, None] * act[None]
+    fixed.learn(c[0], s[0])
+    np.testing.assert_allclose(fixed.w, expect)
+    factors = []
+    for c, s in zip(*_sample(np.random.default_rng(6), 1000, False), strict=True):
+        plastic.learn(c, s)
+        factors.append(plastic.plasticity())
+    assert np.mean(factors) < 1.5  # no damage, no surprise: about the paper's fixed rate

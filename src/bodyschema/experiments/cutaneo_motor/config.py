@@ -221,6 +221,17 @@ class AdaptationConfig(Config):
     recovery_fraction: float = param(
         0.95, gt=0, le=1, doc="recovered when every DoF's correct rate reaches this fraction of before"
     )
+    plasticity_gain: float = param(
+        4.0,
+        ge=1,
+        le=100,
+        doc="largest factor by which a rewiring map's running error raises its learning rate after "
+        "a damage (models.rewiring; ours, the paper is silent on how fast it re-adapts): the "
+        "learning rate follows the robot's own surprise, the ratio of its running squared error to "
+        "the intact maps' at the end of development, capped here; 1 is eq. (6) at the paper's "
+        "fixed 0.05. Dev seeds 3-4, 180-degree remount: 2100 and 2700 movements at 1, 1100 at 4 "
+        "(seed 4), and a higher rate after 3000 movements too",
+    )
     per_damage: bool = param(
         True,
         doc="step 7: each damage alone (dead sites, 180 and 90 degree remounts, gain drift) re-adapted "

@@ -6,8 +6,9 @@ meets each damage on its own, on a fresh copy of the intact array: ``dead_sites`
 degrees alpha's shift appears on the array's y and theta's on its x), and ``gain_drift``
 (``damage.gain_drift``).  The learned pathways become
 :class:`~bodyschema.models.rewiring.RewiringCoordination` (every feature map may drive every motor
-unit, the same delta rule), and circular reaction runs ``adaptation.iterations`` movements on the
-damaged array.
+unit, the same delta rule at a rate raised by the maps' own running error,
+``adaptation.plasticity_gain``), and circular reaction runs ``adaptation.iterations`` movements on
+the damaged array.
 
 The learning curve is measured on Table I's own movements: their recorded penetration fields sensed
 again through the damaged array, and, for the rate to recover to, through a copy of the intact
@@ -119,7 +120,7 @@ def readapt_each_damage(
         test = _paired_test(array, setup.toucher.features, records, base, n)
         rig = TouchRig(main.finger, array, main.ft, cfg.pose, setup.streams[f"pose_{kind}"])
         rig.time_offset = main.time_offset
-        model = RewiringCoordination.from_pathways(learned)
+        model = RewiringCoordination.from_pathways(learned, ad.plasticity_gain)
         before = model.connectivity()
         correct_before = learned.score(test["intact"], test["teacher"])["correct"]
         with ctx.phase(f"re-adaptation, {kind}", ad.iterations) as ph:
