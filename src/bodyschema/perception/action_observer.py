@@ -242,8 +242,11 @@ class ActionObserver:
         left = now < before
         shadow = self._shadow()[yi, xi]
         keep = pts[~(left | shadow)]
-        if np.count_nonzero(arm[keep[:, 1].astype(int), keep[:, 0].astype(int)]) < MIN_MOVING:
+        on = arm[keep[:, 1].astype(int), keep[:, 0].astype(int)]
+        if np.count_nonzero(on) < MIN_MOVING:
             return None
+        if p.effector_blob == "largest":  # stray pixels (in the arm's shadow) are not the hand
+            return _largest_group(keep[on], self.shape)
         return keep
 
     def _shadow(self) -> np.ndarray:
@@ -342,8 +345,9 @@ class ActionObserver:
         still = max(1, int(round(p.still_time / max(dt, 1e-6))))
         # an effector unseen for longer than a still spell is at rest away from view: not filled
         xe_f = _fill_forward(xe, still if self.agent == "other" else None)
+        last_seen = _fill_forward(xe)  # where the effector was last seen, however long ago
         if self.agent == "other" and p.hidden_target == "in_hand":
-            xt_f = _carried(xt, xt_f, xe_f, p.hand_radius)
+            xt_f = _carried(xt, xt_f, last_seen, p.hand_radius)
         valid = np.all(np.isfinite(xt_f), axis=1) & np.all(np.isfinite(xe_f), axis=1)
         if not valid.any():
             empty.reason = (
@@ -353,7 +357,11 @@ class ActionObserver:
         nt = normalise(xt_f, self.shape)
         ne = normalise(xe_f, self.shape)
         de = np.where(valid, np.linalg.norm(nt - ne, axis=1), np.inf)
-        return _Tracks(empty, nt, ne, de, np.asarray(self._act), valid, still)
+        # the code's effector (and a hidden target in its hand): where it was last seen, however
+        # long ago (its end state is where it went, not unknown; NaN made every bit of d_e it
+        # touched 0)
+        coded = normalise(last_seen, self.shape)
+        return _Tracks(empty, nt, ne, de, np.asarray(self._act), valid, still, coded)
 
     def _code(self, tr: _Tracks, win: tuple[int, int]) -> Observation:
         """The features and vision code of the samples ``win`` of the tracks."""
@@ -367,7 +375,7 @@ class ActionObserver:
                 np.nan,
             )
             points = approach_points(seen, tr.nt, a, p.side_radius)
-        prof = features(e.t[a:b], tr.nt[a:b], tr.ne[a:b], e.side, p.side_radius, points)
+        prof = features(e.t[a:b], tr.nt[a:b], tr.coded[a:b], e.side, p.side_radius, points)
         margins = vision_margins(prof, p.fraction, p.effector_threshold, p.side_threshold, p.effector_scale)
         code = (margins > 0).astype(np.uint8)
         return Observation(code, prof, "", e.side, e.t, e.target_px, e.effector_px, win, e.left_view, margins)
@@ -375,7 +383,8 @@ class ActionObserver:
 
 @dataclass
 class _Tracks:
-    """A stream's tracks after filling: normalised target and effector, ``d_e``, activity."""
+    """A stream's tracks after filling: normalised target and effector, ``d_e``, activity, and the
+    effector the code uses (``coded``: filled forward without a limit)."""
 
     empty: Observation
     nt: np.ndarray
@@ -384,6 +393,7 @@ class _Tracks:
     act: np.ndarray
     valid: np.ndarray
     still: int
+    coded: np.ndarray
 
 
 def fill_target_track(xt: np.ndarray, shape: tuple[int, int], band: float = 6.0) -> tuple[np.ndarray, bool]:
@@ -444,6 +454,16 @@ def _carried(xt: np.ndarray, xt_f: np.ndarray, xe_f: np.ndarray, radius: float) 
             out[i:j][ok] = seg[ok]
         i = j
     return out
+
+
+def _largest_group(pts: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """The points (M, 2) [px] of the largest 8-connected group of ``pts``, each grown by a pixel."""
+    xi, yi = pts[:, 0].astype(int), pts[:, 1].astype(int)
+    m = np.zeros(shape, np.uint8)
+    m[yi, xi] = 1
+    _, lab = cv2.connectedComponents(cv2.dilate(m, np.ones((3, 3), np.uint8)), connectivity=8)
+    ids = lab[yi, xi]
+    return pts[ids == np.bincount(ids).argmax()]
 
 
 def _fill_forward(x: np.ndarray, max_gap: int | None = None) -> np.ndarray:

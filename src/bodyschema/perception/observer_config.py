@@ -98,9 +98,14 @@ class ObserverConfig(Config):
         le=160.0,
     )
     target_move: float = param(
-        1.0,
+        2.0,
         unit="px",
-        doc="target displacement per frame that counts as activity; at most 100 px",
+        doc="target displacement per frame that counts as activity; at most 100 px.  Above what a "
+        "still target's centroid jitters with the camera noise (a rim pixel flipping): at most "
+        "0.89 px a frame at 160x120, measured on the lit stream's recorded frames of development "
+        "seeds 0-4 (2147 frames of still targets without a hand in view, 30 blocks); the former "
+        "1 px at 320 (0.5 at 160) was exceeded in up to 58 % of a block's still frames, which kept "
+        "a place's window open through the take after it",
         gt=0,
         le=100.0,
     )
@@ -130,6 +135,15 @@ class ObserverConfig(Config):
         "Cucchiara et al. 2003, 'Detecting moving objects, ghosts, and shadows in video streams', "
         "IEEE TPAMI 25(10); OpenCV's MOG2 detectShadows); the hand not seen in a frame that "
         "leaves fewer than body_filter.MIN_MOVING of them on the arm",
+    )
+    effector_blob: Literal["all", "largest"] = param(
+        "largest",
+        doc="which of the moving foreground pixels on the other's arm place its hand "
+        "(effector_motion=foreground): 'all', every one, so a few left in the arm's shadow far down "
+        "the table (too dark for the shadow test) become the arm's distal end; 'largest', the "
+        "largest 8-connected group of them (grown by a pixel first, the motion points being "
+        "sampled): the hand and the sleeve moving with it, not stray pixels (measured on the dev "
+        "streams: a reach seen at the object from its first frame on, 50 px ahead of the hand)",
     )
     stream_activity: Literal["anywhere", "at_target"] = param(
         "at_target",

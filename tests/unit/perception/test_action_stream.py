@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from bodyschema.errors import InputError
+from bodyschema.experiments.action_mirroring.config import ActionMirroringConfig, at_camera_scale
 from bodyschema.perception.action_features import stream_windows
 from bodyschema.perception.action_observer import ActionObserver, Observation, ObserverConfig
 from bodyschema.perception.body_filter import BodyAppearance
@@ -212,3 +213,111 @@ def test_a_target_taken_into_the_hand_goes_where_the_hand_goes(hidden: str):
     acted = [o for o in obs.finish_stream() if o.target_changed(6.0)]
     assert len(acted) == 1 and acted[0].code is not None
     assert acted[0].code[1, 0] == (0 if hidden == "in_hand" else 1), acted[0].code
+
+
+def _streaked(ball: tuple[float, float], hand: tuple[float, float]) -> np.ndarray:
+    """``_frame`` with the arm's shadow running on down the table ahead of the hand: a band the shadow
+    test drops (the table at half its brightness) ending in a spot too dark for it (a tenth)."""
+    img = _frame(ball, None)
+    x, y = int(round(hand[0])), int(round(hand[1]))
+    band = np.zeros((H, W), np.uint8)
+    cv2.line(band, (x, y + 8), (x, y + 30), 1, 5)
+    spot = np.zeros((H, W), np.uint8)
+    cv2.circle(spot, (x, y + 34), 3, 1, -1)
+    img[band > 0] = (np.asarray(TABLE) * 0.5).astype(np.uint8)
+    img[spot > 0] = (np.asarray(TABLE) * 0.1).astype(np.uint8)
+    cv2.line(img, (x, 0), (x, y), SKIN, 9)
+    cv2.circle(img, (x, y), 7, SKIN, -1)
+    return img
+
+
+@pytest.mark.parametrize("blob", ["largest", "all"])
+def test_the_other_hand_is_not_placed_on_stray_pixels_of_its_shadow(blob: str):
+    """A reach whose shadow runs ahead of the hand, its far end too dark for the shadow test: the
+    hand is placed on the hand by the largest group of foreground pixels (``largest``), on the
+    shadow's far end, about 30 px ahead, by all of them (``all``)."""
+    obs = _observer(ObserverConfig(effector_blob=blob))
+    obs.begin("ball", "other")
+    ball = (130.0, 100.0)  # out of the reach's way
+    path = [(50.0, 12.0)] * 6 + [(50.0, float(y)) for y in np.linspace(12, 60, 10)]
+    errors = []
+    for k, hand in enumerate(path):
+        obs.add(_streaked(ball, hand), 0.1 * k)
+        if k > 6 and np.all(np.isfinite(obs.last_effector)):
+            errors.append(float(np.linalg.norm(obs.last_effector - hand)))
+    assert len(errors) >= 6, errors
+    err = float(np.median(errors))
+    if blob == "largest":
+        assert err <= 6.0, errors
+    else:
+        assert err >= 20.0, errors
+
+
+def _ball_at(ball: tuple[float, float], hand: tuple[float, float] | None) -> np.ndarray:
+    """``_frame`` with the ball drawn at a quarter-pixel position (its rim pixels follow it)."""
+    img = _frame((-50.0, -50.0), hand)  # the ball out of view; drawn below, under the hand
+    c = (int(round(4 * ball[0])), int(round(4 * ball[1])))
+    ball_img = _frame((-50.0, -50.0), None)
+    cv2.circle(ball_img, c, 7 * 4, RED, -1, shift=2)
+    under = np.all(img == TABLE, axis=2)
+    img[under] = ball_img[under]
+    return img
+
+
+def test_the_experiments_target_move_is_above_a_still_targets_jitter():
+    """At the experiment's camera the per-frame target move that counts as activity (1 px at
+    160x120, 2 px stated at 320) is above what a still target's centroid jitters (measured on the
+    dev streams: at most 0.89 px a frame at 160x120, a rim pixel flipping with the camera noise;
+    here a still ball seen 0.75 px apart in turn): a push's window ends although the still ball
+    jitters; at the former 1 px at 320 (0.5 px here) the jitter kept it open to the stream's end."""
+    scaled = at_camera_scale(ActionMirroringConfig()).observer.target_move
+    ball = np.array([80.0, 80.0])
+    frames = [_ball_at(tuple(ball), (80.0, 12.0))] * 6
+    frames += [_ball_at(tuple(ball), (80.0, float(y))) for y in np.linspace(12, 68, 8)]
+    for _ in range(8):  # push the ball up, then withdraw out of view
+        ball = ball + [0.0, -2.5]
+        frames.append(_ball_at(tuple(ball), (80.0, float(ball[1] - 12))))
+    frames += [_ball_at(tuple(ball), (80.0, float(y))) for y in np.linspace(ball[1] - 12, 12, 5)]
+    frames += [_ball_at(tuple(ball + [0.75 * (k % 2), 0.0]), None) for k in range(40)]
+    ends = {}
+    for move in (scaled, 0.5):
+        obs = _observer(ObserverConfig(target_move=move))
+        obs.begin("ball", "other")
+        for k, f in enumerate(frames):
+            obs.add(f, 0.1 * k)
+        steps = np.linalg.norm(np.diff(np.asarray(obs._xt)[-35:], axis=0), axis=1)
+        acted = [o for o in obs.finish_stream() if o.target_moved(6.0)]
+        assert len(acted) == 1
+        ends[move] = (acted[0].window[1], float(np.max(steps)))
+    assert scaled == pytest.approx(1.0)
+    assert 0.5 < ends[scaled][1] < scaled, ends  # the still ball's steps: over 0.5 px, under 1 px
+    assert ends[scaled][0] <= 27 + 14, ends  # the push ends at frame 27: still 8 frames, and a few
+    assert ends[0.5][0] >= len(frames) - 2, ends  # the former threshold runs on to the end
+
+
+def test_the_effectors_end_state_is_where_it_was_last_seen():
+    """A push after which the hand withdraws and rests unseen (still) while the ball rolls on: the
+    window stays open with the ball, longer than a still spell after the hand was last seen, and
+    the code's final target-effector bit is 1 (the hand is away, where it went), not the 0 an
+    unknown (NaN) effector gave every such window."""
+    obs = _observer()
+    obs.begin("ball", "other")
+    ball = np.array([80.0, 80.0])
+    frames = [_frame(tuple(ball), (80.0, 12.0))] * 6
+    frames += [_frame(tuple(ball), (80.0, float(y))) for y in np.linspace(12, 68, 8)]
+    for _ in range(6):  # push the ball down, then withdraw to the top
+        ball = ball + [0.0, 2.5]
+        frames.append(_frame(tuple(ball), (80.0, float(ball[1] - 12))))
+    frames += [_frame(tuple(ball), (80.0, float(y))) for y in np.linspace(ball[1] - 12, 12, 5)]
+    for _ in range(20):  # the ball rolls on to the right; the hand rests at the top
+        ball = ball + [2.5, 0.0]
+        frames.append(_frame(tuple(ball), (80.0, 12.0)))
+    frames += [_frame(tuple(ball), (80.0, 12.0))] * 12
+    for k, f in enumerate(frames):
+        obs.add(f, 0.1 * k)
+    acted = [o for o in obs.finish_stream() if o.target_moved(6.0)]
+    assert len(acted) == 1 and acted[0].code is not None
+    a, b = acted[0].window
+    seen = np.nonzero(np.all(np.isfinite(acted[0].effector_px[a:b]), axis=1))[0]
+    assert b - a - 1 - seen[-1] > 8, (a, b, seen)  # the hand unseen for more than a still spell
+    assert acted[0].code[1, 0] == 1, acted[0].code
