@@ -258,7 +258,10 @@ def execute_robot(
             log["touch"].append(s.body.finger_touch("left").sum(axis=1))
         k[0] += 1
 
-    s.simulate([ctl], on_frame)
+    # unwatched (a mirrored action or the grasp before it, graded by the scene only): the robot
+    # uses no frame of it, so none is rendered unless the run keeps a video
+    watched = observer is not None or log is not None or s.ctx.video
+    s.simulate([ctl], on_frame if watched else None)
     return ctl
 
 
