@@ -15,7 +15,8 @@ key, the value, what is allowed and the closest valid key.
 
 Rules every field obeys, whatever its own constraints: a number is finite (NaN and infinity are
 refused unless the field is declared with ``allow_nonfinite=True`` and says what infinity means); a
-list whose default is not empty must not be empty, and its numbers are finite too.
+list whose default is not empty must not be empty (unless the field is declared with
+``allow_empty=True`` and says what the empty list means), and its numbers are finite too.
 """
 
 from __future__ import annotations
@@ -60,7 +61,7 @@ class Config(BaseModel):
             raise ValueError("must be a finite number")
         if isinstance(value, list | tuple):
             default = field.get_default(call_default_factory=True) if field is not None else None
-            if not value and isinstance(default, list | tuple) and default:
+            if not value and isinstance(default, list | tuple) and default and not extra.get("allow_empty"):
                 raise ValueError("must not be empty: give at least one value, e.g. " + _show(list(default)))
             for item in _leaves(value):
                 if _is_number(item) and not math.isfinite(float(item)):
@@ -98,6 +99,7 @@ def param(
     symbol: str | None = None,
     paper: Any = None,
     allow_nonfinite: bool = False,
+    allow_empty: bool = False,
     **constraints: Any,
 ) -> Any:
     """Declare a config field with its unit, meaning, paper symbol and paper value.
@@ -109,6 +111,8 @@ def param(
         symbol: The paper's symbol (e.g. ``"tau'"``).
         paper: The paper's value, when it differs from ``default`` or should be shown.
         allow_nonfinite: Accept NaN and infinity (the doc must say what they mean).
+        allow_empty: Accept an empty list although the default is not (the doc must say what it
+            means).
         **constraints: Pydantic constraints (``gt``, ``ge``, ``lt``, ``le``, ...).
 
     Returns:
@@ -117,6 +121,8 @@ def param(
     extra = {"unit": unit, "symbol": symbol, "paper": paper}
     if allow_nonfinite:
         extra["allow_nonfinite"] = True
+    if allow_empty:
+        extra["allow_empty"] = True
     return Field(default, description=doc, json_schema_extra=extra, **constraints)
 
 
@@ -185,8 +191,20 @@ def _unknown_key_message(cls: type[BaseModel], key: str) -> str:
     return f"unknown config key {key!r}{hint} (see `bodyschema list` for all keys)"
 
 
+def _scalar(raw: str) -> Any:
+    """A JSON value, else true/false/none/null, else the string itself."""
+    try:
+        return json.loads(raw)
+    except json.JSONDecodeError:
+        return {"true": True, "false": False, "none": None, "null": None}.get(raw.lower(), raw)
+
+
 def parse_assignment(text: str) -> tuple[str, Any]:
-    """Split ``"a.b=value"`` and parse the value as JSON when it is JSON, else keep the string."""
+    """Split ``"a.b=value"`` and parse the value as JSON when it is JSON, else keep the string.
+
+    A bracketed list that is not JSON, such as ``[rake, bent]`` (what a shell leaves of
+    ``'["rake", "bent"]'`` without its quotes), is a list of such values.
+    """
     if "=" not in text:
         raise ConfigError(f"--set {text!r}: expected key=value, e.g. --set tool.length=0.15")
     key, raw = text.split("=", 1)
@@ -194,11 +212,10 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     if not key:
         raise ConfigError(f"--set {text!r}: the key before '=' is empty")
     raw = raw.strip()
-    try:
-        value: Any = json.loads(raw)
-    except json.JSONDecodeError:
-        low = raw.lower()
-        value = {"true": True, "false": False, "none": None, "null": None}.get(low, raw)
+    value = _scalar(raw)
+    if isinstance(value, str) and raw.startswith("[") and raw.endswith("]"):
+        inner = raw[1:-1].strip()
+        value = [_scalar(item.strip()) for item in inner.split(",")] if inner else []
     return key, value
 
 

@@ -90,6 +90,35 @@ def test_overrides_apply_by_dotted_key_and_validate() -> None:
 
 
 @pytest.mark.parametrize(
+    ("text", "value"),
+    [
+        ("a=[rake]", ["rake"]),
+        ("a=[rake, bent]", ["rake", "bent"]),
+        ('a=["rake"]', ["rake"]),
+        ("a=[]", []),
+        ("a=[1, x]", [1, "x"]),
+        ("a=[open", "[open"),
+        ("a=none", None),
+    ],
+)
+def test_set_values_parse_as_json_or_bare_lists(text: str, value: object) -> None:
+    """`--set study.shapes=[rake]` means the list the shell's quoting would have given."""
+    from bodyschema.config import parse_assignment
+
+    assert parse_assignment(text) == ("a", value)
+
+
+def test_an_empty_list_is_refused_unless_the_field_allows_it() -> None:
+    """`study.shapes=[]` is the tool-use run without the tool study; an empty list elsewhere is not."""
+    from bodyschema.experiments.tool_use.config import ToolUseConfig
+
+    assert apply_overrides(ToolUseConfig(), ["study.shapes=[]"]).study.shapes == ()
+    assert apply_overrides(ToolUseConfig(), ["study.shapes=[rake]"]).study.shapes == ("rake",)
+    with pytest.raises(ConfigError, match="must not be empty"):
+        apply_overrides(ToolUseConfig(), ["protocol.approach_deg=[]"])
+
+
+@pytest.mark.parametrize(
     ("override", "fragment"),
     [
         ("tool.lenght=1", "did you mean 'tool.length'"),

@@ -69,6 +69,7 @@ class StudyConfig(Config):
         doc="tool shapes handed to the robot after the paper's protocol, in order (a shape equal to "
         "tool.shape is skipped: it is the headline); () for the paper's protocol alone; at most 3",
         max_length=3,
+        allow_empty=True,
     )
     jacobian_episodes: int = param(
         50,
