@@ -229,8 +229,8 @@ class AdaptationConfig(Config):
         "a damage (models.rewiring; ours, the paper is silent on how fast it re-adapts): the "
         "learning rate follows the robot's own surprise, the ratio of its running squared error to "
         "the intact maps' at the end of development, capped here; 1 is eq. (6) at the paper's "
-        "fixed 0.05. Dev seeds 3-4, 180-degree remount: 2100 and 2700 movements at 1, 1100 at 4 "
-        "(seed 4), and a higher rate after 3000 movements too",
+        "fixed 0.05. Dev seeds 0-4, 180-degree remount: 500-900 movements at 4 (2100 and 2700 at 1 "
+        "on seeds 3 and 4), 90-degree remount 300-400",
     )
     per_damage: bool = param(
         True,
