@@ -349,9 +349,9 @@ def test_killed_worker_cell_is_redone(tmp_path: Path) -> None:
 
 
 # ---------------------------------------------------------------- interrupted drivers
-def _start_driver(tmp_path: Path, out: Path, workers: int) -> subprocess.Popen[str]:
+def _start_driver(tmp_path: Path, out: Path, workers: int, sleep_s: float = 0.4) -> subprocess.Popen[str]:
     """Start `bodyschema sweep` of the slow experiment (2 values x 4 seeds) in its own session."""
-    argv = ["sweep", sweep_slow.NAME, "--vary", "scale=1,2", "--seeds", "0:4", "--set", "sleep_s=0.4",
+    argv = ["sweep", sweep_slow.NAME, "--vary", "scale=1,2", "--seeds", "0:4", "--set", f"sleep_s={sleep_s}",
             "--workers", str(workers), "--out", str(out)]
     script = tmp_path / "driver.py"
     script.write_text(
@@ -402,7 +402,9 @@ def _wait_for_group_to_end(pgid: int, limit_s: float = 15.0) -> None:
 def test_ctrl_c_keeps_complete_cells_and_leaves_no_partial_files(tmp_path: Path) -> None:
     """Ctrl-C (SIGINT to the terminal's process group) exits 130, keeps finished cells, no half files."""
     out = tmp_path / "sw"
-    proc = _start_driver(tmp_path, out, workers=2)
+    # cells of 2 s: the interrupt lands mid-sweep even when the suite's load delays this poll (with
+    # 0.4 s cells the whole sweep could end before it, under the full suite on 2 workers)
+    proc = _start_driver(tmp_path, out, workers=2, sleep_s=2.0)
     try:
         _wait_for_cells(proc, out, 2)
         os.killpg(proc.pid, signal.SIGINT)
