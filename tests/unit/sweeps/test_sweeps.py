@@ -361,8 +361,11 @@ def _start_driver(tmp_path: Path, out: Path, workers: int, sleep_s: float = 0.4)
         "from bodyschema.cli import main\n"
         f"if __name__ == '__main__':\n    sys.exit(main({argv!r}))\n"
     )
+    # the driver starts with Ctrl-C's default action, as from a terminal: a test worker may have
+    # inherited SIGINT ignored (then a child keeps ignoring it and the test cannot interrupt it)
     return subprocess.Popen([sys.executable, str(script)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, start_new_session=True, text=True)
+                            stderr=subprocess.PIPE, start_new_session=True, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 def _complete_cells(out: Path) -> list[Path]:
