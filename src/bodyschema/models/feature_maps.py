@@ -42,8 +42,8 @@ __all__ = [
 ]
 
 DOFS: tuple[str, ...] = ("alpha", "theta", "z")  # output units, fed by F^x, F^y, F^p
-# movements the running error of a coordination averages over (an exponential mean): long enough
-# that the error of the intact maps is known to about 10 %, short against the 4000 of training
+# movements the running error of a coordination averages over (an exponential mean): short against
+# the 4000 of training, long against a single movement's error (its precision was not measured)
 ERROR_WINDOW = 200
 
 
