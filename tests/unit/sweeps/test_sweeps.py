@@ -369,9 +369,17 @@ def _start_driver(tmp_path: Path, out: Path, workers: int, sleep_s: float = 0.4)
 
 
 def _complete_cells(out: Path) -> list[Path]:
-    """metrics.json of cells in place (not those still in a hidden staging folder)."""
-    found = out.rglob("metrics.json")
-    return [p for p in found if not any(q.startswith(".") for q in p.relative_to(out).parts)]
+    """metrics.json of cells in place (not those still in a hidden staging folder).
+
+    os.walk, not Path.rglob: the driver renames and removes staging folders while we look, and
+    rglob raises FileNotFoundError on a folder that vanished under it; os.walk skips it.
+    """
+    found = []
+    for folder, subfolders, files in os.walk(out):
+        subfolders[:] = [d for d in subfolders if not d.startswith(".")]
+        if "metrics.json" in files:
+            found.append(Path(folder) / "metrics.json")
+    return found
 
 
 def _wait_for_cells(proc: subprocess.Popen[str], out: Path, n: int) -> None:
@@ -405,8 +413,7 @@ def _wait_for_group_to_end(pgid: int, limit_s: float = 15.0) -> None:
 def test_ctrl_c_keeps_complete_cells_and_leaves_no_partial_files(tmp_path: Path) -> None:
     """Ctrl-C (SIGINT to the terminal's process group) exits 130, keeps finished cells, no half files."""
     out = tmp_path / "sw"
-    # cells of 2 s: the interrupt lands mid-sweep even when the suite's load delays this poll (with
-    # 0.4 s cells the whole sweep could end before it, under the full suite on 2 workers)
+    # cells of 2 s: margin for the interrupt to land mid-sweep when the suite's load delays this poll
     proc = _start_driver(tmp_path, out, workers=2, sleep_s=2.0)
     try:
         _wait_for_cells(proc, out, 2)
