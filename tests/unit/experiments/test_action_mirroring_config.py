@@ -66,3 +66,23 @@ def test_overrides_reach_the_components():
         apply_overrides(ActionMirroringConfig(), ["body.gamma=1.5"])
     with pytest.raises(ConfigError, match="robot.speed"):
         apply_overrides(ActionMirroringConfig(), ["robot.speed=0"])
+
+
+def test_the_study_of_conditions_runs_one_kind_alone():
+    """Each of the study's condition lists may be empty (that kind tried not at all), so one condition
+    runs alone; the other lists of the experiment still refuse the empty list."""
+    from bodyschema.experiments.action_mirroring.studies import _conditions
+
+    cfg = apply_overrides(
+        ActionMirroringConfig(),
+        [
+            "robustness.speeds=[]",
+            "robustness.sides=[left]",
+            "robustness.rgbas=[]",
+            "robustness.hands=[]",
+            "robustness.twin=false",
+        ],
+    )
+    assert _conditions(cfg.robustness, cfg.demonstrator) == [("side", "left", {"side": "left"})]
+    with pytest.raises(ConfigError):
+        apply_overrides(ActionMirroringConfig(), ["actions=[]"])

@@ -244,24 +244,31 @@ class RobustnessConfig(Config):
     )
     speeds: list[Annotated[float, Field(gt=0, le=4)]] = param(
         [0.5, 2.0],
-        doc="speed scales tried, each in (0, 4] like demonstrator.speed_scale; at most 8",
+        doc="speed scales tried, each in (0, 4] like demonstrator.speed_scale; at most 8 ([] tries none, "
+        "so the study can run one kind of condition alone)",
         max_length=8,
+        allow_empty=True,
     )
     sides: list[Literal["opposite", "left", "right"]] = param(
-        ["left", "right"], doc="sides tried (opposite, left, right); at most 3", max_length=3
+        ["left", "right"],
+        doc="sides tried (opposite, left, right); at most 3 ([] tries none)",
+        max_length=3,
+        allow_empty=True,
     )
     rgbas: list[Annotated[list[_Unit], Field(min_length=3, max_length=4)]] = param(
         [[0.88, 0.88, 0.9, 1.0], [0.8, 0.15, 0.15, 1.0]],
         doc="hand colours tried: the robot's own white, and a red glove like the red ball; each R, G, "
-        "B[, A] in [0, 1]; at most 8",
+        "B[, A] in [0, 1]; at most 8 ([] tries none)",
         max_length=8,
+        allow_empty=True,
     )
 
     hands: list[Literal["left", "right"]] = param(
         ["left"],
         doc="the person's other hands tried (demonstrator.hand's values; needs demonstrator.kind=person, "
-        "ignored for the twin); at most 2",
+        "ignored for the twin); at most 2 ([] tries none)",
         max_length=2,
+        allow_empty=True,
     )
     twin: bool = param(
         True, doc="also mirror the robot's twin (the control; skipped when the twin is the default)"
