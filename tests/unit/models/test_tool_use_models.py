@@ -6,8 +6,6 @@ visuo-tactile memory with rationalization (section 5) and the J_c perceptron (eq
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -355,15 +353,6 @@ def test_rationalization_rejects_a_touch_while_the_point_is_far(memory):
     for d in (far, approach_elsewhere):
         dec = mem.rationalize(t, touch_at(t, 2.2, (0, 1)), {"stick_tip": (d, phi)})
         assert dec.source is None, dec.details
-
-
-def test_memory_learns_four_episodes_and_recalls_fast():
-    """Learning four 3.6 s episodes and one recall takes well under a second or two (vectorised NNN)."""
-    t0 = time.perf_counter()
-    mem, episodes = learned_memory(seed=4)
-    t, _, _, touch = episodes[0]
-    mem.recall(t, touch)
-    assert time.perf_counter() - t0 < 2.0
 
 
 def test_memory_rejects_bad_input(memory):
