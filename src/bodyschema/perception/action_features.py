@@ -11,7 +11,9 @@ from the centre to a corner is 1, so every distance lies in [0, 2].  With ``x_e`
 The near side is the side from which the acting agent's arm comes (the image border its arm
 enters), the far side its opposite; both are points at distance ``side_radius`` (default 1, the
 corner distance) from the centre along that axis, so a target at the centre is at distance 1 from
-both, as the paper says.  They are adapted to every demonstrator.
+both, as the paper says.  They are adapted to every demonstrator; instead of a border's midpoint they may lie in the
+direction the effector approached from (:func:`approach_points`) or where the agent's arm enters
+the image (:func:`entry_points`).
 
 The vision code averages the initial and final 10% of each profile (the parts that include the
 first and the last sample) and thresholds them by a step function: 0.5 for target-effector, 0.85
@@ -33,6 +35,7 @@ __all__ = [
     "side_points",
     "near_side",
     "approach_points",
+    "entry_points",
     "FeatureProfile",
     "features",
     "vision_code",
@@ -119,6 +122,41 @@ def approach_points(
     d = xe[seen].mean(axis=0) - xt[start]
     norm = float(np.linalg.norm(d))
     if norm < min_distance:
+        return None
+    u = d / norm
+    return u * radius, -u * radius
+
+
+def entry_points(
+    mask: np.ndarray, radius: float = 1.0, band: int = 4
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Near and far points from where an agent's arm enters the image.
+
+    The arm's pixels (``mask``, accumulated over the stream) within ``band`` pixels of the image
+    border are where it comes into view; the near point lies at ``radius`` from the image centre
+    in the direction of their centroid, the far point opposite.  An arm that enters across a
+    corner (a person standing at the table's corner is seen coming in over both the top and the
+    side border) gets a near point towards that corner, not the midpoint of whichever border it
+    happens to cover a few pixels more of (:func:`near_side`).
+
+    Args:
+        mask: The agent's moving-arm pixels (H, W) bool.
+        radius: Distance of the points from the centre.
+        band: Width of the border band [px].
+
+    Returns:
+        ``(x_n, x_f)`` normalised, each (2,), or None when the arm never touched the border.
+    """
+    m = np.asarray(mask, bool)
+    h, w = m.shape
+    edge = np.zeros_like(m)
+    edge[:band, :] = edge[-band:, :] = edge[:, :band] = edge[:, -band:] = True
+    ys, xs = np.nonzero(m & edge)
+    if len(xs) == 0:
+        return None
+    d = normalise(np.array([xs.mean(), ys.mean()]), (h, w))
+    norm = float(np.linalg.norm(d))
+    if norm < 1e-6:
         return None
     u = d / norm
     return u * radius, -u * radius

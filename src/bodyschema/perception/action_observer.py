@@ -16,8 +16,9 @@ The observer assembles the perception parts for one observed action (section IV-
 - the action starts when an effector is within ``start_distance`` of the target (detected from
   ``d_e``, not given) and ends when the scene has been still for ``still_time`` (in a stream:
   still where it acts, the effector within ``start_distance`` of the target, or the target);
-- the near side is the robot's own side when the robot acts (it knows its own body) and the image
-  border where the other's moving arm enters when someone else acts.
+- the near side is the robot's own side when the robot acts (it knows its own body) and, when
+  someone else acts, the direction of where its moving arm enters the image (``sides=entry``: a
+  person at the table's corner comes in over two borders), or that border's midpoint.
 
 All inputs are arrays; nothing here touches the simulator.
 """
@@ -33,6 +34,7 @@ from bodyschema.errors import InputError
 from bodyschema.perception.action_features import (
     FeatureProfile,
     approach_points,
+    entry_points,
     features,
     near_side,
     normalise,
@@ -375,6 +377,8 @@ class ActionObserver:
                 np.nan,
             )
             points = approach_points(seen, tr.nt, a, p.side_radius)
+        elif p.sides == "entry" and self.agent == "other":
+            points = entry_points(self._side_mask, p.side_radius)
         prof = features(e.t[a:b], tr.nt[a:b], tr.coded[a:b], e.side, p.side_radius, points)
         margins = vision_margins(prof, p.fraction, p.effector_threshold, p.side_threshold, p.effector_scale)
         code = (margins > 0).astype(np.uint8)

@@ -72,13 +72,20 @@ class ObserverConfig(Config):
         gt=0,
         le=10.0,
     )
-    sides: Literal["border", "approach"] = param(
-        "border",
+    sides: Literal["border", "approach", "entry"] = param(
+        "entry",
         doc="where the near and far points come from: 'border', the midpoint of the border the agent "
-        "is at (the robot: own_side; the other: where its arm enters) and its opposite; 'approach', "
-        "the direction the effector approached the target from (the paper: 'dynamically adapted with "
-        "respect to the direction of approach of the effector'), falling back to 'border' when the "
-        "effector was never seen away from the target",
+        "is at (the robot: own_side; the other: the border its arm's pixels cover most) and its "
+        "opposite; 'approach', the direction the effector approached the target from (the paper: "
+        "'dynamically adapted with respect to the direction of approach of the effector'), falling "
+        "back to 'border' when the effector was never seen away from the target; 'entry' (the "
+        "robot: own_side as with 'border'), for the other the direction from the image centre to "
+        "where its arm enters the image (the centroid of its moving arm's pixels within 4 px of the "
+        "border, action_features.entry_points), falling back to 'border' when the arm never touched "
+        "it. Measured on the development streams (seeds 0-4): a person standing at the table's left "
+        "corner is seen entering over the top and the left border alike (179 against 175 border "
+        "pixels on seed 0), 'border' took the left midpoint, and its takes, pulled mostly up the "
+        "image towards the person, kept final target-near 1 (coded 111|111)",
     )
     own_side: Literal["left", "right", "top", "bottom"] = param(
         "bottom", doc="the image border the robot's own body is at (its body is below the view)"
