@@ -11,9 +11,9 @@ from the centre to a corner is 1, so every distance lies in [0, 2].  With ``x_e`
 The near side is the side from which the acting agent's arm comes (the image border its arm
 enters), the far side its opposite; both are points at distance ``side_radius`` (default 1, the
 corner distance) from the centre along that axis, so a target at the centre is at distance 1 from
-both, as the paper says.  They are adapted to every demonstrator; instead of a border's midpoint they may lie in the
-direction the effector approached from (:func:`approach_points`) or where the agent's arm enters
-the image (:func:`entry_points`).
+both, as the paper says.  They are adapted to every demonstrator; instead of a border's
+midpoint they may lie in the direction the effector approached from (:func:`approach_points`) or
+where the agent's arm enters the image (:func:`entry_points`).
 
 The vision code averages the initial and final 10% of each profile (the parts that include the
 first and the last sample) and thresholds them by a step function: 0.5 for target-effector, 0.85
