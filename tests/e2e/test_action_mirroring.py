@@ -24,6 +24,7 @@ KEYS = (
     "body_mask_iou_by_condition",
     "babbling_mirroring_success_rate",
     "babbling_success_by_actions",
+    "babbling_codes",
     "onset_detection_rate",
     "false_onsets_per_min",
     "onsets_by_condition",
@@ -114,6 +115,7 @@ def test_quick_run_reports_intervals_and_the_babbling_study(quick_run):
     assert all(v["n"] == 6 for v in m["babbling_success_by_actions"].values())
     stored = [v["stored"] for v in m["babbling_success_by_actions"].values()]
     assert stored == sorted(stored)  # a vocabulary only grows with more babbling
+    assert len(m["babbling_codes"]) == 4 and all(c.startswith("{{L") for c in m["babbling_codes"])
 
 
 def test_same_seed_same_metrics(quick_run, tmp_path):

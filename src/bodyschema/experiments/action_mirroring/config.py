@@ -295,6 +295,22 @@ class BabblingConfig(Config):
         ge=1,
         le=10,
     )
+    strategy: Literal["random", "circular"] = param(
+        "random",
+        doc="how the codes are drawn: 'random', each uniformly over one arm's 1-3 step codes (the paper's "
+        "'generated randomly'); 'circular', a secondary circular reaction (Piaget): after the first code "
+        "whose effect on its target the robot saw, each babble varies such a code by one step, or is "
+        "random with probability babbling.explore (behaviour.action_babbling; on the development "
+        "seeds it stored more codes but mirrored no better: 13/30 against 14/30)",
+    )
+    explore: float = param(
+        0.3,
+        doc="under strategy=circular, the probability that a babble is a fresh random code rather than "
+        "a variation of one that moved its target (set a priori, not tuned: about a third of the "
+        "babbles keep looking elsewhere); 0-1",
+        ge=0.0,
+        le=1.0,
+    )
 
     @model_validator(mode="after")
     def _checkpoints(self) -> BabblingConfig:

@@ -151,11 +151,13 @@ class BabblingStudy:
         sizes: Numbers of babbled actions whose vocabulary was tried (ascending).
         stored: Pairs stored in each of those vocabularies.
         outcomes: Per demonstration, success at each size.
+        codes: The babbled codes, in order (the paper's notation).
     """
 
     sizes: list[int] = field(default_factory=list)
     stored: list[int] = field(default_factory=list)
     outcomes: list[list[bool]] = field(default_factory=list)
+    codes: list[str] = field(default_factory=list)
 
     def by_size(self) -> dict[str, dict[str, Any]]:
         """``{"<k>": {"rate", "ci", "n", "stored"}}`` for every vocabulary size ``k``."""
@@ -282,6 +284,7 @@ def result(
     metrics["babbling_mirroring_success_rate"] = final["rate"]
     metrics["babbling_mirroring_success_ci"] = final["ci"]
     metrics["babbling_success_by_actions"] = babbled.by_size()
+    metrics["babbling_codes"] = list(babbled.codes)
     human: dict[str, dict[str, np.ndarray]] = {}
     for t in trials:
         if t.action not in human and t.observation.profile is not None:

@@ -307,20 +307,26 @@ def self_action(
     mirror: MirrorMemory | None = None,
     motion_rng: np.random.Generator | None = None,
     grade: bool = True,
+    hold_first: bool | None = None,
 ) -> None:
     """One self-executed action, observed by the robot itself; ``label`` is "" for a babbled code.
 
     The pair is stored in ``mirror`` (the session's by default); ``motion_rng`` samples the
     observer's motion points (the session's motion stream by default); ``grade=False`` keeps
     its hand and body-mask grades out of the default metrics (the babbling study's actions).
+    ``hold_first`` (babbling): whether the robot grasps the object before the code; ``None``
+    decides as for a fresh babble (a code that starts at the target, a third of the time).
     """
     mirror = s.mirror if mirror is None else mirror
     target = OBJECTS[int(rng.integers(len(OBJECTS)))]
-    start_holding = (
-        code[0][0] == "LA"
-        and code[0][1] == "TA"
-        and (label == "place" or (not label and rng.random() < 0.33))
-    )
+    if hold_first is not None and not label:
+        start_holding = bool(hold_first)
+    else:
+        start_holding = (
+            code[0][0] == "LA"
+            and code[0][1] == "TA"
+            and (label == "place" or (not label and rng.random() < 0.33))
+        )
     s.scene(target, rng)
     opening = grasp_first(s, g, target) if start_holding else None
     judge = g.judge(target, "left")

@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from bodyschema.behaviour.synergies import code_text, random_code
+from bodyschema.behaviour.action_babbling import CodeBabbler
+from bodyschema.behaviour.synergies import code_text
 from bodyschema.experiments.action_mirroring.config import DemonstratorConfig, RobustnessConfig
 from bodyschema.experiments.action_mirroring.grading import Grader
 from bodyschema.experiments.action_mirroring.metrics import BabblingStudy, HowFar, Trial, Vocabulary
@@ -74,11 +75,13 @@ def checkpoints(actions: int, n: int) -> list[int]:
 def babbling_study(s: Session, g: Grader, trials: list[Trial]) -> BabblingStudy:
     """Step 6: babble ``babbling.actions`` codes, then mirror ``trials`` through that vocabulary.
 
-    A babbled execution is stored when the robot saw its target move (perception, not the
-    simulator); pairs remember how many babbled actions came before them, so the vocabulary of
-    the first ``k`` actions is a prefix of the memory.  For each trial and each size the nearest
-    stored code is recalled from the trial's observed vision code and executed from the trial's
-    initial scene (an execution is reused when the same code is recalled again for that trial).
+    The codes come from :class:`~bodyschema.behaviour.action_babbling.CodeBabbler`
+    (``babbling.strategy``).  A babbled execution is stored when the robot saw its target move
+    (perception, not the simulator); pairs remember how many babbled actions came before them,
+    so the vocabulary of the first ``k`` actions is a prefix of the memory.  For each trial and
+    each size the nearest stored code is recalled from the trial's observed vision code and
+    executed from the trial's initial scene (an execution is reused when the same code is
+    recalled again for that trial).
     """
     b = s.cfg.babbling
     out = BabblingStudy()
@@ -86,11 +89,16 @@ def babbling_study(s: Session, g: Grader, trials: list[Trial]) -> BabblingStudy:
         return out
     rng, motion = s.streams["action-babbling"], s.streams["action-babbling-motion"]
     mirror, after = MirrorMemory(), []
+    babbler = CodeBabbler(rng, b.strategy, b.explore, max_len=3, side="L")
     with s.ctx.phase("babbling", b.actions) as ph:
         for k in range(b.actions):
             before = len(mirror)
-            self_action(s, g, "", random_code(rng, 3, "L"), rng, Vocabulary(), mirror, motion, False)
+            code, hold = babbler.next()
+            self_action(s, g, "", code, rng, Vocabulary(), mirror, motion, False, hold_first=hold)
+            if len(mirror) > before:  # stored only when it saw its target move
+                babbler.saw(*mirror.actions[-1][1], True)  # the code, and whether it felt it held
             after += [k + 1] * (len(mirror) - before)
+            out.codes.append(code_text(code))
             ph.advance()
     out.sizes = checkpoints(b.actions, b.checkpoints)
     out.stored = [int(sum(a <= k for a in after)) for k in out.sizes]
