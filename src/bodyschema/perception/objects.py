@@ -88,6 +88,21 @@ class CueConfig(Config):
     refine: int = param(
         3, unit="px", doc="shift of the final region in the last local search; at most 40 px", ge=1, le=40
     )
+    surround: float = param(
+        1.0,
+        doc="a found region that, grown by the object's size on every side, holds more than 1 + "
+        "this times the pixels of the object's most distinctive colour that the object itself has "
+        "(its memorised window's share of it times the window's area) is part of something larger "
+        "of that colour, not the object (the robot knows the object's size from poking it): a glove "
+        "of the ball's colour; the connected regions of that colour reaching into it are left out "
+        "and the search runs again (at most twice; a third such match: not found); "
+        "0 turns the test off. 1: twice the object's own. Cause (development seeds 1 and 2, the "
+        "red glove): the binary search's halves, both full of red, went to the gloved hands resting "
+        "at the top of the view, in every frame of the block; the ball's track stayed on a glove "
+        "and the robot reached for it; at most 10",
+        ge=0.0,
+        le=10.0,
+    )
 
 
 @dataclass
@@ -167,6 +182,30 @@ def cue_channels(frame: np.ndarray, params: CueConfig | None = None) -> CueChann
         integral[4 + k] = cv2.integral((edge == k).astype(np.uint8))
     density = integral[:, -1, -1] / float(colour.size)
     return CueChannels(colour=colour, edge=edge, integral=integral, density=density)
+
+
+def _without(
+    ch: CueChannels, t: ObjectTemplate, box: tuple[int, int, int, int], weights: np.ndarray
+) -> CueChannels:
+    """The channels without the connected regions of the object's most distinctive colour that
+    reach into ``box`` (x0, y0, x1, y1) [px] (grown by the object's size): their pixels, and the
+    edges within a pixel of them, in no channel."""
+    h, w = ch.shape
+    ck = int(np.argmax(weights[:4]))
+    tw, th = t.size
+    x0, y0 = max(0, box[0] - tw), max(0, box[1] - th)
+    x1, y1 = min(w, box[2] + tw), min(h, box[3] + th)
+    _, lab = cv2.connectedComponents((ch.colour == ck).astype(np.uint8), connectivity=8)
+    ids = np.unique(lab[y0:y1, x0:x1])
+    drop = np.isin(lab, ids[ids > 0])
+    colour, edge = ch.colour.copy(), ch.edge.copy()
+    colour[drop] = -1
+    edge[cv2.dilate(drop.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0] = -1
+    integral = np.empty_like(ch.integral)
+    for k in range(4):
+        integral[k] = cv2.integral((colour == k).astype(np.uint8))
+        integral[4 + k] = cv2.integral((edge == k).astype(np.uint8))
+    return CueChannels(colour=colour, edge=edge, integral=integral, density=ch.density)
 
 
 def principal_cluster(hists: np.ndarray, rng: np.random.Generator, k: int = 2, iters: int = 20) -> np.ndarray:
@@ -284,6 +323,9 @@ class ObjectMemory:
             name: A memorised object.
             region: Optional start region (x0, y0, x1, y1) [px]; the whole frame by default.
 
+        A found region that is part of something larger of the object's colour (``surround``)
+        is left out and the search runs again, at most twice.
+
         Returns:
             The detection, or None when the best final score is below ``min_score``.
         """
@@ -292,6 +334,39 @@ class ObjectMemory:
             if isinstance(frame_or_channels, CueChannels)
             else cue_channels(frame_or_channels, self.params)
         )
+        t = self.template(name)
+        for _ in range(3):
+            found = self._search(ch, name, region)
+            if found is None:
+                return None
+            best, best_box, steps = found
+            if not self._larger(ch, t, best_box):
+                break
+            ch = _without(ch, t, best_box, self._weights(t, ch))  # part of something larger
+        else:
+            return None
+        pos = self._centroid(ch, t, best_box)
+        return Detection(name, pos, best_box, best, steps)
+
+    def _larger(self, ch: CueChannels, t: ObjectTemplate, box: tuple[int, int, int, int]) -> bool:
+        """The region round ``box`` (grown by the object's size on every side) when it holds more
+        pixels of the object's distinctive colour than ``1 + surround`` times the object itself has
+        (its window's share of that colour times the window's area)."""
+        k = self.params.surround
+        if k <= 0:
+            return False
+        ck = int(np.argmax(self._weights(t, ch)[:4]))
+        tw, th = t.size
+        x0, y0, x1, y1 = box
+        grown = (x0 - tw, y0 - th, x1 + tw, y1 + th)
+        own = float(t.hist[ck]) * t.area
+        return float(ch.counts(*grown)[ck]) > (1.0 + k) * max(own, 1.0)
+
+    def _search(
+        self, ch: CueChannels, name: str, region: tuple[int, int, int, int] | None
+    ) -> tuple[float, tuple[int, int, int, int], int] | None:
+        """The binary search and its final local refinement: (score, box, steps), or None when
+        the best final score is below ``min_score``."""
         t = self.template(name)
         p = self.params
         h, w = ch.shape
@@ -319,8 +394,7 @@ class ObjectMemory:
                     best, best_box = s, bx
         if best < p.min_score:
             return None
-        pos = self._centroid(ch, t, best_box)
-        return Detection(name, pos, best_box, best, steps)
+        return best, best_box, steps
 
     def _centroid(self, ch: CueChannels, t: ObjectTemplate, box: tuple[int, int, int, int]) -> np.ndarray:
         h, w = ch.shape
