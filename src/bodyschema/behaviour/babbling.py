@@ -4,6 +4,8 @@
   episode is a chain of one-period sine oscillations, each of ONE joint about the start posture
   (shoulder, elbow, shoulder, ...), with amplitudes drawn from the generator passed in; the other
   joint holds still. Every oscillation starts and ends at the centre, so the command is continuous.
+  Near a joint limit an oscillation that does not fit both ways shrinks to fit, or, with
+  ``BabblingConfig.edge='one_sided'``, swings one way, away from the limit and back.
   :func:`babbling_samples` turns the record into the learning samples the paper feeds every 500 ms:
   the perceived movement ``dtheta`` and the seen displacement ``dr_s`` of the stick tip.
 * **Stick swinging** ("we make the robot hold and swing a stick. When the robot accidentally hits
@@ -21,7 +23,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Iterator
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -77,6 +79,15 @@ class BabblingConfig(Config):
         doc="distance kept from the joint limits (amplitudes shrink to fit); at most 1 rad",
         ge=0,
         le=1,
+    )
+    edge: Literal["symmetric", "one_sided"] = param(
+        "symmetric",
+        doc="an oscillation that does not fit both ways about a centre near a joint limit: 'symmetric' "
+        "shrinks the sine to the smaller room; 'one_sided' swings away from the limit and back (a "
+        "raised cosine with the sine's excursion 2|a| and peak speed, shrunk to the room on that side), "
+        "so the postures up to the limit are babbled too (ours; on the development seeds 0-4 it changed "
+        "no reach of the bent stick and its J_c error by a little either way, so it is not the default: "
+        "see the README)",
     )
 
 
@@ -163,11 +174,19 @@ def joint_babbling(
     out = np.repeat(centre[None, :], n, axis=0)
     joint = seg % 2
     wave = np.sin(2 * np.pi * (t - seg * period_s) / period_s)
+    lift = (1.0 - np.cos(2 * np.pi * (t - seg * period_s) / period_s)) / 2.0  # 0 -> 1 -> 0
     for j in range(2):
         lo, hi = lim[j, 0] + margin_rad, lim[j, 1] - margin_rad
-        room = max(0.0, min(centre[j] - lo, hi - centre[j]))  # amplitude that fits both ways
-        a = np.clip(amps[seg], -room, room)
-        out[:, j] = np.where(joint == j, centre[j] + a * wave, centre[j])
+        below, above = max(0.0, centre[j] - lo), max(0.0, hi - centre[j])
+        room = min(below, above)  # amplitude that fits both ways
+        a = amps[seg]
+        move = np.clip(a, -room, room) * wave
+        if cfg.edge == "one_sided":
+            # what does not fit both ways swings to the roomier side: excursion 2|a|, within its room
+            away = 1.0 if above >= below else -1.0
+            span = np.minimum(2.0 * np.abs(a), max(below, above))
+            move = np.where(np.abs(a) > room, away * span * lift, move)
+        out[:, j] = np.where(joint == j, centre[j] + move, centre[j])
     return out
 
 

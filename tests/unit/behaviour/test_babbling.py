@@ -37,6 +37,33 @@ def test_babbling_commands_move_one_joint_at_a_time_within_limits():
     assert np.ptp(cmds[:, 0]) > 0.2  # the shoulder, far from its limits, swings widely
 
 
+@pytest.mark.parametrize("edge", ["one_sided", "symmetric"])
+def test_babbling_near_a_limit_swings_away_from_it(edge):
+    """Centred 0.1 rad from the elbow's 0 limit, the elbow still swings by the drawn amplitudes.
+
+    One-sided, every elbow oscillation goes away from the limit and back, up to twice its drawn
+    amplitude; symmetric (the default), it shrinks to the 0.08 rad that fit both ways.
+    """
+    lim = np.radians([[-30.0, 210.0], [0.0, 150.0]])
+    cfg = babbling.BabblingConfig(edge=edge)
+    theta0 = np.array([1.0, lim[1, 0] + 0.1])
+    cmds = babbling.joint_babbling(theta0, lim, RngStreams(3)["protocol"], cfg, control_dt=DT)
+    elbow = cmds[:, 1]
+    assert elbow.min() >= lim[1, 0] + cfg.margin_rad - 1e-12 and elbow.max() <= lim[1, 1] - cfg.margin_rad
+    if edge == "one_sided":
+        assert elbow.min() >= theta0[1] - 1e-12  # never towards the limit
+        assert elbow.max() - theta0[1] > 0.3  # amplitudes up to 2 x 0.35 rad
+    else:
+        assert np.ptp(elbow) <= 2 * (0.1 - cfg.margin_rad) + 1e-12
+    # the same draws either way: the episode's random stream is consumed identically
+    assert np.array_equal(
+        cmds[:, 0],
+        babbling.joint_babbling(
+            theta0, lim, RngStreams(3)["protocol"], babbling.BabblingConfig(), control_dt=DT
+        )[:, 0],
+    )
+
+
 def test_babbling_recovers_jc(rig):
     """The seen tip displacements over 500 ms of babbling satisfy J_h^-1 dr_s = J_c dtheta with the
     theoretical J_c to 3% (eq. 13)."""
