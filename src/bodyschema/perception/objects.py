@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass, field
-from typing import Annotated
+from typing import Annotated, Literal
 
 import cv2
 import numpy as np
@@ -92,7 +92,7 @@ class CueConfig(Config):
         1.0,
         doc="a found region that, grown by the object's size on every side, holds more than 1 + "
         "this times the pixels of the object's most distinctive colour that the object itself has "
-        "(its memorised window's share of it times the window's area) is part of something larger "
+        "(surround_reference) is part of something larger "
         "of that colour, not the object (the robot knows the object's size from poking it): a glove "
         "of the ball's colour; the connected regions of that colour reaching into it are left out "
         "and the search runs again (at most twice; a third such match: not found); "
@@ -102,6 +102,17 @@ class CueConfig(Config):
         "and the robot reached for it; at most 10",
         ge=0.0,
         le=10.0,
+    )
+    surround_reference: Literal["seen", "template"] = param(
+        "seen",
+        doc="what the surround test counts as the object's own pixels of its colour: 'seen', those "
+        "inside a window of the object's size centred on that colour's centroid in the found region "
+        "(an object alone lies within its window; so nothing learned enters the count); 'template', "
+        "the memorised window's share of the colour times the window's area (the first rule). Cause: "
+        "a ball memorised from a poke whose voted cues were 19 % red (the table's colour uncovered "
+        "as it moved, 81 %) counted 18.5 px of its own against the 48-57 px it shows, so the ball "
+        "itself was left out as part of something larger in every identification scene and the "
+        "person's demonstrations on it failed (seed 104, traced after its held-out measurement)",
     )
 
 
@@ -351,7 +362,8 @@ class ObjectMemory:
     def _larger(self, ch: CueChannels, t: ObjectTemplate, box: tuple[int, int, int, int]) -> bool:
         """The region round ``box`` (grown by the object's size on every side) when it holds more
         pixels of the object's distinctive colour than ``1 + surround`` times the object itself has
-        (its window's share of that colour times the window's area)."""
+        (``surround_reference``: those in a window of the object's size centred on the colour in
+        ``box``, or the memorised window's share of the colour times its area)."""
         k = self.params.surround
         if k <= 0:
             return False
@@ -359,7 +371,12 @@ class ObjectMemory:
         tw, th = t.size
         x0, y0, x1, y1 = box
         grown = (x0 - tw, y0 - th, x1 + tw, y1 + th)
-        own = float(t.hist[ck]) * t.area
+        if self.params.surround_reference == "template":
+            own = float(t.hist[ck]) * t.area
+        else:  # the colour inside a window of the object's size centred on it
+            cx, cy = self._centroid(ch, t, box)
+            wx0, wy0 = int(round(cx - tw / 2.0)), int(round(cy - th / 2.0))
+            own = float(ch.counts(wx0, wy0, wx0 + tw, wy0 + th)[ck])
         return float(ch.counts(*grown)[ck]) > (1.0 + k) * max(own, 1.0)
 
     def _search(

@@ -51,3 +51,31 @@ def test_the_ball_alone_is_found_where_it_is_and_a_glove_alone_is_not_the_ball()
     gloves = np.full((H, W, 3), TABLE, np.uint8)
     cv2.ellipse(gloves, (40, 5), (18, 6), 0, 0, 360, RED, -1)
     assert _memory(1.0).locate(gloves, "ball") is None
+
+
+@pytest.mark.parametrize("reference", ["seen", "template"])
+def test_a_ball_memorised_with_a_diluted_colour_share_is_still_the_ball(reference):
+    """A poke's voted cues may hold far less of the ball's colour than the ball shows (the table it
+    uncovered as it moved): 19 % red in an 11 x 9 window (18.5 px) against the ball's 50 px. The
+    'seen' reference counts the colour the found ball has in its own window, so the lone ball is
+    still found; the memorised share ('template') takes the ball for part of something larger."""
+    img = np.full((H, W, 3), TABLE, np.uint8)
+    cv2.circle(img, (80, 62), 4, RED, -1)
+    ch = cue_channels(img)
+    ys, xs = np.mgrid[45:79, 63:98]  # the ball and much table round it: about 5 % red
+    cues = ch.cues_at(np.stack([xs.ravel(), ys.ravel()], 1))
+    ys2, xs2 = np.mgrid[57:67, 75:86]
+    ball = ch.cues_at(np.stack([xs2.ravel(), ys2.ravel()], 1))
+    hist = 0.3 * ball + 0.7 * cues  # a share of red near the traced 0.19
+    mem = ObjectMemory(CueConfig(surround_reference=reference))
+    mem.memorise("ball", hist[None], (11, 9), np.random.default_rng(0))
+    t = mem.template("ball")
+    red = int(np.argmax(mem._weights(t, ch)[:4]))
+    assert t.hist[red] * t.area < 0.5 * ch.counts(0, 0, W, H)[red]  # the diluted share, as traced
+    scene = np.full((H, W, 3), TABLE, np.uint8)
+    cv2.circle(scene, (50, 90), 4, RED, -1)
+    found = mem.locate(scene, "ball")
+    if reference == "seen":
+        assert found is not None and found.position == pytest.approx((50, 90), abs=1.5)
+    else:
+        assert found is None
