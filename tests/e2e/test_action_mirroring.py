@@ -86,7 +86,7 @@ def test_quick_run_writes_every_metric(quick_run):
 def test_quick_run_perceives_and_mirrors(quick_run):
     """The quick preset finds the body (IoU >= 0.8), identifies objects and mirrors some demonstrations.
 
-    The person's stream is mirrored at 0.93 on the held-out seeds (README); on the quick preset's six
+    The person's stream is mirrored at 0.91 on the held-out seeds (README); on the quick preset's six
     demonstrations the count moves by one between MuJoCo 4.0.0 and 4.0.1 (2/6 and 3/6), so the checks
     are that mirroring and recognition work at all, not rates.
     """
