@@ -173,8 +173,9 @@ def joint_babbling(
     centre = np.clip(np.asarray(theta0, dtype=float), lim[:, 0], lim[:, 1])
     out = np.repeat(centre[None, :], n, axis=0)
     joint = seg % 2
-    wave = np.sin(2 * np.pi * (t - seg * period_s) / period_s)
-    lift = (1.0 - np.cos(2 * np.pi * (t - seg * period_s) / period_s)) / 2.0  # 0 -> 1 -> 0
+    phase = 2 * np.pi * (t - seg * period_s) / period_s
+    wave = np.sin(phase)
+    lift = (1.0 - np.cos(phase)) / 2.0  # 0 -> 1 -> 0
     for j in range(2):
         lo, hi = lim[j, 0] + margin_rad, lim[j, 1] - margin_rad
         below, above = max(0.0, centre[j] - lo), max(0.0, hi - centre[j])

@@ -187,12 +187,18 @@ def cue_channels(frame: np.ndarray, params: CueConfig | None = None) -> CueChann
     mag, ang = cv2.cartToPolar(gx, gy, angleInDegrees=True)
     edge = (((ang + 22.5) // 45.0).astype(np.int64)) % 4  # 0, 45, 90, 135 degrees (mod 180)
     edge[mag < p.edge_threshold] = -1
+    integral = _integrals(colour, edge)
+    density = integral[:, -1, -1] / float(colour.size)
+    return CueChannels(colour=colour, edge=edge, integral=integral, density=density)
+
+
+def _integrals(colour: np.ndarray, edge: np.ndarray) -> np.ndarray:
+    """Integral images of the four colour and four edge channels, shape (8, H + 1, W + 1)."""
     integral = np.empty((N_CUES, colour.shape[0] + 1, colour.shape[1] + 1), np.int32)
     for k in range(4):
         integral[k] = cv2.integral((colour == k).astype(np.uint8))
         integral[4 + k] = cv2.integral((edge == k).astype(np.uint8))
-    density = integral[:, -1, -1] / float(colour.size)
-    return CueChannels(colour=colour, edge=edge, integral=integral, density=density)
+    return integral
 
 
 def _without(
@@ -212,11 +218,7 @@ def _without(
     colour, edge = ch.colour.copy(), ch.edge.copy()
     colour[drop] = -1
     edge[cv2.dilate(drop.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0] = -1
-    integral = np.empty_like(ch.integral)
-    for k in range(4):
-        integral[k] = cv2.integral((colour == k).astype(np.uint8))
-        integral[4 + k] = cv2.integral((edge == k).astype(np.uint8))
-    return CueChannels(colour=colour, edge=edge, integral=integral, density=ch.density)
+    return CueChannels(colour=colour, edge=edge, integral=_integrals(colour, edge), density=ch.density)
 
 
 def principal_cluster(hists: np.ndarray, rng: np.random.Generator, k: int = 2, iters: int = 20) -> np.ndarray:
@@ -351,19 +353,21 @@ class ObjectMemory:
             if found is None:
                 return None
             best, best_box, steps = found
-            if not self._larger(ch, t, best_box):
+            pos = self._centroid(ch, t, best_box)
+            if not self._larger(ch, t, best_box, pos):
                 break
             ch = _without(ch, t, best_box, self._weights(t, ch))  # part of something larger
         else:
             return None
-        pos = self._centroid(ch, t, best_box)
         return Detection(name, pos, best_box, best, steps)
 
-    def _larger(self, ch: CueChannels, t: ObjectTemplate, box: tuple[int, int, int, int]) -> bool:
+    def _larger(
+        self, ch: CueChannels, t: ObjectTemplate, box: tuple[int, int, int, int], centre: np.ndarray
+    ) -> bool:
         """The region round ``box`` (grown by the object's size on every side) when it holds more
         pixels of the object's distinctive colour than ``1 + surround`` times the object itself has
-        (``surround_reference``: those in a window of the object's size centred on the colour in
-        ``box``, or the memorised window's share of the colour times its area)."""
+        (``surround_reference``: those in a window of the object's size centred on ``centre``, the
+        colour's centroid in ``box``, or the memorised window's share of the colour times its area)."""
         k = self.params.surround
         if k <= 0:
             return False
@@ -374,7 +378,7 @@ class ObjectMemory:
         if self.params.surround_reference == "template":
             own = float(t.hist[ck]) * t.area
         else:  # the colour inside a window of the object's size centred on it
-            cx, cy = self._centroid(ch, t, box)
+            cx, cy = centre
             wx0, wy0 = int(round(cx - tw / 2.0)), int(round(cy - th / 2.0))
             own = float(ch.counts(wx0, wy0, wx0 + tw, wy0 + th)[ck])
         return float(ch.counts(*grown)[ck]) > (1.0 + k) * max(own, 1.0)
